@@ -1,0 +1,53 @@
+cmake_minimum_required(VERSION 3.20)
+project(rheosweep VERSION 0.1.0 LANGUAGES CXX)
+
+# The contract of the build: C++17, Release by default, warnings on, no
+# downloads. Every dependency is a Debian 12 package (deploy/install-deps.sh).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+# -march=native is opt-in: a sweep spread over a heterogeneous cluster must
+# run one binary everywhere to keep resumed jobs bit-identical.
+option(RHEO_NATIVE "Tune for the build machine (-march=native)" OFF)
+if(RHEO_NATIVE)
+  add_compile_options(-march=native)
+endif()
+# No FMA contraction: the same source must round the same way on every x86-64
+# target, or a resumed job on another node would not reproduce bit for bit.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SQLite3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(cppzmq REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+
+# Provenance baked into every result: version, commit, compiler and flags.
+execute_process(COMMAND git rev-parse --short=12 HEAD
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE RHEO_GIT_COMMIT
+  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT RHEO_GIT_COMMIT)
+  set(RHEO_GIT_COMMIT "unknown")
+endif()
+string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+set(RHEO_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+if(RHEO_NATIVE)
+  string(APPEND RHEO_CXX_FLAGS " -march=native")
+endif()
+configure_file(common/build_info.h.in ${CMAKE_BINARY_DIR}/generated/build_info.h @ONLY)
+
+add_subdirectory(common)
+add_subdirectory(worker)
+add_subdirectory(scheduler)
+
+enable_testing()
+add_subdirectory(tests)

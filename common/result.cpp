@@ -1,0 +1,41 @@
+#include "common/result.h"
+
+#include <unistd.h>
+
+#include <stdexcept>
+
+#include "build_info.h"
+
+namespace rheo {
+
+const char* to_string(Status s) {
+  switch (s) {
+    case Status::converged: return "converged";
+    case Status::budget_exhausted: return "budget_exhausted";
+    case Status::unstable: return "unstable";
+    case Status::invalid: return "invalid";
+  }
+  return "invalid";
+}
+
+Status status_from_string(const std::string& s) {
+  if (s == "converged") return Status::converged;
+  if (s == "budget_exhausted") return Status::budget_exhausted;
+  if (s == "unstable") return Status::unstable;
+  if (s == "invalid") return Status::invalid;
+  throw std::invalid_argument("status: must be one of converged, budget_exhausted, unstable, invalid (got '" + s + "')");
+}
+
+Provenance current_provenance() {
+  Provenance p;
+  p.version = build::kVersion;
+  p.git_commit = build::kGitCommit;
+  p.compiler = build::kCompiler;
+  p.flags = build::kFlags;
+  p.build_type = build::kBuildType;
+  char host[256] = {0};
+  if (gethostname(host, sizeof host - 1) == 0) p.host = host;
+  return p;
+}
+
+}  // namespace rheo

@@ -1,0 +1,56 @@
+#pragma once
+// The result of one job: plain data (docs/result.md, schemas/result.schema.json).
+// Conversion to and from JSON lives in result_json.{h,cpp}.
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/job_spec.h"
+
+namespace rheo {
+
+enum class Status { converged, budget_exhausted, unstable, invalid };
+
+const char* to_string(Status s);
+Status status_from_string(const std::string& s);  // throws std::invalid_argument
+
+// A steady-state scalar: mean, its autocorrelation-aware standard error, and
+// the number of effectively independent samples behind it.
+struct Estimate {
+  double mean = 0.0;
+  double stderr_ = 0.0;  // "stderr" is a macro in <cstdio>
+  double n_eff = 0.0;
+};
+
+// A sampled function (correlation, histogram): bin centres, values, errors.
+struct Function1D {
+  std::vector<double> x, value, err;
+};
+
+struct Provenance {
+  std::string version, git_commit, compiler, flags, build_type, host;
+};
+
+struct Result {
+  Status status = Status::invalid;
+  std::string reason;             // set for unstable and invalid
+  double strain = 0.0;            // total strain integrated (transient included)
+  double steady_state_strain = 0.0;  // strain where measurement starts (end of transient)
+  std::int64_t steps = 0;
+  double wall_s = 0.0;
+  double particle_steps_per_s = 0.0;
+  bool target_met = false;        // rel. stderr of sigma <= job.run.rel_error
+  std::map<std::string, Estimate> observables;
+  std::map<std::string, Function1D> functions;
+  // Flags and small facts that are not estimates (e.g. "xi_v_box_bounded").
+  std::map<std::string, std::string> notes;
+  JobSpec job;  // the job as run, defaults filled in
+  Provenance provenance;
+};
+
+// What this binary is and where it runs.
+Provenance current_provenance();
+
+}  // namespace rheo

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Sets up, builds and runs the test suite. Labels (tests/CMakeLists.txt):
+# unit, validation, service, stability, slurm. Default: all of them; pass a
+# ctest label regex to narrow, e.g. deploy/test.sh 'unit|service'.
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+labels=${1:-}
+"$root/deploy/build.sh" --slurm
+cd "${RHEO_BUILD_DIR:-$root/build}"
+if [[ -n "$labels" ]]; then
+  ctest --output-on-failure -j2 -L "$labels"
+else
+  ctest --output-on-failure -j2
+fi

@@ -1,0 +1,13 @@
+# scheduler/: store (SQLite), broker (ZeroMQ ROUTER poll loop), policy
+# (leases, priorities), and the `rheosweep` command line.
+file(GLOB RHEO_SCHED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+list(FILTER RHEO_SCHED_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+if(RHEO_SCHED_SOURCES)
+  add_library(rheo_scheduler STATIC ${RHEO_SCHED_SOURCES})
+  target_link_libraries(rheo_scheduler PUBLIC rheo_common rheo_worker_process SQLite::SQLite3 cppzmq
+                        PkgConfig::SODIUM Threads::Threads)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(rheosweep ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  target_link_libraries(rheosweep PRIVATE rheo_scheduler CLI11::CLI11)
+endif()

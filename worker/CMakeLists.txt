@@ -1,0 +1,36 @@
+# worker/: engine (physics kernels, no I/O, no JSON), analysis (estimators and
+# microstructure, apart from integration), run (the job runner that ties them
+# to the job/result contract), process (the worker's messaging), and the
+# rheosweep-worker executable.
+
+# A folder of .cpp files becomes one static library.
+function(rheo_folder_library name folder)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
+  if(srcs)
+    add_library(${name} STATIC ${srcs})
+    target_link_libraries(${name} PUBLIC ${ARGN})
+    target_include_directories(${name} PUBLIC ${CMAKE_SOURCE_DIR})
+  else()
+    add_library(${name} INTERFACE)
+    target_link_libraries(${name} INTERFACE ${ARGN})
+    target_include_directories(${name} INTERFACE ${CMAKE_SOURCE_DIR})
+  endif()
+endfunction()
+
+rheo_folder_library(rheo_engine engine Eigen3::Eigen)
+rheo_folder_library(rheo_analysis analysis Eigen3::Eigen)
+rheo_folder_library(rheo_run run rheo_engine rheo_analysis rheo_common)
+rheo_folder_library(rheo_worker_process process rheo_run rheo_common cppzmq PkgConfig::SODIUM Threads::Threads)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  add_executable(rheosweep-worker ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
+  target_link_libraries(rheosweep-worker PRIVATE rheo_worker_process CLI11::CLI11)
+endif()
+
+# Benchmarks: programs that print figures, run on demand (docs/performance.md).
+file(GLOB RHEO_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+foreach(src ${RHEO_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE rheo_run CLI11::CLI11)
+endforeach()

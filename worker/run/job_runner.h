@@ -1,0 +1,52 @@
+#pragma once
+// The job runner: spec -> state -> step -> samples -> estimates -> result.
+// It owns the run loop (preparation, transient detection, measurement,
+// error-targeted stopping, blow-up handling) and talks to the outside world
+// only through RunHooks, so the same code serves `rheosweep-worker run` and a
+// worker connected to a scheduler.
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "common/job_spec.h"
+#include "common/result.h"
+
+namespace rheo {
+
+enum class Phase { preparing, transient, measuring, done };
+const char* to_string(Phase p);
+
+struct Progress {
+  Phase phase = Phase::preparing;
+  double strain = 0.0;         // strain done
+  double strain_target = 0.0;  // job.run.strain_max
+  std::int64_t steps = 0;
+  double rel_error = -1.0;     // current relative stderr of sigma; < 0 while unknown
+  double particle_steps_per_s = 0.0;
+};
+
+using Blob = std::vector<std::uint8_t>;
+
+struct RunHooks {
+  // Called about every progress_interval_s of wall time (and at phase changes).
+  std::function<void(const Progress&)> on_progress;
+  double progress_interval_s = 1.0;
+  // Called with a full checkpoint about every checkpoint_interval_s of wall
+  // time; <= 0 disables. The blob restores bit-identically (checkpoint.h).
+  std::function<void(const Blob&, const Progress&)> on_checkpoint;
+  double checkpoint_interval_s = 0.0;
+  // Polled between steps; true makes the runner checkpoint (on_checkpoint) and
+  // return a Result with status budget_exhausted and reason "interrupted".
+  std::function<bool()> should_stop;
+};
+
+// Runs one job to its end. `resume` is a checkpoint blob from an earlier run
+// of the same job (or nullptr for a fresh start); a blob that does not match
+// the job or fails its checksum gives status invalid with the reason.
+// Never throws for physics trouble: blow-up gives status unstable with the
+// quantity, the strain, and the last good state passed to on_checkpoint.
+Result run_job(const JobSpec& job, const RunHooks& hooks = {}, const Blob* resume = nullptr);
+
+}  // namespace rheo
