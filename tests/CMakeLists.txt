@@ -1,4 +1,4 @@
-# One Catch2 executable per folder; the folder is the CTest label.
+# Catch2 tests, one folder per CTest label:
 #   unit        fast tests of every component (seconds), always in CI
 #   validation  longer physics runs (tens of seconds)
 #   service     real processes, real sockets, real SQLite files
@@ -10,16 +10,19 @@ set(RHEO_TEST_LIBS rheo_run rheo_common)
 if(TARGET rheo_scheduler)
   list(APPEND RHEO_TEST_LIBS rheo_scheduler)
 endif()
+# One executable per test file, so a file being edited never blocks the rest.
 foreach(label unit validation service stability slurm)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${label}/*.cpp)
-  if(srcs)
-    add_executable(tests_${label} ${srcs})
-    target_link_libraries(tests_${label} PRIVATE ${RHEO_TEST_LIBS} Catch2::Catch2WithMain)
-    target_compile_definitions(tests_${label} PRIVATE
+  foreach(src ${srcs})
+    get_filename_component(stem ${src} NAME_WE)
+    set(exe ${label}_${stem})
+    add_executable(${exe} ${src})
+    target_link_libraries(${exe} PRIVATE ${RHEO_TEST_LIBS} Catch2::Catch2WithMain)
+    target_compile_definitions(${exe} PRIVATE
       RHEO_SOURCE_DIR="${CMAKE_SOURCE_DIR}" RHEO_BINARY_DIR="${CMAKE_BINARY_DIR}")
-    catch_discover_tests(tests_${label} PROPERTIES LABELS ${label}
+    catch_discover_tests(${exe} TEST_PREFIX "${label}.${stem}: " PROPERTIES LABELS ${label}
       DISCOVERY_TIMEOUT 60)
-  endif()
+  endforeach()
 endforeach()
 # Script tests (python3-jsonschema, shell end-to-end): tests/<label>/*.sh|*.py
 foreach(label unit validation service stability slurm)
