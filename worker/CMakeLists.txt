@@ -1,5 +1,6 @@
 # worker/: engine (physics kernels, no I/O, no JSON), analysis (estimators and
-# microstructure, apart from integration), run (the job runner that ties them
+# microstructure, apart from integration), io (configuration files and
+# pictures), run (the job runner that ties them
 # to the job/result contract), process (the worker's messaging), and the
 # rheosweep-worker executable.
 
@@ -19,7 +20,8 @@ endfunction()
 
 rheo_folder_library(rheo_engine engine Eigen3::Eigen)
 rheo_folder_library(rheo_analysis analysis Eigen3::Eigen)
-rheo_folder_library(rheo_run run rheo_engine rheo_analysis rheo_common)
+rheo_folder_library(rheo_io io rheo_analysis rheo_common)
+rheo_folder_library(rheo_run run rheo_engine rheo_analysis rheo_io rheo_common)
 rheo_folder_library(rheo_worker_process process rheo_run rheo_common cppzmq PkgConfig::SODIUM Threads::Threads)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)
