@@ -13,6 +13,7 @@ packages=(
   gnuplot-nox                  # `rheosweep report` figures (PNG + SVG)
   libcairo2-dev                # snapshot pictures (PNG + SVG)
   iproute2 procps              # process and network-namespace tests
+  tcpdump                      # netns CURVE test: capture on the veth, no plaintext
 )
 if [[ "${1:-}" == "--slurm" ]]; then
   packages+=(slurm-wlm munge)
