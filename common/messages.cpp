@@ -1,0 +1,367 @@
+#include "common/messages.h"
+
+#include <cmath>
+#include <limits>
+#include <set>
+
+#include "common/job_json.h"
+#include "common/protocol.h"
+#include "common/result_json.h"
+
+namespace rheo::msg {
+
+using nlohmann::json;
+
+namespace {
+
+// Bounds that keep garbage out of the store and the logs.
+constexpr std::int64_t kMaxAttempt = 1000000;
+constexpr std::size_t kMaxIdChars = 128;
+constexpr std::size_t kMaxReasonChars = 4096;
+const std::set<std::string> kPhases = {"preparing", "transient", "measuring", "done"};
+const std::set<std::string> kAckable = {"checkpoint", "result", "failed", "released", "heartbeat"};
+
+[[noreturn]] void fail(const std::string& path, const std::string& what, const json& got) {
+  std::string g = got.dump();
+  if (g.size() > 60) g = g.substr(0, 57) + "...";
+  throw MessageError(path + ": " + what + " (got " + g + ")");
+}
+
+// Walks one JSON object: takes known keys, rejects the rest at finish().
+class Fields {
+ public:
+  Fields(const json& obj, std::string path) : obj_(obj), path_(std::move(path)) {
+    if (!obj_.is_object()) fail(path_, "must be an object", obj_);
+  }
+
+  const json* take(const char* key, bool required) {
+    taken_.insert(key);
+    auto it = obj_.find(key);
+    if (it == obj_.end()) {
+      if (required) throw MessageError(sub(key) + ": required");
+      return nullptr;
+    }
+    return &*it;
+  }
+
+  std::string text(const char* key, bool required, std::size_t max_chars, bool nonempty = false) {
+    const json* v = take(key, required);
+    if (!v) return {};
+    if (!v->is_string()) fail(sub(key), "must be a string", *v);
+    auto s = v->get<std::string>();
+    if (s.size() > max_chars)
+      fail(sub(key), "must be at most " + std::to_string(max_chars) + " characters", *v);
+    if (nonempty && s.empty()) fail(sub(key), "must not be empty", *v);
+    return s;
+  }
+
+  std::int64_t integer(const char* key, bool required, std::int64_t lo, std::int64_t hi,
+                       std::int64_t dflt = 0) {
+    const json* v = take(key, required);
+    if (!v) return dflt;
+    const std::string range = " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+    if (!v->is_number_integer()) fail(sub(key), "must be an integer" + range, *v);
+    if (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
+      fail(sub(key), "must be an integer" + range, *v);
+    const auto x = v->get<std::int64_t>();
+    if (x < lo || x > hi) fail(sub(key), "must be an integer" + range, *v);
+    return x;
+  }
+
+  double real(const char* key, bool required, double lo, double dflt = 0.0) {
+    const json* v = take(key, required);
+    if (!v) return dflt;
+    if (!v->is_number() || !std::isfinite(v->get<double>()) || v->get<double>() < lo)
+      fail(sub(key), "must be a finite number >= " + std::to_string(lo), *v);
+    return v->get<double>();
+  }
+
+  bool boolean(const char* key, bool dflt) {
+    const json* v = take(key, false);
+    if (!v) return dflt;
+    if (!v->is_boolean()) fail(sub(key), "must be true or false", *v);
+    return v->get<bool>();
+  }
+
+  std::string sub(const std::string& key) const { return path_ + "." + key; }
+
+  void finish() const {
+    for (auto it = obj_.begin(); it != obj_.end(); ++it)
+      if (!taken_.count(it.key())) fail(sub(it.key()), "unknown key", it.value());
+  }
+
+ private:
+  const json& obj_;
+  std::string path_;
+  std::set<std::string> taken_;
+};
+
+JobRef take_ref(Fields& f) {
+  JobRef r;
+  r.job_id = f.text("job_id", true, kMaxIdChars, true);
+  r.attempt = f.integer("attempt", true, 1, kMaxAttempt);
+  return r;
+}
+
+void put_ref(json& j, const JobRef& r) {
+  j["job_id"] = r.job_id;
+  j["attempt"] = r.attempt;
+}
+
+Envelope envelope(const char* command, const json& body) { return Envelope{command, body.dump(), std::nullopt}; }
+
+}  // namespace
+
+json to_json(const Progress& p) {
+  json j = {{"phase", p.phase}, {"strain", p.strain}, {"strain_target", p.strain_target},
+            {"steps", p.steps}, {"particle_steps_per_s", p.particle_steps_per_s}};
+  if (p.rel_error) j["rel_error"] = *p.rel_error;
+  return j;
+}
+
+Progress progress_from_json(const json& j, const std::string& path) {
+  Fields f(j, path);
+  Progress p;
+  p.phase = f.text("phase", true, 16);
+  if (!kPhases.count(p.phase))
+    fail(f.sub("phase"), "must be one of preparing, transient, measuring, done", j.at("phase"));
+  p.strain = f.real("strain", true, 0.0);
+  p.strain_target = f.real("strain_target", false, 0.0);
+  p.steps = f.integer("steps", false, 0, std::numeric_limits<std::int64_t>::max());
+  if (f.take("rel_error", false)) p.rel_error = f.real("rel_error", false, 0.0);
+  p.particle_steps_per_s = f.real("particle_steps_per_s", false, 0.0);
+  f.finish();
+  return p;
+}
+
+json to_json(const Hello& m) {
+  return {{"worker_id", m.worker_id}, {"version", m.version}, {"cores", m.cores}, {"host", m.host}};
+}
+json to_json(const Heartbeat& m) {
+  json j = json::object();
+  if (m.job) put_ref(j, *m.job);
+  if (m.progress) j["progress"] = to_json(*m.progress);
+  return j;
+}
+json to_json(const Job& m) {
+  json j = {{"spec", job_to_json(m.spec)}, {"has_checkpoint", m.has_checkpoint}, {"lease_s", m.lease_s}};
+  put_ref(j, m.ref);
+  if (!m.note.empty()) j["note"] = m.note;
+  return j;
+}
+json to_json(const Checkpoint& m) {
+  json j = {{"progress", to_json(m.progress)}};
+  put_ref(j, m.ref);
+  return j;
+}
+json to_json(const ResultMsg& m) {
+  json j = {{"result", m.result}};
+  put_ref(j, m.ref);
+  return j;
+}
+json to_json(const Failed& m) {
+  json j = {{"reason", m.reason}};
+  put_ref(j, m.ref);
+  return j;
+}
+json to_json(const Released& m) {
+  json j = json::object();
+  put_ref(j, m.ref);
+  return j;
+}
+json to_json(const Cancel& m) {
+  json j = {{"reason", m.reason}};
+  put_ref(j, m.ref);
+  return j;
+}
+json to_json(const Ack& m) {
+  json j = {{"of", m.of}};
+  put_ref(j, m.ref);
+  return j;
+}
+json to_json(const Nack& m) {
+  json j = {{"of", m.of}, {"reason", m.reason}};
+  put_ref(j, m.ref);
+  return j;
+}
+
+Envelope encode(const Hello& m) { return envelope(protocol::kHello, to_json(m)); }
+Envelope encode(const Ready&) { return envelope(protocol::kReady, json::object()); }
+Envelope encode(const Heartbeat& m) { return envelope(protocol::kHeartbeat, to_json(m)); }
+Envelope encode(const Job& m, const Blob* checkpoint) {
+  Job copy = m;
+  copy.has_checkpoint = checkpoint != nullptr;
+  Envelope e = envelope(protocol::kJob, to_json(copy));
+  if (checkpoint) e.blob = *checkpoint;
+  return e;
+}
+Envelope encode(const Checkpoint& m, const Blob& blob) {
+  Envelope e = envelope(protocol::kCheckpoint, to_json(m));
+  e.blob = blob;
+  return e;
+}
+Envelope encode(const ResultMsg& m) { return envelope(protocol::kResult, to_json(m)); }
+Envelope encode(const Failed& m) { return envelope(protocol::kFailed, to_json(m)); }
+Envelope encode(const Released& m) { return envelope(protocol::kReleased, to_json(m)); }
+Envelope encode(const Cancel& m) { return envelope(protocol::kCancel, to_json(m)); }
+Envelope encode(const Ack& m) { return envelope(protocol::kAck, to_json(m)); }
+Envelope encode(const Nack& m) { return envelope(protocol::kNack, to_json(m)); }
+
+Hello decode_hello(const json& body) {
+  Fields f(body, "hello");
+  Hello m;
+  m.worker_id = f.text("worker_id", true, kMaxIdChars, true);
+  m.version = static_cast<int>(f.integer("version", true, 1, 1000));
+  m.cores = static_cast<int>(f.integer("cores", true, 1, 65536));
+  m.host = f.text("host", false, 256);
+  f.finish();
+  return m;
+}
+
+Ready decode_ready(const json& body) {
+  Fields f(body, "ready");
+  f.finish();
+  return {};
+}
+
+Heartbeat decode_heartbeat(const json& body) {
+  Fields f(body, "heartbeat");
+  Heartbeat m;
+  const bool has_job = body.is_object() && (body.contains("job_id") || body.contains("attempt"));
+  if (has_job) m.job = take_ref(f);
+  if (const json* p = f.take("progress", false)) {
+    if (!has_job) throw MessageError("heartbeat.progress: only allowed with job_id and attempt");
+    m.progress = progress_from_json(*p, "heartbeat.progress");
+  }
+  f.finish();
+  return m;
+}
+
+Job decode_job(const json& body) {
+  Fields f(body, "job");
+  Job m;
+  m.ref = take_ref(f);
+  const json* spec = f.take("spec", true);
+  try {
+    m.spec = job_from_json(*spec);
+  } catch (const JobError& e) {
+    throw MessageError(std::string("job.spec: ") + e.what());
+  }
+  m.has_checkpoint = f.boolean("has_checkpoint", false);
+  m.lease_s = f.real("lease_s", true, 0.0);
+  m.note = f.text("note", false, kMaxReasonChars);
+  f.finish();
+  return m;
+}
+
+Checkpoint decode_checkpoint(const json& body) {
+  Fields f(body, "checkpoint");
+  Checkpoint m;
+  m.ref = take_ref(f);
+  m.progress = progress_from_json(*f.take("progress", true), "checkpoint.progress");
+  f.finish();
+  return m;
+}
+
+ResultMsg decode_result(const json& body) {
+  Fields f(body, "result");
+  ResultMsg m;
+  m.ref = take_ref(f);
+  m.result = *f.take("result", true);
+  try {
+    (void)result_from_json(m.result);
+  } catch (const std::exception& e) {
+    throw MessageError(std::string("result.result: ") + e.what());
+  }
+  f.finish();
+  return m;
+}
+
+Failed decode_failed(const json& body) {
+  Fields f(body, "failed");
+  Failed m;
+  m.ref = take_ref(f);
+  m.reason = f.text("reason", true, kMaxReasonChars, true);
+  f.finish();
+  return m;
+}
+
+Released decode_released(const json& body) {
+  Fields f(body, "released");
+  Released m;
+  m.ref = take_ref(f);
+  f.finish();
+  return m;
+}
+
+Cancel decode_cancel(const json& body) {
+  Fields f(body, "cancel");
+  Cancel m;
+  m.ref = take_ref(f);
+  m.reason = f.text("reason", false, kMaxReasonChars);
+  f.finish();
+  return m;
+}
+
+namespace {
+std::string take_of(Fields& f, const json& body, const char* what) {
+  std::string of = f.text("of", true, 16);
+  if (!kAckable.count(of))
+    fail(std::string(what) + ".of", "must be one of checkpoint, result, failed, released, heartbeat",
+         body.at("of"));
+  return of;
+}
+}  // namespace
+
+Ack decode_ack(const json& body) {
+  Fields f(body, "ack");
+  Ack m;
+  m.ref = take_ref(f);
+  m.of = take_of(f, body, "ack");
+  f.finish();
+  return m;
+}
+
+Nack decode_nack(const json& body) {
+  Fields f(body, "nack");
+  Nack m;
+  m.ref = take_ref(f);
+  m.of = take_of(f, body, "nack");
+  m.reason = f.text("reason", true, kMaxReasonChars);
+  f.finish();
+  return m;
+}
+
+json parse_body(const Envelope& e) {
+  if (e.body.size() > protocol::kMaxJsonBytes)
+    throw MessageError(e.command + ": body of " + std::to_string(e.body.size()) + " bytes exceeds " +
+                       std::to_string(protocol::kMaxJsonBytes));
+  json j = json::parse(e.body, nullptr, /*allow_exceptions=*/false);
+  if (j.is_discarded()) throw MessageError(e.command + ": body is not valid JSON");
+  if (!j.is_object()) throw MessageError(e.command + ": body must be a JSON object");
+  const bool wants_blob = e.command == protocol::kCheckpoint ||
+                          (e.command == protocol::kJob && j.value("has_checkpoint", false) == true);
+  if (wants_blob && !e.blob) throw MessageError(e.command + ": blob frame missing");
+  if (!wants_blob && e.blob) throw MessageError(e.command + ": unexpected blob frame");
+  if (e.blob && e.blob->empty()) throw MessageError(e.command + ": empty blob frame");
+  return j;
+}
+
+void validate(const Envelope& e) {
+  const json j = parse_body(e);
+  const std::string& c = e.command;
+  if (c == protocol::kHello) decode_hello(j);
+  else if (c == protocol::kReady) decode_ready(j);
+  else if (c == protocol::kHeartbeat) decode_heartbeat(j);
+  else if (c == protocol::kJob) decode_job(j);
+  else if (c == protocol::kCheckpoint) decode_checkpoint(j);
+  else if (c == protocol::kResult) decode_result(j);
+  else if (c == protocol::kFailed) decode_failed(j);
+  else if (c == protocol::kReleased) decode_released(j);
+  else if (c == protocol::kCancel) decode_cancel(j);
+  else if (c == protocol::kAck) decode_ack(j);
+  else if (c == protocol::kNack) decode_nack(j);
+  else throw MessageError("unknown command \"" + c.substr(0, 32) + "\"");
+}
+
+}  // namespace rheo::msg
