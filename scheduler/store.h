@@ -1,0 +1,290 @@
+#pragma once
+// The store: the scheduler's memory, one SQLite file (docs/store.md).
+//
+// It offers atomic operations and nothing else: every method that changes
+// state runs in one short BEGIN IMMEDIATE transaction and has committed before
+// it returns, so whatever the broker acknowledges after a call is on disk.
+// When to call what (lease length, retries, who gets which job) is the
+// broker's policy, not the store's. The one ordering the store does own is the
+// queue order lease_next() follows, because it is an index:
+//   older sweeps first (the first sweep that submitted the job), then higher
+//   rates first (they reach a strain target sooner and give early results),
+//   then lower phi, then job id.
+//
+// Attempts: every lease increments jobs.attempt (the lease epoch). A renew,
+// checkpoint, complete, fail or release carrying another attempt, or for a
+// job that is not running, is stale and refused with nothing changed.
+//
+// Time comes from a Clock (seconds since the Unix epoch, as a double) so that
+// tests move time by hand instead of sleeping.
+//
+// A Store is one connection: use one per thread. Several processes may open
+// the same file (WAL mode, busy timeout 5 s).
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/job_spec.h"
+
+namespace rheo {
+
+using Blob = std::vector<std::uint8_t>;
+
+// ---- time seam -------------------------------------------------------------
+
+class Clock {
+ public:
+  virtual ~Clock() = default;
+  virtual double now() const = 0;  // seconds since the Unix epoch
+};
+
+class SystemClock : public Clock {
+ public:
+  double now() const override;
+};
+
+// A clock that only moves when told to (tests).
+class ManualClock : public Clock {
+ public:
+  explicit ManualClock(double t = 1.0e9) : t_(t) {}
+  double now() const override { return t_; }
+  void set(double t) { t_ = t; }
+  void advance(double dt) { t_ += dt; }
+
+ private:
+  double t_;
+};
+
+// ---- plain data --------------------------------------------------------------
+
+enum class JobState { queued, running, done, failed, cancelled };
+const char* to_string(JobState s);
+// Throws StoreError naming the allowed states.
+JobState job_state_from_string(const std::string& s);
+
+// Store failures that are not a refusal: the file cannot be opened, SQLite
+// reports an error, an argument is malformed (an unknown sweep, ...). The
+// message is one line.
+struct StoreError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The answer to a state change that may be refused: accepted or not, and why
+// (for the log line). A refusal has changed nothing.
+struct Verdict {
+  bool accepted = false;
+  std::string reason;  // empty when accepted; "duplicate" for an idempotent repeat
+  explicit operator bool() const { return accepted; }
+  static Verdict ok(std::string why = {}) { return {true, std::move(why)}; }
+  static Verdict refused(std::string why) { return {false, std::move(why)}; }
+};
+
+// Progress of a running job, as its worker last reported it.
+struct JobProgress {
+  std::string phase;           // preparing | transient | measuring | done ("" before the first report)
+  double strain = 0.0;         // strain done
+  double strain_target = 0.0;  // job.run.strain_max
+  double rel_error = -1.0;     // current relative stderr of sigma; < 0 while unknown
+  std::int64_t steps = 0;
+};
+
+struct SubmitCounts {
+  int added = 0;     // new jobs
+  int existing = 0;  // already in the store (now also linked to this sweep)
+};
+
+// What lease_next hands the broker.
+struct Lease {
+  std::string job_id;
+  nlohmann::json spec;        // canonical full job (job_to_json), as the worker runs it
+  std::int64_t attempt = 0;   // the new lease epoch; every message about this lease carries it
+  double deadline = 0.0;      // lease expires at this clock time unless renewed
+  std::optional<Blob> checkpoint;  // latest checkpoint, from any earlier attempt
+  double checkpoint_strain = 0.0;
+};
+
+// One job as the queries see it.
+struct JobRow {
+  std::string id;
+  std::string sweep;  // the first sweep that submitted it
+  double phi = 0.0, rate = 0.0;
+  JobState state = JobState::queued;
+  std::int64_t attempt = 0;
+  std::string worker;           // "" unless running
+  double lease_deadline = 0.0;  // 0 unless running
+  JobProgress progress;
+  std::string reason;           // why it failed or was cancelled
+  double created = 0.0, updated = 0.0;
+};
+
+// A re-queued job (expire_leases, resume).
+struct Requeued {
+  std::string job_id;
+  std::int64_t attempt = 0;   // the attempt whose lease ended
+  std::string worker;         // who held it
+  bool has_checkpoint = false;
+};
+
+struct Event {
+  std::int64_t seq = 0;
+  double time = 0.0;
+  std::string job_id;  // "" for store-wide events
+  std::string kind;    // submit, lease, renew-refused, checkpoint, complete, fail, expire, ...
+  std::string text;
+};
+
+// `rheosweep status`: aggregate counts plus the running jobs, never a scan
+// that grows with the number of finished jobs beyond an index count.
+struct StatusReport {
+  std::map<JobState, std::int64_t> counts;  // every state present, zero or not
+  std::vector<JobRow> running;               // at most `running_limit` rows
+  std::int64_t running_total = 0;
+  // Throughput from completions in the window [now - window_s, now]:
+  double window_s = 0.0;
+  std::int64_t completed_in_window = 0;
+  double jobs_per_hour = 0.0;            // 0 when fewer than 2 completions in the window
+  std::optional<double> eta_s;           // remaining (queued + running) / throughput; none if unknown
+  double now = 0.0;
+};
+
+// A headline observable of a result: its name as a column, mean and error.
+// The list is in results_format.h (headline_observables()).
+struct ResultRow {
+  std::string job_id, sweep;
+  double phi = 0.0, rate = 0.0;
+  JobState state = JobState::queued;
+  std::int64_t attempt = 0;
+  std::string reason;
+  bool has_result = false;
+  // From the result (has_result):
+  std::string status;  // converged | budget_exhausted | unstable | invalid
+  double strain = 0.0, wall_s = 0.0;
+  std::int64_t steps = 0;
+  bool target_met = false;
+  std::map<std::string, std::pair<double, double>> observables;  // NAME -> (mean, stderr), headline only
+};
+
+struct ResultFilter {
+  std::optional<std::string> sweep;
+  std::optional<double> phi;     // matched to 1e-9 relative
+  std::optional<double> rate;    // matched to 1e-9 relative
+  std::optional<JobState> state;
+};
+
+// ---- the store ---------------------------------------------------------------
+
+class Db;
+
+class Store {
+ public:
+  // Opens (creating if missing) and migrates to the current schema version.
+  // clock: null means SystemClock; the store keeps the pointer, the caller
+  // keeps the clock alive.
+  explicit Store(const std::string& path, const Clock* clock = nullptr);
+  ~Store();
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+
+  const std::string& path() const { return path_; }
+  double now() const;
+
+  // Adds the jobs under `sweep` (created if new). Every spec is validated and
+  // canonicalised (job_identity.h) before anything is written; one bad spec
+  // throws JobError with its reason and writes nothing. A job already in the
+  // store, under any sweep, is not added again: it counts as existing and is
+  // linked to this sweep as well. Duplicates within `specs` are one job.
+  SubmitCounts submit(const std::string& sweep, const std::vector<nlohmann::json>& specs);
+
+  // Takes the first queued job in queue order (see top), marks it running for
+  // `worker_id` until now + lease_seconds, increments its attempt, and returns
+  // it with its latest checkpoint. None when nothing is queued.
+  std::optional<Lease> lease_next(const std::string& worker_id, double lease_seconds);
+
+  // Extends a running lease to now + lease_seconds and records progress.
+  Verdict renew(const std::string& job_id, std::int64_t attempt, const JobProgress& progress,
+                double lease_seconds);
+
+  // Keeps `blob` as the job's latest checkpoint (replacing the previous one).
+  // Refused when stale.
+  Verdict store_checkpoint(const std::string& job_id, std::int64_t attempt, double strain,
+                           const Blob& blob);
+
+  // Stores the result of a running attempt: it must parse and validate
+  // (common/result_json.h) and its job echo must have the job's phi and rate.
+  // converged / budget_exhausted -> done, unstable / invalid -> failed with the
+  // result's reason. `final_checkpoint`, when given, replaces the checkpoint
+  // so that extend() can continue from the final state. Delivering the same
+  // attempt's result again is accepted as "duplicate" and changes nothing; a
+  // job never completes twice for one attempt.
+  Verdict complete(const std::string& job_id, std::int64_t attempt, const std::string& result_json,
+                   const Blob* final_checkpoint = nullptr);
+
+  // The worker gave up on a running attempt (bad spec, crash it caught):
+  // running -> failed with the reason; final.
+  Verdict fail(const std::string& job_id, std::int64_t attempt, const std::string& reason);
+
+  // The worker hands a running job back unfinished (it is stopping): running
+  // -> queued, keeping the checkpoint.
+  Verdict release(const std::string& job_id, std::int64_t attempt, const std::string& reason);
+
+  // Every running job whose lease deadline is before now goes back to queued,
+  // keeping its checkpoint; its old attempt is stale from then on.
+  std::vector<Requeued> expire_leases();
+
+  // Re-queues interrupted jobs of `sweep` (all sweeps if none): cancelled
+  // jobs, and running jobs whose lease has expired; with
+  // include_live_leases also running jobs whose lease still holds (only
+  // safe when no worker holds them, e.g. `rheosweep run` restarting after
+  // Ctrl-C). Done and failed jobs are final and stay.
+  std::vector<Requeued> resume(const std::optional<std::string>& sweep, bool include_live_leases = false);
+
+  // Queued and running jobs of `sweep` -> cancelled; a running job's later
+  // messages are stale. Returns how many were cancelled. Throws StoreError for
+  // an unknown sweep.
+  std::int64_t cancel(const std::string& sweep, const std::string& reason = "cancelled by user");
+
+  // Done jobs of `sweep` (or the listed ids) whose run.rel_error is above
+  // `rel_error` -> queued with run.rel_error = rel_error in their spec. The
+  // identity stays (docs/store.md): it is the same job, measured longer, and
+  // it continues from its last checkpoint. Returns how many were re-queued.
+  // Throws StoreError for an unknown sweep or id, JobError for a bad rel_error.
+  std::int64_t extend(const std::optional<std::string>& sweep, const std::vector<std::string>& ids,
+                      double rel_error);
+
+  // ---- queries (read-only, no transaction needed) ----
+  std::optional<JobRow> job(const std::string& job_id) const;
+  std::optional<std::string> result_json(const std::string& job_id) const;
+  // The latest checkpoint: (attempt that wrote it, strain, blob).
+  struct Checkpoint {
+    std::int64_t attempt = 0;
+    double strain = 0.0;
+    Blob blob;
+  };
+  std::optional<Checkpoint> checkpoint(const std::string& job_id) const;
+  StatusReport status(const std::optional<std::string>& sweep, std::size_t running_limit = 50,
+                      double window_s = 3600.0) const;
+  std::vector<ResultRow> results(const ResultFilter& filter) const;
+  std::vector<std::string> sweeps() const;  // in creation order
+  bool has_sweep(const std::string& name) const;
+  std::vector<Event> events(std::int64_t after_seq = 0, std::size_t limit = 1000) const;
+  // Number of queued jobs (the broker polls this to pick up a new submit).
+  std::int64_t queued_count() const;
+
+  // Appends to the event log (its own transaction).
+  void log_event(const std::string& job_id, const std::string& kind, const std::string& text);
+
+ private:
+  std::string path_;
+  SystemClock system_clock_;
+  const Clock* clock_;
+  std::unique_ptr<Db> db_;
+};
+
+}  // namespace rheo
