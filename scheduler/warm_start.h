@@ -1,0 +1,57 @@
+#pragma once
+// Warm start (issue 6, PRODUCT.md "Skip what a scene doesn't need"): a sweep
+// may start a job from the final state of a finished job of the same chain
+// (same phi, N, seed and model) at the next higher shear rate, so the job
+// skips most of the transient that a random preparation at low rate needs.
+//
+// This file is the policy only: given what the store knows, which finished
+// job is the source, and whether a job should wait for one. It knows nothing
+// of SQLite or ZeroMQ; the broker asks it at dispatch time and hands the
+// source's final configuration to the worker as init.from_file (extended XYZ,
+// worker/io/xyz.h), which Simulation::from_configuration turns into state.
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "common/job_spec.h"
+#include "common/result.h"
+
+namespace rheo::warm_start {
+
+// A job as the store knows it, for the warm-start policy.
+struct StoredJob {
+  std::string job_id;
+  JobSpec job;
+  bool finished = false;         // has a final result (any status)
+  Status status = Status::invalid;  // meaningful when finished
+  bool has_final_state = false;  // the store holds its final configuration
+};
+
+// True when a's final state is a physically sensible start for b: the same
+// packing (phi, N) under the same contact law (model) from the same seed, so a
+// chain of rates is one sample history. Rate, run budgets, numerics and
+// observables may differ: they do not change what the state is.
+bool same_chain(const JobSpec& a, const JobSpec& b);
+
+// The source for `job`: among finished jobs of its chain that ended in a
+// steady state (converged or budget_exhausted) with a stored final state, the
+// one with the lowest rate strictly above job.rate (the nearest neighbour on
+// the high-rate side, whose structure is closest). Ties go to the smallest
+// job_id, so the choice does not depend on the store's row order. Returns the
+// index into `jobs`, or nullopt for a cold start.
+std::optional<std::size_t> pick_source(const JobSpec& job, const std::vector<StoredJob>& jobs);
+
+// Chains run from high to low rate: `job` should wait while a job of its
+// chain at a higher rate is not finished yet (queued or running), because that
+// job will be its source. A higher-rate job that failed (unstable, invalid)
+// is finished and does not hold anyone back: pick_source then skips it.
+bool waits_for_source(const JobSpec& job, const std::vector<StoredJob>& jobs);
+
+// The job as the worker runs it: `job` with init.from_file pointing at the
+// source's final configuration. The scheduler computes the job's identity
+// from the job as submitted, before this, so warm start never changes it.
+JobSpec with_initial_state(JobSpec job, const std::string& xyz_path);
+
+}  // namespace rheo::warm_start
