@@ -149,8 +149,11 @@ struct StatusReport {
   // Throughput from completions in the window [now - window_s, now]:
   double window_s = 0.0;
   std::int64_t completed_in_window = 0;
-  double jobs_per_hour = 0.0;            // 0 when fewer than 2 completions in the window
-  std::optional<double> eta_s;           // remaining (queued + running) / throughput; none if unknown
+  // (completions - 1) / (last - first completion time) in the window; 0 when
+  // fewer than 2 completions (not enough to measure a rate).
+  double jobs_per_hour = 0.0;
+  std::optional<double> eta_s;            // (queued + running) / throughput; none if unknown
+  std::optional<double> last_completion;  // clock time of the latest result in the window
   double now = 0.0;
 };
 
@@ -255,8 +258,11 @@ class Store {
   // identity stays (docs/store.md): it is the same job, measured longer, and
   // it continues from its last checkpoint. Returns how many were re-queued.
   // Throws StoreError for an unknown sweep or id, JobError for a bad rel_error.
+  // strain_max, when given, raises run.strain_max to at least that value (a
+  // job that stopped on its strain budget needs more strain to get tighter).
+  // An id may be abbreviated to a unique prefix of at least 6 digits.
   std::int64_t extend(const std::optional<std::string>& sweep, const std::vector<std::string>& ids,
-                      double rel_error);
+                      double rel_error, std::optional<double> strain_max = std::nullopt);
 
   // ---- queries (read-only, no transaction needed) ----
   std::optional<JobRow> job(const std::string& job_id) const;

@@ -1,0 +1,132 @@
+#include "scheduler/sqlite_schema.h"
+
+#include "scheduler/sqlite_db.h"
+
+namespace rheo {
+
+const std::vector<Migration>& migrations() {
+  static const std::vector<Migration> steps = {
+      {1, "sweeps, jobs, sweep links, checkpoints, results, events", R"SQL(
+CREATE TABLE sweeps (
+  id      INTEGER PRIMARY KEY AUTOINCREMENT,   -- creation order = queue priority
+  name    TEXT NOT NULL UNIQUE,
+  created REAL NOT NULL
+);
+CREATE TABLE jobs (
+  id             TEXT PRIMARY KEY,             -- sha256 of the canonical spec (job_identity.h)
+  sweep_id       INTEGER NOT NULL REFERENCES sweeps(id),  -- first sweep that submitted it
+  phi            REAL NOT NULL,
+  rate           REAL NOT NULL,
+  spec           TEXT NOT NULL,                -- full job JSON, defaults filled in
+  state          TEXT NOT NULL DEFAULT 'queued'
+                 CHECK (state IN ('queued','running','done','failed','cancelled')),
+  attempt        INTEGER NOT NULL DEFAULT 0,   -- lease epoch, +1 on every lease
+  worker         TEXT,
+  lease_deadline REAL,
+  strain         REAL NOT NULL DEFAULT 0,      -- progress, as last reported
+  strain_target  REAL NOT NULL DEFAULT 0,
+  phase          TEXT NOT NULL DEFAULT '',
+  rel_error      REAL,
+  steps          INTEGER NOT NULL DEFAULT 0,
+  reason         TEXT NOT NULL DEFAULT '',
+  created        REAL NOT NULL,
+  updated        REAL NOT NULL
+);
+-- The queue, in lease order: older sweeps first, then higher rates, lower phi.
+CREATE INDEX jobs_queue ON jobs (sweep_id, rate DESC, phi, id) WHERE state = 'queued';
+CREATE INDEX jobs_running ON jobs (lease_deadline) WHERE state = 'running';
+CREATE INDEX jobs_state ON jobs (state);
+CREATE TABLE sweep_jobs (
+  sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
+  job_id   TEXT NOT NULL REFERENCES jobs(id),
+  PRIMARY KEY (sweep_id, job_id)
+) WITHOUT ROWID;
+CREATE INDEX sweep_jobs_by_job ON sweep_jobs (job_id);
+CREATE TABLE checkpoints (                     -- the latest one per job
+  job_id  TEXT PRIMARY KEY REFERENCES jobs(id),
+  attempt INTEGER NOT NULL,
+  strain  REAL NOT NULL,
+  blob    BLOB NOT NULL,
+  stored  REAL NOT NULL
+);
+CREATE TABLE results (                         -- the latest one per job
+  job_id     TEXT PRIMARY KEY REFERENCES jobs(id),
+  attempt    INTEGER NOT NULL,
+  json       TEXT NOT NULL,
+  status     TEXT NOT NULL,
+  strain     REAL NOT NULL,
+  steps      INTEGER NOT NULL,
+  wall_s     REAL NOT NULL,
+  target_met INTEGER NOT NULL,
+  sigma REAL, sigma_err REAL,
+  p     REAL, p_err     REAL,
+  eta   REAL, eta_err   REAL,
+  mu_m  REAL, mu_m_err  REAL,
+  z     REAL, z_err     REAL,
+  stored     REAL NOT NULL
+);
+CREATE INDEX results_stored ON results (stored);
+CREATE TABLE events (
+  seq    INTEGER PRIMARY KEY AUTOINCREMENT,
+  time   REAL NOT NULL,
+  job_id TEXT,
+  kind   TEXT NOT NULL,
+  text   TEXT NOT NULL
+);
+)SQL"},
+      {2, "dissipation and contact headline columns on results", R"SQL(
+ALTER TABLE results ADD COLUMN z_nr REAL;
+ALTER TABLE results ADD COLUMN z_nr_err REAL;
+ALTER TABLE results ADD COLUMN sliding_fraction REAL;
+ALTER TABLE results ADD COLUMN sliding_fraction_err REAL;
+ALTER TABLE results ADD COLUMN gamma_total REAL;
+ALTER TABLE results ADD COLUMN gamma_total_err REAL;
+ALTER TABLE results ADD COLUMN gamma_fric REAL;
+ALTER TABLE results ADD COLUMN gamma_fric_err REAL;
+ALTER TABLE results ADD COLUMN closure REAL;
+ALTER TABLE results ADD COLUMN closure_err REAL;
+ALTER TABLE results ADD COLUMN delta_v REAL;
+ALTER TABLE results ADD COLUMN delta_v_err REAL;
+-- Backfill from the stored JSON, so old results answer the new columns too.
+UPDATE results SET
+  z_nr = json_extract(json, '$.observables.z_nr.mean'),
+  z_nr_err = json_extract(json, '$.observables.z_nr.stderr'),
+  sliding_fraction = json_extract(json, '$.observables.sliding_fraction.mean'),
+  sliding_fraction_err = json_extract(json, '$.observables.sliding_fraction.stderr'),
+  gamma_total = json_extract(json, '$.observables.gamma_total.mean'),
+  gamma_total_err = json_extract(json, '$.observables.gamma_total.stderr'),
+  gamma_fric = json_extract(json, '$.observables.gamma_fric.mean'),
+  gamma_fric_err = json_extract(json, '$.observables.gamma_fric.stderr'),
+  closure = json_extract(json, '$.observables.closure.mean'),
+  closure_err = json_extract(json, '$.observables.closure.stderr'),
+  delta_v = json_extract(json, '$.observables.delta_v.mean'),
+  delta_v_err = json_extract(json, '$.observables.delta_v.stderr');
+)SQL"},
+  };
+  return steps;
+}
+
+const std::vector<std::string>& headline_observables() {
+  static const std::vector<std::string> names = {"sigma", "p",    "eta",         "mu_m",       "z",
+                                                 "z_nr",  "sliding_fraction", "gamma_total", "gamma_fric",
+                                                 "closure", "delta_v"};
+  return names;
+}
+
+void migrate(Db& db, int target) {
+  const int have = db.user_version();
+  if (have > kSchemaVersion)
+    throw StoreError("database schema version " + std::to_string(have) + " is newer than this rheosweep (" +
+                     std::to_string(kSchemaVersion) + "): use a newer binary");
+  for (const Migration& m : migrations()) {
+    if (m.to_version <= have || m.to_version > target) continue;
+    Transaction tx(db);
+    // Re-read under the write lock: another process may have migrated first.
+    if (db.user_version() >= m.to_version) continue;
+    db.exec(m.sql);
+    db.set_user_version(m.to_version);
+    tx.commit();
+  }
+}
+
+}  // namespace rheo
