@@ -1,0 +1,41 @@
+// The report's one contact with the store: finished results of a sweep, read
+// through the Store API (store.h), never by SQL of its own.
+#include "scheduler/report.h"
+
+#include <algorithm>
+
+#include <nlohmann/json.hpp>
+
+#include "common/result_json.h"
+#include "scheduler/store.h"
+
+namespace rheo::report {
+
+std::vector<Point> load_points(const Store& store, const std::string& sweep, std::size_t* unreadable) {
+  if (!store.has_sweep(sweep)) throw StoreError("report: --sweep: no sweep named '" + sweep + "' in " + store.path());
+  ResultFilter filter;
+  filter.sweep = sweep;
+  filter.state = JobState::done;
+  std::vector<Point> points;
+  std::size_t bad = 0;
+  for (const auto& row : store.results(filter)) {
+    auto text = store.result_json(row.job_id);
+    if (!text) {
+      ++bad;
+      continue;
+    }
+    try {
+      Result r = result_from_json(nlohmann::json::parse(*text));
+      points.push_back({row.job_id, row.phi, row.rate, std::move(r.observables), std::move(r.functions)});
+    } catch (const std::exception&) {
+      ++bad;  // counted and named in the index; one bad row must not stop a report
+    }
+  }
+  std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) {
+    return a.phi != b.phi ? a.phi < b.phi : a.rate < b.rate;
+  });
+  if (unreadable) *unreadable = bad;
+  return points;
+}
+
+}  // namespace rheo::report
