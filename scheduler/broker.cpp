@@ -1,0 +1,345 @@
+#include "scheduler/broker.h"
+
+#include <algorithm>
+
+#include <spdlog/spdlog.h>
+
+#include "common/job_json.h"
+#include "common/protocol.h"
+#include "scheduler/store.h"
+#include "worker/process/wire.h"
+
+namespace rheo {
+
+using nlohmann::json;
+namespace P = protocol;
+
+Broker::Broker(Store& store, zmq::context_t& ctx, BrokerOptions options)
+    : store_(store), options_(std::move(options)), router_(ctx, zmq::socket_type::router) {
+  check_bind_security(options_.bind, options_.curve ? &*options_.curve : nullptr);
+  if (options_.curve) {
+    zap_ = std::make_unique<ZapHandler>(ctx, options_.curve->authorized_keys_dir);
+    make_curve_server(router_, *options_.curve);
+  }
+  // A peer sending a frame above the bound is disconnected by libzmq before
+  // the frame is buffered (protocol.h).
+  router_.set(zmq::sockopt::maxmsgsize, P::kMaxFrameBytes);
+  // Sending to a vanished identity fails instead of vanishing silently, so a
+  // job is never "dispatched" into the void.
+  router_.set(zmq::sockopt::router_mandatory, 1);
+  router_.set(zmq::sockopt::linger, 0);
+  router_.bind(options_.bind);
+  const auto now = steady::now();
+  next_sweep_ = next_beat_ = next_queue_look_ = now;
+  spdlog::info("broker: listening on {} (lease {} s, {})", endpoint(), options_.policy.lease_s,
+               options_.curve ? "CURVE" : "plain text, local only");
+}
+
+Broker::~Broker() = default;
+
+std::string Broker::endpoint() const { return router_.get(zmq::sockopt::last_endpoint); }
+
+void Broker::run(const std::atomic<bool>& stop) {
+  while (!stop) step(std::chrono::milliseconds(100));
+}
+
+void Broker::step(std::chrono::milliseconds max_wait) {
+  const auto now = steady::now();
+  auto next = std::min({next_sweep_, next_beat_, now + max_wait});
+  if (!waiting_.empty()) next = std::min(next, next_queue_look_);
+  const auto wait = std::max(std::chrono::milliseconds(0),
+                             std::chrono::duration_cast<std::chrono::milliseconds>(next - now));
+  zmq::pollitem_t item{router_.handle(), 0, ZMQ_POLLIN, 0};
+  try {
+    zmq::poll(&item, 1, wait);
+  } catch (const zmq::error_t& e) {
+    if (e.num() != EINTR) throw;
+  }
+  // Drain a bounded batch so deadlines are never starved by a flood.
+  for (int k = 0; k < 1000 && (item.revents & ZMQ_POLLIN); ++k) {
+    auto got = wire::receive(router_, /*router=*/true);
+    if (!got) break;
+    if (auto* bad = std::get_if<wire::Malformed>(&*got)) {
+      ++counters_.dropped;
+      spdlog::warn("broker: dropped message from {}: {}", who(bad->identity), bad->reason);
+      continue;
+    }
+    const auto& r = std::get<wire::Received>(*got);
+    try {
+      handle(r.identity, r.envelope);
+    } catch (const msg::MessageError& e) {
+      ++counters_.dropped;
+      spdlog::warn("broker: dropped {} from {}: {}", r.envelope.command.substr(0, 32), who(r.identity), e.what());
+    } catch (const StoreError& e) {
+      // The store refused or failed: nothing was acknowledged; the worker
+      // resends what matters (result, checkpoint) after kResendInterval.
+      spdlog::error("broker: store error on {} from {}: {}", r.envelope.command, who(r.identity), e.what());
+    } catch (const std::exception& e) {
+      ++counters_.dropped;
+      spdlog::warn("broker: dropped {} from {}: {}", r.envelope.command.substr(0, 32), who(r.identity), e.what());
+    }
+  }
+  const auto t = steady::now();
+  if (t >= next_sweep_) {
+    sweep_leases();
+    next_sweep_ = t + options_.policy.expiry_sweep_interval;
+  }
+  if (t >= next_beat_) {
+    beat_and_purge();
+    next_beat_ = t + P::kHeartbeatInterval;
+  }
+  if (!waiting_.empty() && t >= next_queue_look_) dispatch();
+}
+
+void Broker::handle(const std::string& identity, const msg::Envelope& e) {
+  const json body = msg::parse_body(e);
+  if (auto it = workers_.find(identity); it != workers_.end()) it->second.last_seen = steady::now();
+  const std::string& c = e.command;
+  if (c == P::kHello) on_hello(identity, body);
+  else if (c == P::kReady) on_ready(identity, body);
+  else if (c == P::kHeartbeat) on_heartbeat(identity, body);
+  else if (c == P::kCheckpoint) on_checkpoint(identity, body, *e.blob);
+  else if (c == P::kResult) on_result(identity, body);
+  else if (c == P::kFailed) on_failed(identity, body);
+  else if (c == P::kReleased) on_released(identity, body);
+  else throw msg::MessageError("unknown command \"" + c + "\" (not one a worker sends)");
+}
+
+std::string Broker::who(const std::string& identity) const {
+  auto it = workers_.find(identity);
+  if (it != workers_.end()) return it->second.worker_id;
+  return "connection " + wire::printable(identity);
+}
+
+void Broker::on_hello(const std::string& identity, const json& body) {
+  const msg::Hello h = msg::decode_hello(body);
+  if (h.version != P::kVersion) {
+    throw msg::MessageError("hello.version: this scheduler speaks protocol " + std::to_string(P::kVersion) +
+                            " (got " + std::to_string(h.version) + ")");
+  }
+  // A worker that reconnected (new socket, new identity) replaces its old
+  // entry; its job keeps its lease, which is keyed by job and attempt.
+  for (auto it = workers_.begin(); it != workers_.end();) {
+    if (it->second.worker_id == h.worker_id && it->first != identity) {
+      waiting_.erase(std::remove(waiting_.begin(), waiting_.end(), it->first), waiting_.end());
+      it = workers_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+  Worker& w = workers_[identity];
+  w.identity = identity;
+  w.worker_id = h.worker_id;
+  w.cores = h.cores;
+  w.last_seen = steady::now();
+  spdlog::info("broker: hello from worker {} on {} ({} cores)", h.worker_id, h.host, h.cores);
+}
+
+void Broker::on_ready(const std::string& identity, const json& body) {
+  msg::decode_ready(body);
+  auto it = workers_.find(identity);
+  if (it == workers_.end()) throw msg::MessageError("ready before hello");
+  if (!it->second.waiting) {
+    it->second.waiting = true;
+    waiting_.push_back(identity);
+  }
+  // A fresh request: try the queue now rather than at the next poll tick.
+  next_queue_look_ = steady::now();
+}
+
+void Broker::on_heartbeat(const std::string& identity, const json& body) {
+  const msg::Heartbeat hb = msg::decode_heartbeat(body);
+  ++counters_.heartbeats;
+  if (!hb.job) return;
+  JobProgress p;
+  if (hb.progress) {
+    p.phase = hb.progress->phase;
+    p.strain = hb.progress->strain;
+    p.strain_target = hb.progress->strain_target;
+    p.rel_error = hb.progress->rel_error.value_or(-1.0);
+    p.steps = hb.progress->steps;
+  }
+  const Verdict v = store_.renew(hb.job->job_id, hb.job->attempt, p, options_.policy.lease_s);
+  if (!v) refuse(identity, *hb.job, P::kHeartbeat, v.reason);
+}
+
+void Broker::on_checkpoint(const std::string& identity, const json& body, const msg::Blob& blob) {
+  const msg::Checkpoint m = msg::decode_checkpoint(body);
+  // Stored (committed) before the ack leaves: an acked checkpoint survives a
+  // scheduler crash.
+  const Verdict v = store_.store_checkpoint(m.ref.job_id, m.ref.attempt, m.progress.strain, blob);
+  if (!v) return refuse(identity, m.ref, P::kCheckpoint, v.reason);
+  JobProgress p{m.progress.phase, m.progress.strain, m.progress.strain_target,
+                m.progress.rel_error.value_or(-1.0), m.progress.steps};
+  store_.renew(m.ref.job_id, m.ref.attempt, p, options_.policy.lease_s);
+  ++counters_.checkpoints_stored;
+  ack(identity, m.ref, P::kCheckpoint);
+}
+
+void Broker::on_result(const std::string& identity, const json& body) {
+  msg::ResultMsg m = msg::decode_result(body);
+  const auto job = store_.job(m.ref.job_id);
+  if (!job) return refuse(identity, m.ref, P::kResult, "unknown job");
+  const bool retry_job = m.result.contains("job") && wants_retry(m.result["job"]);
+  std::optional<std::string> retried;
+  if (retry_job) retried = retry_record(store_, m.ref.job_id);
+  // A live attempt's blow-up, retried once with dt halved (lease_policy.h).
+  // The event is written first: if we crash before the release, the lease
+  // expires and the job still runs with dt halved.
+  if (job->state == JobState::running && job->attempt == m.ref.attempt &&
+      should_retry_halved_dt(m.result, retried.has_value())) {
+    const std::string why = "unstable at attempt " + std::to_string(m.ref.attempt) + " (" +
+                            m.result.value("reason", std::string("no reason")) +
+                            "); retried once from the last checkpoint with dt halved";
+    store_.log_event(m.ref.job_id, kRetryEvent, why);
+    const Verdict v = store_.release(m.ref.job_id, m.ref.attempt, why);
+    if (!v) return refuse(identity, m.ref, P::kResult, v.reason);
+    ++counters_.retried;
+    spdlog::warn("broker: job {} {}", m.ref.job_id, why);
+    next_queue_look_ = steady::now();
+    return ack(identity, m.ref, P::kResult);
+  }
+  if (retried) m.result["notes"]["retry"] = *retried;
+  // Committed before the ack: an acked result is on disk.
+  const Verdict v = store_.complete(m.ref.job_id, m.ref.attempt, m.result.dump());
+  if (!v) return refuse(identity, m.ref, P::kResult, v.reason);
+  if (v.reason != "duplicate") {
+    ++counters_.results_stored;
+    spdlog::info("broker: job {} attempt {} {} ({})", m.ref.job_id, m.ref.attempt,
+                 m.result.value("status", std::string("?")), who(identity));
+  }
+  ack(identity, m.ref, P::kResult);
+}
+
+void Broker::on_failed(const std::string& identity, const json& body) {
+  const msg::Failed m = msg::decode_failed(body);
+  const Verdict v = store_.fail(m.ref.job_id, m.ref.attempt, m.reason);
+  if (!v) return refuse(identity, m.ref, P::kFailed, v.reason);
+  ++counters_.failed;
+  spdlog::warn("broker: job {} attempt {} failed: {}", m.ref.job_id, m.ref.attempt, m.reason);
+  ack(identity, m.ref, P::kFailed);
+}
+
+void Broker::on_released(const std::string& identity, const json& body) {
+  const msg::Released m = msg::decode_released(body);
+  const Verdict v = store_.release(m.ref.job_id, m.ref.attempt, "released by worker " + who(identity));
+  if (!v) return refuse(identity, m.ref, P::kReleased, v.reason);
+  ++counters_.released;
+  spdlog::info("broker: job {} attempt {} handed back by {}", m.ref.job_id, m.ref.attempt, who(identity));
+  next_queue_look_ = steady::now();
+  ack(identity, m.ref, P::kReleased);
+}
+
+void Broker::refuse(const std::string& identity, const msg::JobRef& ref, const char* of, const std::string& why) {
+  ++counters_.refused_stale;
+  const auto job = store_.job(ref.job_id);
+  if (job && job->state == JobState::cancelled) {
+    spdlog::info("broker: job {} is cancelled; telling {}", ref.job_id, who(identity));
+    reply(identity, msg::encode(msg::Cancel{ref, job->reason}));
+    return;
+  }
+  spdlog::warn("broker: refused {} for job {} attempt {} from {}: {}", of, ref.job_id, ref.attempt,
+               who(identity), why);
+  nack(identity, ref, of, why);
+}
+
+void Broker::dispatch() {
+  while (!waiting_.empty()) {
+    const std::string identity = waiting_.front();
+    auto it = workers_.find(identity);
+    if (it == workers_.end() || !it->second.waiting) {
+      waiting_.pop_front();
+      continue;
+    }
+    std::optional<Lease> lease;
+    try {
+      lease = store_.lease_next(it->second.worker_id, options_.policy.lease_s);
+    } catch (const StoreError& e) {
+      spdlog::error("broker: lease_next: {}", e.what());
+    }
+    if (!lease) {
+      next_queue_look_ = steady::now() + options_.policy.queue_poll_interval;
+      return;
+    }
+    waiting_.pop_front();
+    it->second.waiting = false;
+    msg::Job job;
+    job.ref = {lease->job_id, lease->attempt};
+    job.lease_s = options_.policy.lease_s;
+    json spec = lease->spec;
+    if (wants_retry(spec) && retry_record(store_, lease->job_id)) {
+      spec = halved_dt_spec(spec);
+      job.note = "retry with dt halved after an unstable run";
+    }
+    try {
+      job.spec = job_from_json(spec);
+    } catch (const JobError& e) {
+      // Cannot happen for a spec the store validated; never hand it out.
+      store_.fail(lease->job_id, lease->attempt, std::string("stored spec invalid: ") + e.what());
+      continue;
+    }
+    const msg::Blob* blob = lease->checkpoint ? &*lease->checkpoint : nullptr;
+    if (!wire::send(router_, msg::encode(job, blob), &identity)) {
+      spdlog::warn("broker: worker {} vanished before job {} reached it; re-queued", it->second.worker_id,
+                   lease->job_id);
+      store_.release(lease->job_id, lease->attempt, "worker unreachable at dispatch");
+      workers_.erase(it);
+      continue;
+    }
+    ++counters_.dispatched;
+    spdlog::info("broker: job {} attempt {} -> {}{}", lease->job_id, lease->attempt, it->second.worker_id,
+                 blob ? " (from checkpoint at strain " + std::to_string(lease->checkpoint_strain) + ")" : "");
+  }
+}
+
+void Broker::sweep_leases() {
+  std::vector<Requeued> expired;
+  try {
+    expired = store_.expire_leases();
+  } catch (const StoreError& e) {
+    spdlog::error("broker: expire_leases: {}", e.what());
+    return;
+  }
+  for (const auto& r : expired) {
+    ++counters_.expired;
+    spdlog::warn("broker: lease of job {} attempt {} ({}) expired; re-queued{}", r.job_id, r.attempt, r.worker,
+                 r.has_checkpoint ? " with its checkpoint" : "");
+  }
+  if (!expired.empty()) next_queue_look_ = steady::now();
+}
+
+void Broker::beat_and_purge() {
+  const auto now = steady::now();
+  const auto dead_after = P::kHeartbeatInterval * P::kLiveness;
+  for (auto it = workers_.begin(); it != workers_.end();) {
+    if (now - it->second.last_seen > dead_after) {
+      // Forget the connection only: a job it holds keeps its lease until the
+      // lease expires or the worker comes back on a new connection.
+      spdlog::info("broker: worker {} silent for {} heartbeats; forgotten", it->second.worker_id, P::kLiveness);
+      waiting_.erase(std::remove(waiting_.begin(), waiting_.end(), it->first), waiting_.end());
+      it = workers_.erase(it);
+      continue;
+    }
+    if (!wire::send(router_, msg::encode(msg::Heartbeat{}), &it->first)) {
+      waiting_.erase(std::remove(waiting_.begin(), waiting_.end(), it->first), waiting_.end());
+      it = workers_.erase(it);
+      continue;
+    }
+    ++it;
+  }
+}
+
+void Broker::reply(const std::string& identity, const msg::Envelope& e) {
+  if (!wire::send(router_, e, &identity))
+    spdlog::info("broker: {} to {} not delivered (peer gone)", e.command, who(identity));
+}
+
+void Broker::ack(const std::string& identity, const msg::JobRef& ref, const char* of) {
+  reply(identity, msg::encode(msg::Ack{ref, of}));
+}
+
+void Broker::nack(const std::string& identity, const msg::JobRef& ref, const char* of, const std::string& why) {
+  reply(identity, msg::encode(msg::Nack{ref, of, why}));
+}
+
+}  // namespace rheo

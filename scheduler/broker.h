@@ -1,0 +1,111 @@
+#pragma once
+// The broker: one ZeroMQ ROUTER socket and one poll loop with deadlines
+// (ZeroMQ guide, Majordomo / Paranoid Pirate). It hands queued jobs to
+// waiting workers, renews leases on heartbeats, stores checkpoints and
+// results before acknowledging them, sweeps expired leases back into the
+// queue, and refuses anything stale or malformed with a log line. All state
+// that matters lives in the Store; the broker's own tables (which worker is
+// connected, who waits) are rebuilt from hellos after a restart.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <zmq.hpp>
+
+#include "common/messages.h"
+#include "scheduler/curve_auth.h"
+#include "scheduler/lease_policy.h"
+
+namespace rheo {
+
+class Store;
+
+struct BrokerOptions {
+  std::string bind = "tcp://127.0.0.1:5555";
+  LeasePolicy policy;
+  std::optional<CurveServerConfig> curve;  // required for a non-loopback tcp bind
+};
+
+// What the broker has done, for tests, `serve` logs and the benchmark.
+struct BrokerCounters {
+  std::int64_t dispatched = 0;
+  std::int64_t results_stored = 0;
+  std::int64_t checkpoints_stored = 0;
+  std::int64_t heartbeats = 0;
+  std::int64_t released = 0;
+  std::int64_t failed = 0;
+  std::int64_t retried = 0;
+  std::int64_t expired = 0;
+  std::int64_t refused_stale = 0;  // nacked: stale attempt, not running, ...
+  std::int64_t dropped = 0;        // malformed, invalid, oversized, unknown command
+};
+
+class Broker {
+ public:
+  // Checks the bind policy (throws std::invalid_argument), starts the ZAP
+  // handler when CURVE is configured, and binds (throws zmq::error_t).
+  Broker(Store& store, zmq::context_t& ctx, BrokerOptions options);
+  ~Broker();
+  Broker(const Broker&) = delete;
+  Broker& operator=(const Broker&) = delete;
+
+  // The endpoint actually bound (resolves tcp://127.0.0.1:* to its port).
+  std::string endpoint() const;
+
+  // Serves until `stop` becomes true; looks at it at least every 100 ms.
+  void run(const std::atomic<bool>& stop);
+  // One pass of the loop: waits up to `max_wait` for input, then handles
+  // input and due deadlines. run() is this in a loop; tests may step.
+  void step(std::chrono::milliseconds max_wait);
+
+  const BrokerCounters& counters() const { return counters_; }
+  std::size_t connected_workers() const { return workers_.size(); }
+
+ private:
+  using steady = std::chrono::steady_clock;
+
+  struct Worker {
+    std::string identity;   // routing id of its current connection
+    std::string worker_id;  // from hello
+    int cores = 1;
+    steady::time_point last_seen;
+    bool waiting = false;  // sent ready, has no job from us yet
+  };
+
+  void handle(const std::string& identity, const msg::Envelope& e);
+  void on_hello(const std::string& identity, const nlohmann::json& body);
+  void on_ready(const std::string& identity, const nlohmann::json& body);
+  void on_heartbeat(const std::string& identity, const nlohmann::json& body);
+  void on_checkpoint(const std::string& identity, const nlohmann::json& body, const msg::Blob& blob);
+  void on_result(const std::string& identity, const nlohmann::json& body);
+  void on_failed(const std::string& identity, const nlohmann::json& body);
+  void on_released(const std::string& identity, const nlohmann::json& body);
+
+  void dispatch();
+  void sweep_leases();
+  void beat_and_purge();
+  void reply(const std::string& identity, const msg::Envelope& e);
+  void ack(const std::string& identity, const msg::JobRef& ref, const char* of);
+  void nack(const std::string& identity, const msg::JobRef& ref, const char* of, const std::string& why);
+  // After a refused job message: cancel if the job was cancelled, else nack.
+  void refuse(const std::string& identity, const msg::JobRef& ref, const char* of, const std::string& why);
+  std::string who(const std::string& identity) const;
+
+  Store& store_;
+  BrokerOptions options_;
+  std::unique_ptr<ZapHandler> zap_;
+  zmq::socket_t router_;
+  std::map<std::string, Worker> workers_;  // by routing identity
+  std::deque<std::string> waiting_;         // identities, first come first served
+  BrokerCounters counters_;
+  steady::time_point next_sweep_, next_beat_, next_queue_look_;
+};
+
+}  // namespace rheo
