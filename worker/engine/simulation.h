@@ -87,8 +87,13 @@ class Simulation {
   double dt() const;
   void set_dt(double dt);               // for the halve-dt retry
 
- private:
+  // The engine's inside (worker/engine/simulation_impl.h), for the engine's
+  // own tests and benchmark only; everyone else uses the methods above.
   struct Impl;
+  Impl& internals() { return *impl_; }
+  const Impl& internals() const { return *impl_; }
+
+ private:
   explicit Simulation(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };

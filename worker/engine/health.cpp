@@ -1,0 +1,82 @@
+// The blow-up detector (MODEL.md "Numerical stability"), cheap enough to call
+// every few steps: one pass over particles, one over listed pairs.
+//  - nan: a non-finite position, velocity, spin or force;
+//  - overlap: an overlap above numerics.max_overlap * R_small;
+//  - kinetic_energy: a particle with 0.5 m u^2 + 0.5 I w^2 above k_n d^2
+//    (d = 1), an energy no sane sheared state gives one particle: at the
+//    paper's rates peculiar velocities are ~ gdot * xi << 1.
+#include <cmath>
+#include <sstream>
+
+#include "worker/engine/lees_edwards.h"
+#include "worker/engine/simulation_impl.h"
+
+namespace rheo::engine {
+
+const char* to_string(Health h) {
+  switch (h) {
+    case Health::ok: return "ok";
+    case Health::nan: return "nan";
+    case Health::overlap: return "overlap";
+    case Health::kinetic_energy: return "kinetic_energy";
+  }
+  return "unknown";
+}
+
+namespace {
+
+struct Finding {
+  Health what = Health::ok;
+  int particle = -1;  // original id
+  double value = 0.0;
+  const char* quantity = "";
+};
+
+Finding examine(const Simulation::Impl& m) {
+  const State& s = m.st;
+  Finding f;
+  for (int i = 0; i < s.size(); ++i) {
+    const double vals[] = {s.x[i], s.y[i], s.ux[i], s.uy[i], s.omega[i], s.fx[i], s.fy[i], s.torque[i]};
+    const char* names[] = {"x", "y", "ux", "uy", "omega", "fx", "fy", "torque"};
+    for (int q = 0; q < 8; ++q)
+      if (!std::isfinite(vals[q])) return {Health::nan, s.id[i], vals[q], names[q]};
+  }
+  const double limit = m.job.numerics.max_overlap * kRadiusSmall;
+  const LeesEdwardsBox box(s.L, s.offset());
+  for (int i = 0; i < s.size(); ++i)
+    for (int k = m.nl.start[i]; k < m.nl.start[i + 1]; ++k) {
+      const int j = m.nl.partner[k];
+      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      minimum_image(box, dx, dy);
+      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy);
+      if (delta > limit) return {Health::overlap, s.id[i], delta / kRadiusSmall, "overlap"};
+    }
+  const double ke_limit = m.dyn.contact.kn * 1.0;  // k_n d^2 with d = 1
+  for (int i = 0; i < s.size(); ++i) {
+    const double inertia = 1.0 / s.inv_inertia[i];
+    const double ke = 0.5 * s.mass[i] * (s.ux[i] * s.ux[i] + s.uy[i] * s.uy[i]) + 0.5 * inertia * s.omega[i] * s.omega[i];
+    if (ke > ke_limit) return {Health::kinetic_energy, s.id[i], ke, "kinetic energy"};
+  }
+  return f;
+}
+
+}  // namespace
+
+Health Simulation::health() const { return examine(*impl_).what; }
+
+std::string Simulation::health_detail() const {
+  const Finding f = examine(*impl_);
+  std::ostringstream os;
+  switch (f.what) {
+    case Health::ok: return "ok";
+    case Health::nan: os << "non-finite " << f.quantity << " at particle " << f.particle; break;
+    case Health::overlap: os << "max overlap " << f.value << " R_small at particle " << f.particle
+                             << " (limit " << impl_->job.numerics.max_overlap << ")"; break;
+    case Health::kinetic_energy: os << "kinetic energy " << f.value << " k_n d^2 at particle " << f.particle
+                                    << " (limit 1)"; break;
+  }
+  os << " at strain " << impl_->st.strain;
+  return os.str();
+}
+
+}  // namespace rheo::engine

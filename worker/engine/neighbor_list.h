@@ -1,0 +1,86 @@
+#pragma once
+// Verlet half list with a skin, built from a cell list that is correct across
+// the sheared Lees-Edwards boundary, with the contact histories (xi) stored
+// per listed pair and carried across rebuilds and spatial sorts by particle id.
+//
+// Rebuild criterion (rigorous under shear; docs/model.md): with D_i the
+// non-affine displacement integral of u_i dt since the last build, a pair's
+// separation changes by at most |D_i| + |D_j| + (strain since build) * max|dy|,
+// and a pair that can come into contact has |dy| <= 2 R_max + 2 skin while
+// 2 max|D| <= skin. So the list stays complete as long as
+//   2 max|D| + delta_strain * (2 R_max + 2 skin) <= skin.
+
+#include <cstdint>
+#include <vector>
+
+#include "worker/engine/state.h"
+
+namespace rheo::engine {
+
+// One tangential history keyed by the particle ids (a < b).
+struct PairHistory {
+  std::int32_t a = 0, b = 0;
+  double xi = 0.0;
+};
+
+class NeighborList {
+ public:
+  NeighborList() = default;
+  NeighborList(double skin, double r_max) : skin_(skin), r_max_(r_max) {}
+
+  double skin() const { return skin_; }
+  double r_max() const { return r_max_; }
+
+  // Rebuilds from the current positions. If `sort` is set, first reorders the
+  // state's particle arrays by cell (ids travel along). Histories of listed
+  // pairs are kept, matched by id.
+  void build(State& s, bool sort);
+  // Forgets all histories (a fresh start after preparation).
+  void clear_histories();
+
+  // The criterion above, from max|D|^2 over particles and the current strain.
+  bool needs_rebuild(double max_disp2, double strain) const;
+
+  int pairs() const { return static_cast<int>(partner.size()); }
+  std::int64_t builds() const { return builds_; }
+  double strain_at_build() const { return strain_at_build_; }
+
+  std::vector<PairHistory> histories(const State& s) const;  // nonzero ones, sorted by (a, b)
+  void set_histories(const State& s, const std::vector<PairHistory>& h);
+
+  // CSR half list: particle i's partners j > i (in the current order) are
+  // partner[start[i] .. start[i+1]), each with its history xi and the sliding
+  // flag of the last force evaluation.
+  std::vector<std::int32_t> start;
+  std::vector<std::int32_t> partner;
+  std::vector<double> xi;
+  std::vector<std::uint8_t> sliding;
+  // Non-affine displacement since the last build (reset by build()).
+  std::vector<double> disp_x, disp_y;
+
+  // Checkpoint access to the bookkeeping scalars.
+  void set_bookkeeping(double strain_at_build, std::int64_t builds) {
+    strain_at_build_ = strain_at_build;
+    builds_ = builds;
+  }
+
+ private:
+  void collect_histories(const State& s);
+  void permute_by_cell(State& s);
+  void fill_cells(const State& s);
+
+  double skin_ = 0.2;
+  double r_max_ = kRadiusLarge;
+  double strain_at_build_ = 0.0;
+  std::int64_t builds_ = 0;
+
+  // Scratch, kept to avoid allocation once warmed up.
+  int nc_ = 0;
+  double cell_w_ = 0.0;
+  std::vector<std::int32_t> cell_of_, cell_start_, cell_items_, order_;
+  std::vector<std::int32_t> hist_start_, hist_b_;
+  std::vector<double> hist_xi_, scratch_d_;
+  std::vector<std::int32_t> scratch_i_;
+};
+
+}  // namespace rheo::engine
