@@ -153,9 +153,9 @@ std::vector<FigureData> p_q_figures(const std::vector<Point>& points) {
 
 void write_text(const fs::path& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("report: cannot write " + path.string());
+  if (!f) throw std::runtime_error("cannot write " + path.string());
   f << text;
-  if (!f.flush()) throw std::runtime_error("report: cannot write " + path.string());
+  if (!f.flush()) throw std::runtime_error("cannot write " + path.string());
 }
 
 std::string csv_num(double x) {
@@ -321,7 +321,7 @@ Summary write_report(const std::string& sweep, const std::vector<Point>& points,
                      const Options& options) {
   std::error_code ec;
   fs::create_directories(fs::path(out_dir) / "gnuplot", ec);
-  if (ec) throw std::runtime_error("report: --out: cannot create " + out_dir + ": " + ec.message());
+  if (ec) throw std::runtime_error("--out: cannot create " + out_dir + ": " + ec.message());
   Summary summary;
   summary.points = points.size();
 

@@ -26,9 +26,9 @@ std::string num(double x) {
 
 void write_file(const std::string& path, const std::string& text) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("report: cannot write " + path);
+  if (!f) throw std::runtime_error("cannot write " + path);
   f << text;
-  if (!f.flush()) throw std::runtime_error("report: cannot write " + path);
+  if (!f.flush()) throw std::runtime_error("cannot write " + path);
 }
 
 // gnuplot reads blocks separated by two blank lines as `index 0, 1, ...`.
@@ -56,7 +56,7 @@ std::string last_line(const std::string& path) {
 // (127: not found).
 int run_gnuplot(const std::string& gnuplot, const std::string& script, const std::string& log) {
   pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("report: fork failed");
+  if (pid < 0) throw std::runtime_error("fork failed");
   if (pid == 0) {
     int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
@@ -71,7 +71,7 @@ int run_gnuplot(const std::string& gnuplot, const std::string& script, const std
   }
   int status = 0;
   while (waitpid(pid, &status, 0) < 0)
-    if (errno != EINTR) throw std::runtime_error("report: waitpid failed");
+    if (errno != EINTR) throw std::runtime_error("waitpid failed");
   if (WIFEXITED(status)) return WEXITSTATUS(status);
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
@@ -144,9 +144,9 @@ std::vector<std::string> render_figure(const FigureData& fig, const std::string&
   const std::string log = aux + ".log";
   const int rc = run_gnuplot(gnuplot, aux + ".gp", log);
   if (rc == 127)
-    throw std::runtime_error("report: cannot run '" + gnuplot + "' (install gnuplot-nox: deploy/install-deps.sh)");
+    throw std::runtime_error("cannot run '" + gnuplot + "' (install gnuplot-nox: deploy/install-deps.sh)");
   if (rc != 0)
-    throw std::runtime_error("report: gnuplot failed on gnuplot/" + fig.name + ".gp (exit " + std::to_string(rc) +
+    throw std::runtime_error("gnuplot failed on gnuplot/" + fig.name + ".gp (exit " + std::to_string(rc) +
                              "): " + last_line(log));
   return {fig.name + ".png", fig.name + ".svg"};
 }

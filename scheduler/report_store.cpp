@@ -12,7 +12,7 @@
 namespace rheo::report {
 
 std::vector<Point> load_points(const Store& store, const std::string& sweep, std::size_t* unreadable) {
-  if (!store.has_sweep(sweep)) throw StoreError("report: --sweep: no sweep named '" + sweep + "' in " + store.path());
+  if (!store.has_sweep(sweep)) throw StoreError("--sweep: no sweep named '" + sweep + "' in " + store.path());
   ResultFilter filter;
   filter.sweep = sweep;
   filter.state = JobState::done;
