@@ -1,0 +1,77 @@
+#include "worker/process/job_thread.h"
+
+namespace rheo {
+
+namespace {
+const char* phase_name(Phase p) {
+  switch (p) {
+    case Phase::preparing: return "preparing";
+    case Phase::transient: return "transient";
+    case Phase::measuring: return "measuring";
+    case Phase::done: return "done";
+  }
+  return "preparing";
+}
+}  // namespace
+
+msg::Progress to_message(const Progress& p) {
+  msg::Progress m;
+  m.phase = phase_name(p.phase);
+  m.strain = p.strain;
+  m.strain_target = p.strain_target;
+  m.steps = p.steps;
+  if (p.rel_error >= 0.0) m.rel_error = p.rel_error;
+  m.particle_steps_per_s = p.particle_steps_per_s;
+  return m;
+}
+
+JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
+                     double progress_interval_s) {
+  thread_ = std::thread([this, executor = std::move(executor), spec = std::move(spec), resume = std::move(resume),
+                         checkpoint_interval_s, progress_interval_s] {
+    RunHooks hooks;
+    hooks.on_progress = [this](const Progress& p) { post_progress(p); };
+    hooks.progress_interval_s = progress_interval_s;
+    hooks.on_checkpoint = [this](const Blob& b, const Progress& p) { post_checkpoint(b, p); };
+    hooks.checkpoint_interval_s = checkpoint_interval_s;
+    hooks.should_stop = [this] { return stop_.load(); };
+    Finished f;
+    try {
+      f.result = executor(spec, hooks, resume ? &*resume : nullptr);
+    } catch (const std::exception& e) {
+      f.error = e.what();
+    } catch (...) {
+      f.error = "unknown exception";
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      posted_.finished = std::move(f);
+    }
+    done_ = true;
+  });
+}
+
+JobThread::~JobThread() {
+  stop_ = true;
+  if (thread_.joinable()) thread_.join();
+}
+
+void JobThread::post_progress(const Progress& p) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  posted_.progress = to_message(p);
+}
+
+void JobThread::post_checkpoint(const Blob& b, const Progress& p) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  posted_.progress = to_message(p);
+  posted_.checkpoints.emplace_back(b, to_message(p));
+}
+
+JobThread::Posted JobThread::take() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Posted out = std::move(posted_);
+  posted_ = Posted{};
+  return out;
+}
+
+}  // namespace rheo

@@ -1,0 +1,56 @@
+#pragma once
+// One job running on its own thread, and the mailbox between it and the
+// socket thread: the runner's hooks post progress and checkpoints, the socket
+// thread takes them; a stop request goes the other way (RunHooks::should_stop).
+
+#include <atomic>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "common/messages.h"
+#include "worker/process/worker_process.h"
+
+namespace rheo {
+
+class JobThread {
+ public:
+  struct Finished {
+    std::optional<Result> result;  // unset when the runner threw
+    std::string error;             // what it threw
+  };
+  struct Posted {
+    std::optional<msg::Progress> progress;                    // latest only
+    std::vector<std::pair<Blob, msg::Progress>> checkpoints;  // in order
+    std::optional<Finished> finished;                         // after every checkpoint
+  };
+
+  JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
+            double progress_interval_s);
+  ~JobThread();  // asks the runner to stop and waits
+  JobThread(const JobThread&) = delete;
+  JobThread& operator=(const JobThread&) = delete;
+
+  void request_stop() { stop_ = true; }
+  bool stop_requested() const { return stop_; }
+  // Takes everything posted since the last call.
+  Posted take();
+  bool done() const { return done_; }
+
+ private:
+  void post_progress(const Progress& p);
+  void post_checkpoint(const Blob& b, const Progress& p);
+
+  std::atomic<bool> stop_{false}, done_{false};
+  std::mutex mutex_;
+  Posted posted_;
+  std::thread thread_;
+};
+
+// The runner's progress as the protocol carries it.
+msg::Progress to_message(const Progress& p);
+
+}  // namespace rheo

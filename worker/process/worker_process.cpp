@@ -1,0 +1,395 @@
+#include "worker/process/worker_process.h"
+
+#include <csignal>
+#include <deque>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include <unistd.h>
+
+#include <spdlog/spdlog.h>
+#include <zmq.hpp>
+
+#include "common/protocol.h"
+#include "common/result_json.h"
+#include "worker/process/curve_keys.h"
+#include "worker/process/job_thread.h"
+#include "worker/process/wire.h"
+
+namespace rheo {
+
+namespace P = protocol;
+namespace fs = std::filesystem;
+using steady = std::chrono::steady_clock;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_stop_signal(int) { g_stop = true; }
+
+std::string default_worker_id() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  std::random_device rd;
+  std::ostringstream os;
+  os << host << "-" << getpid() << "-" << std::hex << (rd() & 0xffff);
+  return os.str();
+}
+
+std::string host_name() {
+  char host[256] = {0};
+  gethostname(host, sizeof host - 1);
+  return host;
+}
+
+bool same(const msg::JobRef& a, const msg::JobRef& b) { return a.job_id == b.job_id && a.attempt == b.attempt; }
+
+// A message that must be acknowledged: resent until ack or nack.
+struct Pending {
+  msg::Envelope envelope;
+  msg::JobRef ref;
+  std::string of;  // command, as the ack names it
+  bool sent = false;
+  steady::time_point sent_at;
+  std::string spool_path;  // set for a spooled result
+};
+
+class Session {
+ public:
+  Session(const WorkerOptions& o, const std::atomic<bool>& stop, JobExecutor exec)
+      : opt_(o), stop_(stop), exec_(std::move(exec)), ctx_(1) {
+    worker_id_ = opt_.worker_id.empty() ? default_worker_id() : opt_.worker_id;
+    if (!opt_.server_key_file.empty()) {
+      server_key_ = curve::read_key_file(opt_.server_key_file);
+      secret_key_ = curve::read_key_file(opt_.key_file);
+      public_key_ = curve::public_from_secret(secret_key_);
+    }
+    load_spool();
+  }
+
+  int run() {
+    connect();
+    idle_since_ = steady::now();
+    for (;;) {
+      poll_socket();
+      pump_job();
+      pump_outbox();
+      beat();
+      check_liveness();
+      if (auto code = maybe_exit()) return *code;
+      ask_for_work();
+    }
+  }
+
+ private:
+  // ---- connection ----
+  void connect() {
+    sock_ = std::make_unique<zmq::socket_t>(ctx_, zmq::socket_type::dealer);
+    sock_->set(zmq::sockopt::linger, 0);
+    if (!server_key_.empty()) {
+      sock_->set(zmq::sockopt::curve_serverkey, server_key_);
+      sock_->set(zmq::sockopt::curve_publickey, public_key_);
+      sock_->set(zmq::sockopt::curve_secretkey, secret_key_);
+    }
+    sock_->connect(opt_.endpoint);
+    last_heard_ = steady::now();
+    next_beat_ = last_heard_;
+    waiting_ = false;
+    wire::send(*sock_, msg::encode(msg::Hello{worker_id_, P::kVersion, 1, host_name()}));
+    // Whatever was in flight on the old connection goes again.
+    for (auto& p : outbox_) p.sent = false;
+    spdlog::info("worker {}: connected to {}", worker_id_, opt_.endpoint);
+  }
+
+  void check_liveness() {
+    const auto now = steady::now();
+    if (!sock_) {
+      if (now >= reconnect_at_) connect();
+      return;
+    }
+    if (now - last_heard_ <= P::kHeartbeatInterval * P::kLiveness) return;
+    spdlog::warn("worker {}: scheduler silent for {} heartbeats; reconnecting in {} ms", worker_id_, P::kLiveness,
+                 backoff_.count());
+    sock_.reset();
+    reconnect_at_ = now + backoff_;
+    backoff_ = std::min(backoff_ * 2, P::kReconnectMax);
+  }
+
+  void poll_socket() {
+    if (!sock_) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      return;
+    }
+    zmq::pollitem_t item{sock_->handle(), 0, ZMQ_POLLIN, 0};
+    try {
+      zmq::poll(&item, 1, std::chrono::milliseconds(20));
+    } catch (const zmq::error_t&) {
+      return;  // EINTR: the signal flag is looked at below
+    }
+    if (!(item.revents & ZMQ_POLLIN)) return;
+    while (auto got = wire::receive(*sock_, /*router=*/false)) {
+      if (auto* bad = std::get_if<wire::Malformed>(&*got)) {
+        spdlog::warn("worker {}: dropped message from scheduler: {}", worker_id_, bad->reason);
+        continue;
+      }
+      last_heard_ = steady::now();
+      backoff_ = P::kReconnectInitial;
+      try {
+        handle(std::get<wire::Received>(*got).envelope);
+      } catch (const std::exception& e) {
+        spdlog::warn("worker {}: dropped {}: {}", worker_id_, std::get<wire::Received>(*got).envelope.command,
+                     e.what());
+      }
+    }
+  }
+
+  void handle(const msg::Envelope& e) {
+    const auto body = msg::parse_body(e);
+    if (e.command == P::kHeartbeat) return;
+    if (e.command == P::kJob) return on_job(msg::decode_job(body), e.blob);
+    if (e.command == P::kAck) return on_ack(msg::decode_ack(body));
+    if (e.command == P::kNack) {
+      const auto n = msg::decode_nack(body);
+      spdlog::warn("worker {}: scheduler refused {} for job {} attempt {}: {}", worker_id_, n.of, n.ref.job_id,
+                   n.ref.attempt, n.reason);
+      return abandon(n.ref);
+    }
+    if (e.command == P::kCancel) {
+      const auto c = msg::decode_cancel(body);
+      spdlog::info("worker {}: job {} cancelled: {}", worker_id_, c.ref.job_id, c.reason);
+      return abandon(c.ref);
+    }
+    throw msg::MessageError("unexpected command \"" + e.command + "\"");
+  }
+
+  void on_job(const msg::Job& j, const std::optional<msg::Blob>& blob) {
+    waiting_ = false;
+    if (job_ || current_) {
+      // Cannot happen with one ready outstanding; hand it straight back.
+      spdlog::warn("worker {}: got job {} while busy; releasing it", worker_id_, j.ref.job_id);
+      enqueue(msg::encode(msg::Released{j.ref}), j.ref, P::kReleased);
+      return;
+    }
+    current_ = j.ref;
+    discard_ = false;
+    progress_.reset();
+    spdlog::info("worker {}: job {} attempt {} (phi {}, rate {}){}{}", worker_id_, j.ref.job_id, j.ref.attempt,
+                 j.spec.phi, j.spec.rate, blob ? ", resuming from checkpoint" : "",
+                 j.note.empty() ? "" : ", " + j.note);
+    job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s);
+    if (stopping_) job_->request_stop();
+  }
+
+  void on_ack(const msg::Ack& a) {
+    if (outbox_.empty() || !same(outbox_.front().ref, a.ref) || outbox_.front().of != a.of) return;
+    if (!outbox_.front().spool_path.empty()) fs::remove(outbox_.front().spool_path);
+    outbox_.pop_front();
+    if (a.of != P::kCheckpoint) finish_job(a.ref);
+  }
+
+  // The scheduler no longer wants this attempt: stop and forget it.
+  void abandon(const msg::JobRef& ref) {
+    for (auto it = outbox_.begin(); it != outbox_.end();) {
+      if (same(it->ref, ref)) {
+        if (!it->spool_path.empty()) fs::remove(it->spool_path);
+        it = outbox_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    if (current_ && same(*current_, ref)) {
+      discard_ = true;
+      if (job_) job_->request_stop();
+      else finish_job(ref);
+    }
+  }
+
+  void finish_job(const msg::JobRef& ref) {
+    if (current_ && same(*current_, ref) && !job_) {
+      current_.reset();
+      ++jobs_done_;
+      idle_since_ = steady::now();
+    }
+  }
+
+  // ---- the job thread's output ----
+  void pump_job() {
+    if (!job_) return;
+    auto posted = job_->take();
+    if (posted.progress) progress_ = posted.progress;
+    if (!discard_) {
+      for (auto& [blob, prog] : posted.checkpoints)
+        enqueue_checkpoint(msg::encode(msg::Checkpoint{*current_, prog}, blob), *current_);
+    }
+    if (!posted.finished) return;
+    job_.reset();  // joins; the runner has returned
+    const msg::JobRef ref = *current_;
+    if (discard_) return finish_job(ref);
+    auto& f = *posted.finished;
+    if (!f.result) {
+      enqueue(msg::encode(msg::Failed{ref, "worker: runner threw: " + f.error}), ref, P::kFailed);
+    } else if (stopping_ && f.result->status == Status::budget_exhausted && f.result->reason == "interrupted") {
+      enqueue(msg::encode(msg::Released{ref}), ref, P::kReleased);
+    } else {
+      try {
+        msg::ResultMsg m{ref, result_to_json(*f.result)};
+        enqueue(msg::encode(m), ref, P::kResult, /*spool=*/true);
+      } catch (const std::exception& e) {
+        enqueue(msg::encode(msg::Failed{ref, std::string("worker: result not representable: ") + e.what()}), ref,
+                P::kFailed);
+      }
+    }
+  }
+
+  void enqueue_checkpoint(msg::Envelope e, const msg::JobRef& ref) {
+    // Only the newest checkpoint matters: replace one not yet sent.
+    if (!outbox_.empty() && outbox_.back().of == P::kCheckpoint && !outbox_.back().sent &&
+        same(outbox_.back().ref, ref)) {
+      outbox_.back().envelope = std::move(e);
+      return;
+    }
+    enqueue(std::move(e), ref, P::kCheckpoint);
+  }
+
+  void enqueue(msg::Envelope e, const msg::JobRef& ref, const char* of, bool spool = false) {
+    Pending p{std::move(e), ref, of, false, {}, {}};
+    if (spool && !opt_.spool_dir.empty()) {
+      p.spool_path = (fs::path(opt_.spool_dir) / (ref.job_id + "." + std::to_string(ref.attempt) + ".result.json"))
+                         .string();
+      std::ofstream(p.spool_path + ".tmp") << p.envelope.body;
+      fs::rename(p.spool_path + ".tmp", p.spool_path);
+    }
+    outbox_.push_back(std::move(p));
+  }
+
+  // Results that a previous run of this worker could not deliver.
+  void load_spool() {
+    if (opt_.spool_dir.empty()) return;
+    fs::create_directories(opt_.spool_dir);
+    for (const auto& entry : fs::directory_iterator(opt_.spool_dir)) {
+      const std::string path = entry.path().string();
+      if (path.size() < 12 || path.substr(path.size() - 12) != ".result.json") continue;
+      std::ifstream in(path);
+      std::stringstream ss;
+      ss << in.rdbuf();
+      msg::Envelope e{P::kResult, ss.str(), std::nullopt};
+      try {
+        const auto m = msg::decode_result(msg::parse_body(e));
+        outbox_.push_back(Pending{e, m.ref, P::kResult, false, {}, path});
+        spdlog::info("worker {}: delivering spooled result of job {} attempt {}", worker_id_, m.ref.job_id,
+                     m.ref.attempt);
+      } catch (const std::exception& ex) {
+        spdlog::warn("worker {}: ignoring spool file {}: {}", worker_id_, path, ex.what());
+      }
+    }
+  }
+
+  void pump_outbox() {
+    if (!sock_ || outbox_.empty()) return;
+    Pending& head = outbox_.front();
+    const auto now = steady::now();
+    if (head.sent && now - head.sent_at < P::kResendInterval) return;
+    if (wire::send(*sock_, head.envelope)) {
+      head.sent = true;
+      head.sent_at = now;
+    }
+  }
+
+  void beat() {
+    const auto now = steady::now();
+    if (!sock_ || now < next_beat_) return;
+    next_beat_ = now + P::kHeartbeatInterval;
+    msg::Heartbeat hb;
+    if (current_) {
+      hb.job = *current_;
+      hb.progress = progress_;
+    }
+    wire::send(*sock_, msg::encode(hb));
+  }
+
+  void ask_for_work() {
+    if (!sock_ || waiting_ || job_ || current_ || !outbox_.empty() || stopping_) return;
+    if (opt_.max_jobs > 0 && jobs_done_ >= opt_.max_jobs) return;
+    if (wire::send(*sock_, msg::encode(msg::Ready{}))) waiting_ = true;
+  }
+
+  std::optional<int> maybe_exit() {
+    const auto now = steady::now();
+    const bool idle = !job_ && !current_ && outbox_.empty();
+    if (stop_ && !stopping_) {
+      stopping_ = true;
+      stop_deadline_ = now + std::chrono::milliseconds(static_cast<long>(opt_.shutdown_grace_s * 1000));
+      spdlog::info("worker {}: stop requested{}", worker_id_, job_ ? "; checkpointing and handing the job back" : "");
+      if (job_) job_->request_stop();
+    }
+    if (stopping_ && idle) return 0;
+    if (stopping_ && now > stop_deadline_) {
+      spdlog::warn("worker {}: no ack within {} s; exiting (the lease will expire)", worker_id_, opt_.shutdown_grace_s);
+      return 0;
+    }
+    if (idle && opt_.max_jobs > 0 && jobs_done_ >= opt_.max_jobs) return 0;
+    if (idle && opt_.idle_exit_s &&
+        now - idle_since_ > std::chrono::milliseconds(static_cast<long>(*opt_.idle_exit_s * 1000))) {
+      spdlog::info("worker {}: no job for {} s; exiting", worker_id_, *opt_.idle_exit_s);
+      return 0;
+    }
+    return std::nullopt;
+  }
+
+  const WorkerOptions opt_;
+  const std::atomic<bool>& stop_;
+  JobExecutor exec_;
+  zmq::context_t ctx_;
+  std::unique_ptr<zmq::socket_t> sock_;
+  std::string worker_id_, server_key_, public_key_, secret_key_;
+  steady::time_point last_heard_, next_beat_, reconnect_at_, idle_since_, stop_deadline_;
+  std::chrono::milliseconds backoff_ = P::kReconnectInitial;
+  bool waiting_ = false, stopping_ = false, discard_ = false;
+  std::unique_ptr<JobThread> job_;
+  std::optional<msg::JobRef> current_;
+  std::optional<msg::Progress> progress_;
+  std::deque<Pending> outbox_;
+  int jobs_done_ = 0;
+};
+
+}  // namespace
+
+int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobExecutor executor) {
+  if (options.endpoint.empty()) {
+    spdlog::error("--connect: an endpoint is required (e.g. tcp://host:5555 or ipc:///path)");
+    return 2;
+  }
+  if (options.server_key_file.empty() != options.key_file.empty()) {
+    spdlog::error("--server-key and --key: CURVE needs both (the scheduler's public key and this worker's secret)");
+    return 2;
+  }
+  if (!(options.checkpoint_interval_s > 0)) {
+    spdlog::error("--checkpoint-interval: must be > 0 seconds (got {})", options.checkpoint_interval_s);
+    return 2;
+  }
+  try {
+    Session s(options, stop, std::move(executor));
+    return s.run();
+  } catch (const curve::KeyError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  } catch (const zmq::error_t& e) {
+    spdlog::error("--connect {}: {}", options.endpoint, e.what());
+    return 2;
+  }
+}
+
+const std::atomic<bool>& install_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGINT, &sa, nullptr);
+  return g_stop;
+}
+
+}  // namespace rheo

@@ -1,0 +1,55 @@
+#pragma once
+// The worker process: `rheosweep-worker --connect ENDPOINT`. A DEALER that
+// dials the scheduler, says hello, asks for jobs, and runs each with
+// rheo::run_job on a job thread while the socket thread keeps the
+// conversation going (heartbeats with progress, checkpoints, the result).
+//
+// Reliability (docs/protocol.md, Paranoid Pirate):
+// - The scheduler silent for kLiveness heartbeats: close the socket, wait
+//   (1 s doubling to 32 s), dial again with a fresh socket and re-hello. The
+//   job keeps running meanwhile.
+// - Checkpoints, the result, a failure and a release go out in order through
+//   an outbox; the head is resent every kResendInterval (and at once after a
+//   reconnect) until acked, so a result survives scheduler restarts. With a
+//   spool directory the pending result is also written to a file, so that it
+//   survives the worker being restarted before delivery.
+// - nack or cancel for the running job: stop it and discard its output.
+// - Stop request (SIGTERM, SIGINT): the running job checkpoints, the
+//   checkpoint is delivered, the job is handed back ("released"), then exit.
+// - idle_exit_s: exit after waiting that long with no job to run.
+
+#include <atomic>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "common/result.h"
+#include "worker/run/job_runner.h"
+
+namespace rheo {
+
+struct WorkerOptions {
+  std::string endpoint;
+  std::string worker_id;               // empty: host-pid-random
+  double checkpoint_interval_s = 60.0;  // wall time between checkpoints
+  double progress_interval_s = 1.0;
+  std::optional<double> idle_exit_s;   // exit after this long with no job
+  std::string server_key_file;         // CURVE: the scheduler's public key (PREFIX.pub)
+  std::string key_file;                // CURVE: this worker's secret key (PREFIX.key)
+  std::string spool_dir;               // optional: pending results survive a worker restart
+  int max_jobs = 0;                    // exit after this many jobs (0: no limit)
+  double shutdown_grace_s = 10.0;      // on stop, wait at most this long for acks
+};
+
+// The job runner, a seam for tests; run_job by default.
+using JobExecutor = std::function<Result(const JobSpec&, const RunHooks&, const Blob*)>;
+
+// Runs until stop (then hands back a running job), idle exit or max_jobs.
+// Returns the process exit code: 0 on a clean exit, 2 on bad options (with a
+// one-line reason logged).
+int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobExecutor executor = run_job);
+
+// SIGTERM and SIGINT set the returned flag (async-signal-safe).
+const std::atomic<bool>& install_stop_signals();
+
+}  // namespace rheo
