@@ -37,14 +37,16 @@ bool same_value(const json& a, const json& b) {
   return a == b;
 }
 
-json strip(const json& full, const json& defaults) {
+}  // namespace
+
+json strip_defaults(const json& full, const json& defaults) {
   json out = json::object();
   for (auto it = full.begin(); it != full.end(); ++it) {
     auto d = defaults.find(it.key());
     if (d == defaults.end()) {
       out[it.key()] = it.value();
     } else if (it.value().is_object() && d->is_object()) {
-      json sub = strip(it.value(), *d);
+      json sub = strip_defaults(it.value(), *d);
       if (!sub.empty()) out[it.key()] = std::move(sub);
     } else if (!same_value(it.value(), *d)) {
       out[it.key()] = it.value();
@@ -53,9 +55,7 @@ json strip(const json& full, const json& defaults) {
   return out;
 }
 
-}  // namespace
-
-json strip_introduction_defaults(const json& full) { return strip(full, introduction_defaults()); }
+json strip_introduction_defaults(const json& full) { return strip_defaults(full, introduction_defaults()); }
 
 std::string sha256_hex(const std::string& text) {
   if (sodium_init() < 0) throw std::runtime_error("libsodium: initialisation failed");

@@ -31,8 +31,10 @@ JobIdentity job_identity(const nlohmann::json& spec);
 // day, and keep it even if the default changes afterwards.
 const nlohmann::json& introduction_defaults();
 
-// Step 2 alone (exposed for tests and docs).
+// Step 2 alone (exposed for tests and docs), against the frozen table or
+// against any table of defaults (a test plays "a key added later" with it).
 nlohmann::json strip_introduction_defaults(const nlohmann::json& full);
+nlohmann::json strip_defaults(const nlohmann::json& full, const nlohmann::json& defaults);
 
 // Hex SHA-256 of any text.
 std::string sha256_hex(const std::string& text);
