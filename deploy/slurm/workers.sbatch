@@ -10,8 +10,8 @@
 # Parameters (environment, passed with sbatch's default --export=ALL, or
 # explicitly: sbatch --export=ALL,RHEO_ENDPOINT=...):
 #   RHEO_ENDPOINT     scheduler endpoint, required (tcp://HOST:PORT or ipc://PATH)
-#   RHEO_SERVER_KEY   scheduler's CURVE public key file (required for a non-loopback tcp endpoint)
-#   RHEO_KEY          this worker's CURVE key pair, as `rheosweep keygen --out PREFIX` wrote it
+#   RHEO_SERVER_KEY   scheduler's CURVE public key file (PREFIX.pub) (required for a non-loopback tcp endpoint)
+#   RHEO_KEY          this worker's CURVE secret key file (PREFIX.key from `rheosweep keygen --out PREFIX`)
 #   RHEO_IDLE_EXIT    seconds with an empty queue before a worker exits (default 300)
 #   RHEO_WORKER       worker binary (default: rheosweep-worker on PATH)
 #   RHEO_WORKER_ARGS  further worker options, appended as they are
