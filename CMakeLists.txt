@@ -30,6 +30,7 @@ find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # PNG snapshots (worker/io)
 
 # Provenance baked into every result: version, commit, compiler and flags.
 execute_process(COMMAND git rev-parse --short=12 HEAD

@@ -20,7 +20,7 @@ endfunction()
 
 rheo_folder_library(rheo_engine engine Eigen3::Eigen)
 rheo_folder_library(rheo_analysis analysis Eigen3::Eigen)
-rheo_folder_library(rheo_io io rheo_analysis rheo_common)
+rheo_folder_library(rheo_io io rheo_analysis rheo_common PkgConfig::CAIRO)
 rheo_folder_library(rheo_run run rheo_engine rheo_analysis rheo_io rheo_common)
 rheo_folder_library(rheo_worker_process process rheo_run rheo_common cppzmq PkgConfig::SODIUM Threads::Threads)
 
