@@ -1,0 +1,205 @@
+// The job runner (worker/run/job_runner.h): how a run ends, and the promise
+// that a job gives the same bits however it is interrupted (PRODUCT.md
+// "Reliability promises"). Small, fast jobs: N = 64, rate 1e-2, a few strain
+// units, each well under a second.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "common/job_json.h"
+#include "common/result_json.h"
+#include "worker/run/job_runner.h"
+
+using nlohmann::json;
+using namespace rheo;
+
+namespace {
+
+JobSpec small_job() {
+  return job_from_json(json::parse(R"({
+    "phi": 0.80, "rate": 1e-2, "n": 64, "seed": 5,
+    "run": {"strain_max": 2.0, "strain_transient_min": 0.5, "rel_error": 1e-4, "sample_strain": 0.01}
+  })"));
+}
+
+// The result without what is measured rather than computed.
+json comparable(const Result& r) {
+  json j = result_to_json(r);
+  j.erase("wall_s");
+  j.erase("particle_steps_per_s");
+  return j;
+}
+
+// Runs `job`, asking it to stop at the k-th poll of should_stop, and returns
+// the checkpoint it hands over.
+Blob interrupted_at(const JobSpec& job, int k, const Blob* resume, Result* out = nullptr) {
+  Blob blob;
+  int polls = 0;
+  RunHooks hooks;
+  hooks.should_stop = [&] { return ++polls >= k; };
+  hooks.on_checkpoint = [&](const Blob& b, const Progress&) { blob = b; };
+  const Result r = run_job(job, hooks, resume);
+  if (out) *out = r;
+  return blob;
+}
+
+}  // namespace
+
+TEST_CASE("the same job twice gives the same result bits", "[runner]") {
+  const JobSpec job = small_job();
+  const Result a = run_job(job), b = run_job(job);
+  CHECK(a.status == Status::budget_exhausted);  // rel_error 1e-4 is out of reach
+  CHECK(a.steps == 4000);                        // strain 2 / (rate 1e-2 * dt 0.05)
+  CHECK(comparable(a) == comparable(b));
+  CHECK(a.observables.at("sigma").mean == b.observables.at("sigma").mean);
+}
+
+TEST_CASE("an interrupted and resumed job gives the bits of one never interrupted", "[runner]") {
+  const JobSpec job = small_job();
+  const Result whole = run_job(job);
+
+  // should_stop is polled every 50 steps; sampling is every 20 steps, so
+  // these interruptions fall in the transient, in the measurement, and in
+  // the middle of a sampling interval.
+  for (int k : {3, 17, 51}) {
+    INFO("interrupted at poll " << k);
+    Result first;
+    const Blob blob = interrupted_at(job, k, nullptr, &first);
+    REQUIRE_FALSE(blob.empty());
+    CHECK(first.status == Status::budget_exhausted);
+    CHECK(first.reason == "interrupted");
+    CHECK(first.steps == 50 * k);
+    const Result resumed = run_job(job, {}, &blob);
+    CHECK(comparable(resumed) == comparable(whole));
+  }
+
+  // Twice in a row: interrupted, resumed, interrupted again, resumed.
+  const Blob b1 = interrupted_at(job, 10, nullptr);
+  const Blob b2 = interrupted_at(job, 20, &b1);
+  const Result resumed = run_job(job, {}, &b2);
+  CHECK(comparable(resumed) == comparable(whole));
+  CHECK(resumed.wall_s > 0.0);
+}
+
+TEST_CASE("a tiny strain budget ends budget_exhausted with the steps it allows", "[runner]") {
+  JobSpec job = small_job();
+  job.run.strain_max = 0.05;
+  job.run.strain_transient_min = 0.0;
+  const Result r = run_job(job);
+  CHECK(r.status == Status::budget_exhausted);
+  CHECK_FALSE(r.target_met);
+  CHECK(r.steps == 100);  // 0.05 / 5e-4
+  CHECK(r.strain == Approx(0.05).epsilon(1e-9));
+  CHECK(r.reason.empty());
+
+  job.run.strain_max = 2.0;
+  job.run.steps_max = 30;  // the step budget binds first
+  CHECK(run_job(job).steps == 30);
+}
+
+TEST_CASE("a loose error target is met and stops the run early", "[runner]") {
+  JobSpec job = small_job();
+  job.run.rel_error = 0.2;
+  job.run.strain_max = 20.0;
+  const Result r = run_job(job);
+  REQUIRE(r.status == Status::converged);
+  CHECK(r.target_met);
+  CHECK(r.strain < 20.0);
+  CHECK(r.steady_state_strain >= job.run.strain_transient_min);
+  const Estimate& s = r.observables.at("sigma");
+  CHECK(s.mean > 0.0);  // gdot > 0 shears the packing forward
+  CHECK(s.stderr_ <= 0.2 * s.mean);
+  CHECK(s.n_eff >= 20.0);  // the runner's minimum (docs/result.md)
+}
+
+TEST_CASE("an absurd timestep ends unstable with a reason and no garbage numbers", "[runner]") {
+  JobSpec job = small_job();
+  job.phi = 0.85;
+  job.numerics.dt = 1.0;
+  Blob last_good;
+  RunHooks hooks;
+  hooks.on_checkpoint = [&](const Blob& b, const Progress&) { last_good = b; };
+  const Result r = run_job(job, hooks);
+  REQUIRE(r.status == Status::unstable);
+  INFO(r.reason);
+  CHECK(r.reason.find("at strain") != std::string::npos);
+  CHECK(r.reason.find("particle") != std::string::npos);
+  CHECK(r.observables.empty());
+  CHECK_NOTHROW(result_to_json(r));  // the writer refuses NaN and infinity
+  CHECK(std::isfinite(r.strain));
+  // The last good state is handed over, and it is a valid checkpoint of this
+  // job: resumed, the same blow-up happens again at the same strain.
+  REQUIRE_FALSE(last_good.empty());
+  const Result again = run_job(job, {}, &last_good);
+  CHECK(again.status == Status::unstable);
+  CHECK(again.reason == r.reason);
+}
+
+TEST_CASE("a checkpoint that is corrupt or from another job gives status invalid", "[runner]") {
+  const JobSpec job = small_job();
+  Blob blob = interrupted_at(job, 5, nullptr);
+  REQUIRE(blob.size() > 100);
+
+  JobSpec other = job;
+  other.seed = 6;
+  const Result foreign = run_job(other, {}, &blob);
+  CHECK(foreign.status == Status::invalid);
+  CHECK(foreign.reason.rfind("checkpoint: belongs to another job", 0) == 0);
+
+  blob[blob.size() / 2] ^= 0x01;
+  const Result corrupt = run_job(job, {}, &blob);
+  CHECK(corrupt.status == Status::invalid);
+  CHECK(corrupt.reason == "checkpoint: checksum mismatch");
+}
+
+TEST_CASE("an empty observables list integrates to the budget without sampling", "[runner]") {
+  JobSpec job = small_job();
+  job.observables.clear();
+  const Result r = run_job(job);
+  CHECK(r.status == Status::budget_exhausted);
+  CHECK(r.steps == 4000);
+  CHECK(r.observables.empty());
+  CHECK(r.notes.at("integrate_only") == "true");
+}
+
+TEST_CASE("only the requested groups are reported, sigma always", "[runner]") {
+  JobSpec job = small_job();
+  job.observables = {"contacts"};
+  const Result r = run_job(job);
+  CHECK(r.observables.count("sigma") == 1);
+  CHECK(r.observables.count("z") == 1);
+  CHECK(r.observables.count("rattler_fraction") == 1);
+  CHECK(r.observables.count("p") == 0);
+  CHECK(r.observables.count("gamma_total") == 0);
+  CHECK(r.observables.count("delta_v") == 0);
+  // z = 2 N_contacts / N lies between 0 and the hexagonal maximum 6.
+  CHECK(r.observables.at("z").mean > 0.0);
+  CHECK(r.observables.at("z").mean < 6.0);
+
+  job.observables = {"flow", "contacts", "dissipation", "velocities"};
+  const Result all = run_job(job);
+  for (const char* name : {"sigma", "p", "eta", "mu_m", "pxx", "pyy", "pxy", "pyx", "z", "z_nr", "sliding_fraction",
+                           "rattler_fraction", "gamma_total", "gamma_visc", "gamma_fric", "gamma_slide",
+                           "gamma_dashpot", "closure", "delta_v", "delta_omega", "dv_over_domega"}) {
+    INFO(name);
+    CHECK(all.observables.count(name) == 1);
+  }
+  // Exact relations between reported estimates (docs/result.md).
+  const auto& o = all.observables;
+  CHECK(o.at("eta").mean == Approx(o.at("sigma").mean / job.rate).epsilon(1e-12));
+  CHECK(o.at("pyx").mean == Approx(-o.at("sigma").mean).epsilon(1e-12));
+  CHECK(o.at("p").mean == Approx(0.5 * (o.at("pxx").mean + o.at("pyy").mean)).epsilon(1e-12));
+  CHECK(o.at("gamma_fric").mean == Approx(o.at("gamma_total").mean - o.at("gamma_visc").mean).epsilon(1e-9));
+}
+
+TEST_CASE("progress reports phases in order and ends with done", "[runner]") {
+  const JobSpec job = small_job();
+  std::vector<Phase> phases;
+  RunHooks hooks;
+  hooks.progress_interval_s = 1e9;  // only the forced reports at phase changes
+  hooks.on_progress = [&](const Progress& p) {
+    if (phases.empty() || phases.back() != p.phase) phases.push_back(p.phase);
+  };
+  run_job(job, hooks);
+  CHECK(phases == std::vector<Phase>{Phase::preparing, Phase::transient, Phase::measuring, Phase::done});
+}

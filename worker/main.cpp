@@ -1,0 +1,40 @@
+// rheosweep-worker: one binary, one short block per subcommand; each block
+// only parses its options and calls a function from its own library.
+#include <CLI/CLI.hpp>
+
+#include "worker/run/run_command.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"rheosweep-worker: shears a packing of frictional soft disks to steady state"};
+  app.require_subcommand(1);
+
+  // run: one job without a scheduler (worker/run/run_command.h).
+  rheo::RunCommandOptions run;
+  CLI::App* run_cmd = app.add_subcommand("run", "Run one job; result JSON on stdout or --out");
+  run_cmd->add_option("job", run.job_path, "job file (JSON, docs/job.md)")->required();
+  run_cmd->add_option("--out", run.out_path, "write the result JSON here (atomically)");
+  run_cmd->add_option("--set", run.sets, "override a job field, dotted key: --set run.strain_max=3");
+  run_cmd->add_option("--format", run.format, "json (default) or table")->check(CLI::IsMember({"json", "table"}));
+  run_cmd->add_option("--checkpoint", run.checkpoint_path, "write checkpoints to this file");
+  run_cmd->add_option("--checkpoint-every", run.checkpoint_every_s, "seconds between checkpoints (default 60)");
+  run_cmd->add_option("--resume", run.resume_path, "continue from this checkpoint");
+
+  // validate: check a job file (exit 0, or 2 with the reason).
+  std::string validate_path;
+  std::vector<std::string> validate_sets;
+  CLI::App* validate_cmd = app.add_subcommand("validate", "Check a job file; exit 0, or 2 with the reason");
+  validate_cmd->add_option("job", validate_path, "job file (JSON)")->required();
+  validate_cmd->add_option("--set", validate_sets, "override a job field before validating");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // Usage errors are bad input too: one line, exit 2 (--help exits 0).
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  if (*run_cmd) return rheo::run_command(run);
+  if (*validate_cmd) return rheo::validate_command(validate_path, validate_sets);
+  return 2;
+}

@@ -1,0 +1,351 @@
+// The run loop (docs/result.md "How a run ends"):
+//   prepare or restore -> shear, checking health every kHealthInterval steps
+//   -> every sample_strain: measure, append to the series, keep the state as
+//      "last good" -> past strain_transient_min: MSER on sigma for the end of
+//      the transient, blocking for the stderr of its mean -> stop when the
+//      target is met, the budget is spent, the state blows up, or the caller
+//      asks.
+// Every decision to stop depends only on the sampled series and the step
+// count, never on wall time, so a job gives the same bits however often it is
+// interrupted and resumed. Wall time only paces the progress and checkpoint
+// hooks.
+#include "worker/run/job_runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <optional>
+#include <stdexcept>
+
+#include "worker/analysis/steady_state.h"
+#include "worker/engine/simulation.h"
+#include "worker/io/xyz.h"
+#include "worker/run/microstructure.h"
+#include "worker/run/runner_checkpoint.h"
+#include "worker/run/scalar_series.h"
+
+namespace rheo {
+
+const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::preparing: return "preparing";
+    case Phase::transient: return "transient";
+    case Phase::measuring: return "measuring";
+    case Phase::done: return "done";
+  }
+  return "done";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using engine::Health;
+using engine::Simulation;
+
+// Health is checked this often (and at every sample). A blow-up grows by
+// orders of magnitude within tens of steps, so this catches it before the
+// numbers overflow, at a cost below 1 % of a step's work.
+constexpr std::int64_t kHealthInterval = 50;
+// Convergence also requires this many effectively independent samples of
+// sigma: below it, the stderr estimate itself is uncertain by more than
+// ~1/sqrt(2 * 20) = 16 %.
+constexpr double kMinNEff = 20.0;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+std::int64_t steps_for(double strain, double strain_per_step) {
+  return std::max<std::int64_t>(1, std::llround(strain / strain_per_step));
+}
+
+// What the stopping rule knows after a sample.
+struct SteadyState {
+  bool measurable = false;  // enough samples past strain_transient_min
+  analysis::MserResult mser;
+  analysis::BlockingResult sigma;
+  double rel_error = -1.0;
+};
+
+class Runner {
+ public:
+  Runner(const JobSpec& job, const RunHooks& hooks) : job_(job), hooks_(hooks), micro_(job) {
+    result_.job = job;
+    result_.provenance = current_provenance();
+    // At gdot = 0 the shear clock gdot t would stand still: strains in the job
+    // are then read as times (docs/job.md).
+    strain_per_step_ = (job.rate > 0.0 ? job.rate : 1.0) * job.numerics.dt;
+    steps_per_sample_ = steps_for(job.run.sample_strain, strain_per_step_);
+    steps_per_analysis_ = steps_for(job.run.analysis_strain, strain_per_step_);
+    transient_steps_ = std::llround(job.run.strain_transient_min / strain_per_step_);
+    budget_steps_ = steps_for(job.run.strain_max, strain_per_step_);
+    if (job.run.steps_max > 0) budget_steps_ = std::min(budget_steps_, job.run.steps_max);
+    sampling_ = !job.observables.empty();
+  }
+
+  Result run(const Blob* resume) {
+    start_ = Clock::now();
+    progress(Phase::preparing, true);
+    if (!start_state(resume)) return finish_invalid();
+    remember_good_state();
+    loop_start_ = last_progress_ = last_checkpoint_ = Clock::now();
+    loop_steps0_ = counters_.steps;
+
+    Status status = Status::budget_exhausted;
+    std::string reason;
+    while (true) {
+      if (counters_.steps >= budget_steps_) break;
+      sim_->step();
+      ++counters_.steps;
+      const bool sample_now = counters_.steps % steps_per_sample_ == 0;
+      if (sample_now || counters_.steps % kHealthInterval == 0) {
+        const Health h = sim_->health();
+        if (h != Health::ok) {
+          status = Status::unstable;
+          // e.g. "overlap: max overlap 0.61 R_small at particle 17 (limit 0.5) at strain 3.214"
+          reason = std::string(engine::to_string(h)) + ": " + sim_->health_detail();
+          if (hooks_.on_checkpoint) hooks_.on_checkpoint(good_checkpoint(), current_progress());
+          break;
+        }
+      }
+      if (sample_now) {
+        take_sample();
+        remember_good_state();
+        if (sampling_ && evaluate_now() && converged()) {
+          status = Status::converged;
+          break;
+        }
+      }
+      if (counters_.steps % kHealthInterval == 0) {
+        if (hooks_.should_stop && hooks_.should_stop()) {
+          reason = "interrupted";
+          if (hooks_.on_checkpoint) hooks_.on_checkpoint(checkpoint_now(), current_progress());
+          break;
+        }
+        pace_hooks();
+      }
+    }
+    session_steps_ = counters_.steps - loop_steps0_;
+    return finish(status, reason);
+  }
+
+ private:
+  bool start_state(const Blob* resume) {
+    try {
+      if (resume) {
+        RunnerCheckpoint c = decode_checkpoint(job_, *resume);
+        counters_ = c.counters;
+        series_ = std::move(c.series);
+        sim_.emplace(Simulation::restore(job_, c.engine));
+        BlobReader mr(c.micro);
+        micro_.load(mr);
+        micro_bytes_ = std::move(c.micro);
+        if (series_.size() > 0) evaluate();
+      } else {
+        if (!job_.init.from_file.empty())
+          sim_.emplace(Simulation::from_configuration(job_, io::read_xyz_file(job_.init.from_file)));
+        else
+          sim_.emplace(Simulation::prepare(job_));
+        counters_.slide_energy_at_sample = sim_->slide_energy();
+        counters_.next_analysis_step = transient_steps_;
+        micro_bytes_ = save_micro();
+      }
+    } catch (const std::exception& e) {
+      result_.reason = e.what();
+      return false;
+    }
+    return true;
+  }
+
+  void take_sample() {
+    const double e_slide = sim_->slide_energy();
+    const double dt_interval = static_cast<double>(steps_per_sample_) * sim_->dt();
+    const double gamma_slide = (e_slide - counters_.slide_energy_at_sample) / dt_interval;
+    counters_.slide_energy_at_sample = e_slide;
+    if (!sampling_) return;
+    series_.append(sim_->measure(), counters_.steps, sim_->strain(), gamma_slide, sim_->n());
+    // Microstructure: at the first scalar sample at or after each
+    // analysis_strain, once past the minimum transient.
+    if (micro_.active() && counters_.steps >= counters_.next_analysis_step) {
+      micro_.sample(sim_->configuration());
+      counters_.next_analysis_step = counters_.steps + steps_per_analysis_;
+      micro_bytes_ = save_micro();
+    }
+  }
+
+  // The stopping rule is evaluated at every sample while the series is short
+  // and then about 512 times per doubling of its length (O(n) each), so its
+  // cost stays below that of the run. Depends on the sample count only.
+  bool evaluate_now() {
+    const std::size_t n = series_.size();
+    const std::size_t stride = std::max<std::size_t>(1, n / 512);
+    if (n % stride != 0) return false;
+    evaluate();
+    return true;
+  }
+
+  void evaluate() {
+    const std::vector<double> sigma = series_.sigma();
+    const std::size_t first = first_sample_after_transient();
+    st_ = SteadyState{};
+    if (sigma.size() < first + 2 * analysis::kMinBlocks) return;
+    st_.measurable = true;
+    st_.mser = analysis::mser_truncation(sigma.data(), sigma.size(), first);
+    st_.sigma = analysis::blocking(sigma.data() + st_.mser.start, sigma.size() - st_.mser.start);
+    st_.rel_error = st_.sigma.mean != 0.0 ? st_.sigma.stderr_ / std::fabs(st_.sigma.mean) : -1.0;
+  }
+
+  bool converged() const {
+    return st_.measurable && !st_.mser.at_limit && st_.sigma.plateau && st_.sigma.n_eff >= kMinNEff &&
+           st_.rel_error >= 0.0 && st_.rel_error <= job_.run.rel_error;
+  }
+
+  std::size_t first_sample_after_transient() const {
+    std::size_t i = 0;
+    while (i < series_.size() && series_.step[i] < transient_steps_) ++i;
+    return i;
+  }
+
+  Blob save_micro() const {
+    BlobWriter w;
+    micro_.save(w);
+    return w.finish();
+  }
+
+  RunnerCheckpoint snapshot() const {
+    RunnerCheckpoint c;
+    c.counters = counters_;
+    c.counters.wall_s = counters_.wall_s + seconds_since(start_);
+    c.series = series_;
+    c.engine = sim_->save();
+    c.micro = micro_bytes_;
+    return c;
+  }
+
+  Blob checkpoint_now() const { return encode_checkpoint(job_, snapshot()); }
+
+  // The state at the last healthy sample: engine and counters as they were,
+  // the series cut back to that sample (they only grow).
+  void remember_good_state() {
+    good_engine_ = sim_->save();
+    good_counters_ = counters_;
+    good_samples_ = series_.size();
+    good_micro_ = micro_bytes_;
+  }
+
+  Blob good_checkpoint() const {
+    RunnerCheckpoint c;
+    c.counters = good_counters_;
+    c.counters.wall_s = counters_.wall_s + seconds_since(start_);
+    c.series = series_;
+    c.series.truncate(good_samples_);
+    c.engine = good_engine_;
+    c.micro = good_micro_;
+    return encode_checkpoint(job_, c);
+  }
+
+  Phase phase() const {
+    return counters_.steps < transient_steps_ ? Phase::transient : Phase::measuring;
+  }
+
+  Progress current_progress() const {
+    Progress p;
+    p.phase = sim_ ? phase() : Phase::preparing;
+    p.strain = sim_ ? sim_->strain() : 0.0;
+    p.strain_target = job_.run.strain_max;
+    p.steps = counters_.steps;
+    p.rel_error = st_.rel_error;
+    const double t = seconds_since(loop_start_);
+    p.particle_steps_per_s = t > 0.0 ? static_cast<double>(job_.n) * static_cast<double>(counters_.steps - loop_steps0_) / t : 0.0;
+    return p;
+  }
+
+  void progress(Phase ph, bool force) {
+    if (!hooks_.on_progress) return;
+    if (!force && seconds_since(last_progress_) < hooks_.progress_interval_s) return;
+    Progress p = current_progress();
+    p.phase = ph;
+    hooks_.on_progress(p);
+    last_progress_ = Clock::now();
+  }
+
+  void pace_hooks() {
+    const Phase ph = phase();
+    progress(ph, ph != last_phase_);
+    last_phase_ = ph;
+    if (hooks_.on_checkpoint && hooks_.checkpoint_interval_s > 0.0 &&
+        seconds_since(last_checkpoint_) >= hooks_.checkpoint_interval_s) {
+      hooks_.on_checkpoint(checkpoint_now(), current_progress());
+      last_checkpoint_ = Clock::now();
+    }
+  }
+
+  Result finish_invalid() {
+    result_.status = Status::invalid;
+    result_.wall_s = seconds_since(start_);
+    return result_;
+  }
+
+  Result finish(Status status, const std::string& reason) {
+    result_.status = status;
+    result_.reason = reason;
+    result_.strain = sim_->strain();
+    result_.steps = counters_.steps;
+    result_.wall_s = counters_.wall_s + seconds_since(start_);
+    const double loop_s = seconds_since(loop_start_);
+    result_.particle_steps_per_s =
+        loop_s > 0.0 ? static_cast<double>(job_.n) * static_cast<double>(session_steps_) / loop_s : 0.0;
+    result_.target_met = status == Status::converged;
+
+    if (!sampling_) {
+      result_.notes["integrate_only"] = "true";
+    } else if (status != Status::unstable) {
+      // The estimates come from the final truncation, whatever stopped the run.
+      evaluate();
+      if (st_.measurable) {
+        result_.steady_state_strain = series_.strain[st_.mser.start];
+        estimate_observables(series_, st_.mser.start, job_, sim_->box(), result_);
+        if (st_.mser.at_limit) result_.notes["transient_at_search_limit"] = "true";
+        if (!st_.sigma.plateau) result_.notes["sigma_stderr_plateau"] = "false";
+        result_.notes["steady_samples"] = std::to_string(series_.size() - st_.mser.start);
+        micro_.finish(result_);
+      } else {
+        result_.notes["steady_state"] = "none: too few samples past strain_transient_min";
+      }
+    }
+    if (hooks_.on_progress) {
+      Progress p = current_progress();
+      p.phase = Phase::done;
+      hooks_.on_progress(p);
+    }
+    return result_;
+  }
+
+  const JobSpec& job_;
+  const RunHooks& hooks_;
+  Result result_;
+  MicrostructureAccumulator micro_;
+  std::optional<Simulation> sim_;
+  ScalarSeries series_;
+  RunnerCounters counters_;
+  SteadyState st_;
+
+  double strain_per_step_ = 0.0;
+  std::int64_t steps_per_sample_ = 1, steps_per_analysis_ = 1, transient_steps_ = 0, budget_steps_ = 1;
+  bool sampling_ = true;
+
+  Blob micro_bytes_;  // the accumulator's state as of its last sample
+  Blob good_engine_, good_micro_;
+  RunnerCounters good_counters_;
+  std::size_t good_samples_ = 0;
+
+  Clock::time_point start_, loop_start_, last_progress_, last_checkpoint_;
+  std::int64_t loop_steps0_ = 0, session_steps_ = 0;
+  Phase last_phase_ = Phase::preparing;
+};
+
+}  // namespace
+
+Result run_job(const JobSpec& job, const RunHooks& hooks, const Blob* resume) {
+  Runner runner(job, hooks);
+  return runner.run(resume);
+}
+
+}  // namespace rheo

@@ -1,0 +1,14 @@
+#pragma once
+// The human-readable form of a result (`rheosweep-worker run --format table`):
+// the job in one line, how the run ended, and every observable as
+// mean ± stderr with its n_eff, in the order of issue 2's list.
+
+#include <ostream>
+
+#include "common/result.h"
+
+namespace rheo {
+
+void write_result_table(std::ostream& out, const Result& r);
+
+}  // namespace rheo

@@ -1,0 +1,27 @@
+#pragma once
+// `rheosweep-worker run` and `rheosweep-worker validate`: one job without a
+// scheduler. Exit codes (docs/result.md):
+//   0  a result with status converged or budget_exhausted
+//   1  a result with status unstable or invalid (written all the same)
+//   2  a bad job (the one-line reason on stderr, nothing else written)
+//   3  the result or checkpoint could not be written
+
+#include <string>
+#include <vector>
+
+namespace rheo {
+
+struct RunCommandOptions {
+  std::string job_path;
+  std::string out_path;               // empty: JSON to stdout (or the table)
+  std::vector<std::string> sets;      // --set key=value, applied in order
+  std::string format = "json";        // json | table
+  std::string checkpoint_path;        // empty: no checkpoints
+  double checkpoint_every_s = 60.0;
+  std::string resume_path;            // empty: fresh start
+};
+
+int run_command(const RunCommandOptions& o);
+int validate_command(const std::string& job_path, const std::vector<std::string>& sets);
+
+}  // namespace rheo

@@ -1,0 +1,145 @@
+#include "worker/run/scalar_series.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "worker/analysis/steady_state.h"
+
+namespace rheo {
+
+namespace {
+
+// The series in a fixed order, for save/load/truncate.
+template <class S, class F>
+void for_each_double(S& s, F f) {
+  for (auto* v : {&s.strain, &s.pxx, &s.pxy, &s.pyx, &s.pyy, &s.n_contacts, &s.n_sliding, &s.n_rattlers, &s.z_nr,
+                  &s.gamma_visc, &s.gamma_dashpot, &s.gamma_slide, &s.u2, &s.var_omega})
+    f(*v);
+}
+
+bool usable(const Estimate& e) { return std::isfinite(e.mean) && std::isfinite(e.stderr_) && std::isfinite(e.n_eff); }
+
+Estimate scaled(Estimate e, double c) {
+  e.mean *= c;
+  e.stderr_ *= std::fabs(c);
+  return e;
+}
+
+}  // namespace
+
+std::vector<double> ScalarSeries::sigma() const {
+  std::vector<double> s(pyx.size());
+  for (std::size_t i = 0; i < s.size(); ++i) s[i] = -pyx[i];
+  return s;
+}
+
+void ScalarSeries::append(const engine::InstantSample& s, std::int64_t steps, double strain_now,
+                          double gamma_slide_now, int n_particles) {
+  const double N = static_cast<double>(n_particles);
+  step.push_back(steps);
+  strain.push_back(strain_now);
+  pxx.push_back(s.pxx);
+  pxy.push_back(s.pxy);
+  pyx.push_back(s.pyx);
+  pyy.push_back(s.pyy);
+  n_contacts.push_back(s.n_contacts);
+  n_sliding.push_back(s.n_sliding);
+  n_rattlers.push_back(s.n_rattlers);
+  z_nr.push_back(s.z_nr);
+  gamma_visc.push_back(s.gamma_visc);
+  gamma_dashpot.push_back(s.gamma_dashpot);
+  gamma_slide.push_back(gamma_slide_now);
+  u2.push_back(s.sum_u2 / N);
+  var_omega.push_back(s.var_omega);
+}
+
+void ScalarSeries::truncate(std::size_t n) {
+  if (n >= size()) return;
+  step.resize(n);
+  for_each_double(*this, [n](std::vector<double>& v) { v.resize(n); });
+}
+
+void ScalarSeries::save(BlobWriter& w) const {
+  w.put_vector(step);
+  for_each_double(*this, [&w](const std::vector<double>& v) { w.put_vector(v); });
+}
+
+void ScalarSeries::load(BlobReader& r) {
+  step = r.get_vector<std::int64_t>();
+  for_each_double(*this, [&r, this](std::vector<double>& v) {
+    v = r.get_vector<double>();
+    if (v.size() != step.size()) throw std::runtime_error("checkpoint: scalar series of unequal length");
+  });
+}
+
+void estimate_observables(const ScalarSeries& s, std::size_t start, const JobSpec& job, double L, Result& r) {
+  using analysis::estimate_mean;
+  using analysis::estimate_ratio;
+  const std::size_t n = s.size() > start ? s.size() - start : 0;
+  // Blocking needs at least 2 * kMinBlocks samples for any error at all.
+  if (n < 2 * analysis::kMinBlocks) return;
+  auto put = [&r](const char* name, const Estimate& e) {
+    if (usable(e)) r.observables[name] = e;
+  };
+  auto tail = [start](const std::vector<double>& v) { return v.data() + start; };
+  auto mean_of = [n](const double* x) {
+    double m = 0.0;
+    for (std::size_t i = 0; i < n; ++i) m += x[i];
+    return m / static_cast<double>(n);
+  };
+  const double N = static_cast<double>(job.n);
+  const double gdot = job.rate;
+
+  const std::vector<double> sigma = s.sigma();
+  const Estimate e_sigma = estimate_mean(tail(sigma), n);
+  put("sigma", e_sigma);  // always: it is what the stopping rule measured
+
+  if (job.wants("flow")) {
+    std::vector<double> p(s.size());
+    for (std::size_t i = 0; i < p.size(); ++i) p[i] = 0.5 * (s.pxx[i] + s.pyy[i]);
+    put("p", estimate_mean(tail(p), n));
+    if (gdot > 0.0) put("eta", scaled(e_sigma, 1.0 / gdot));  // eta = sigma / gdot, gdot exact
+    if (mean_of(tail(p)) != 0.0) put("mu_m", estimate_ratio(tail(sigma), tail(p), n));
+    put("pxx", estimate_mean(tail(s.pxx), n));
+    put("pyy", estimate_mean(tail(s.pyy), n));
+    put("pxy", estimate_mean(tail(s.pxy), n));
+    put("pyx", estimate_mean(tail(s.pyx), n));
+  }
+
+  if (job.wants("contacts")) {
+    put("z", scaled(estimate_mean(tail(s.n_contacts), n), 2.0 / N));  // z = 2 N_c / N
+    put("z_nr", estimate_mean(tail(s.z_nr), n));
+    if (mean_of(tail(s.n_contacts)) > 0.0)
+      put("sliding_fraction", estimate_ratio(tail(s.n_sliding), tail(s.n_contacts), n));
+    put("rattler_fraction", scaled(estimate_mean(tail(s.n_rattlers), n), 1.0 / N));
+  }
+
+  if (job.wants("dissipation")) {
+    // Gamma = sigma gdot L^2: the power the boundaries put in (MODEL.md).
+    const double c = gdot * L * L;
+    std::vector<double> total(s.size()), fric(s.size()), unbalanced(s.size());
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      total[i] = c * sigma[i];
+      fric[i] = total[i] - s.gamma_visc[i];
+      unbalanced[i] = fric[i] - s.gamma_slide[i] - s.gamma_dashpot[i];
+    }
+    put("gamma_total", estimate_mean(tail(total), n));
+    put("gamma_visc", estimate_mean(tail(s.gamma_visc), n));
+    put("gamma_fric", estimate_mean(tail(fric), n));
+    put("gamma_slide", estimate_mean(tail(s.gamma_slide), n));
+    put("gamma_dashpot", estimate_mean(tail(s.gamma_dashpot), n));
+    if (gdot > 0.0 && mean_of(tail(total)) != 0.0)
+      put("closure", estimate_ratio(tail(unbalanced), tail(total), n));
+  }
+
+  if (job.wants("velocities")) {
+    // delta_v = sqrt(<|u|^2>), delta_omega = sqrt(<(omega - <omega>)^2>),
+    // averages over particles and samples, then the root (MODEL.md).
+    const double mu2 = mean_of(tail(s.u2)), mw2 = mean_of(tail(s.var_omega));
+    if (mu2 > 0.0) put("delta_v", estimate_ratio(tail(s.u2), nullptr, n, 0.5));
+    if (mw2 > 0.0) put("delta_omega", estimate_ratio(tail(s.var_omega), nullptr, n, 0.5));
+    if (mu2 > 0.0 && mw2 > 0.0) put("dv_over_domega", estimate_ratio(tail(s.u2), tail(s.var_omega), n, 0.5));
+  }
+}
+
+}  // namespace rheo
