@@ -23,7 +23,7 @@ Broker::Broker(Store& store, zmq::context_t& ctx, BrokerOptions options)
   }
   // A peer sending a frame above the bound is disconnected by libzmq before
   // the frame is buffered (protocol.h).
-  router_.set(zmq::sockopt::maxmsgsize, P::kMaxFrameBytes);
+  router_.set(zmq::sockopt::maxmsgsize, options_.max_frame_bytes);
   // Sending to a vanished identity fails instead of vanishing silently, so a
   // job is never "dispatched" into the void.
   router_.set(zmq::sockopt::router_mandatory, 1);

@@ -31,6 +31,7 @@ struct BrokerOptions {
   std::string bind = "tcp://127.0.0.1:5555";
   LeasePolicy policy;
   std::optional<CurveServerConfig> curve;  // required for a non-loopback tcp bind
+  std::int64_t max_frame_bytes = protocol::kMaxFrameBytes;  // ZMQ_MAXMSGSIZE (tests lower it)
 };
 
 // What the broker has done, for tests, `serve` logs and the benchmark.
