@@ -148,26 +148,40 @@ Correlations compute_correlations(const Configuration& c, const CorrelationOptio
 
 DecayFit fit_exponential_decay(const BinnedFunction& c, const DecayFitOptions& o) {
   DecayFit fit;
-  const int nb = c.bins();
-  // Integral length: sum of C up to its first non-positive bin.
-  for (int k = 0; k < nb && c.value[k] > 0.0; ++k) fit.integral += c.value[k] * c.bin_width;
+  // Bins without pairs (a lattice has gaps between its distances) carry no
+  // information: skip them.
+  std::vector<int> bins;
+  for (int k = 0; k < c.bins(); ++k)
+    if (c.count.empty() || c.count[k] > 0) bins.push_back(k);
+  const int nb = static_cast<int>(bins.size());
+  // Integral length: trapezoids through (0, C(0) = 1) and the bin centres, up
+  // to the first non-positive value.
+  {
+    double xp = 0.0, cp = 1.0;
+    for (int b = 0; b < nb && c.value[bins[b]] > 0.0; ++b) {
+      const int k = bins[b];
+      fit.integral += 0.5 * (cp + c.value[k]) * (c.x[k] - xp);
+      xp = c.x[k], cp = c.value[k];
+    }
+  }
   int first = 0;
-  while (first < nb && c.x[first] < o.x_min) ++first;
+  while (first < nb && c.x[bins[first]] < o.x_min) ++first;
   int last = first;  // one past the window
-  while (last < nb && c.value[last] > o.floor && c.value[last] > 2.0 * c.err[last]) ++last;
+  while (last < nb && c.value[bins[last]] > o.floor && c.value[bins[last]] > 2.0 * c.err[bins[last]]) ++last;
   fit.fit_bins = last - first;
   fit.box_bounded = last == nb && fit.fit_bins > 0;
   if (fit.fit_bins < 3) {
     fit.why = "fewer than 3 bins above the noise floor from x = " + std::to_string(o.x_min);
     return fit;
   }
-  fit.fit_from = c.x[first];
-  fit.fit_to = c.x[last - 1];
+  fit.fit_from = c.x[bins[first]];
+  fit.fit_to = c.x[bins[last - 1]];
   bool weighted = true;
-  for (int k = first; k < last; ++k)
-    if (!(c.err[k] > 0.0)) weighted = false;
+  for (int b = first; b < last; ++b)
+    if (!(c.err[bins[b]] > 0.0)) weighted = false;
   double sw = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (int k = first; k < last; ++k) {
+  for (int b = first; b < last; ++b) {
+    const int k = bins[b];
     const double y = std::log(c.value[k]);
     const double w = weighted ? std::pow(c.value[k] / c.err[k], 2) : 1.0;
     sw += w, sx += w * c.x[k], sy += w * y, sxx += w * c.x[k] * c.x[k], sxy += w * c.x[k] * y;
@@ -176,7 +190,8 @@ DecayFit fit_exponential_decay(const BinnedFunction& c, const DecayFitOptions& o
   const double slope = (sw * sxy - sx * sy) / det;
   const double icpt = (sy - slope * sx) / sw;
   double chi2 = 0;
-  for (int k = first; k < last; ++k) {
+  for (int b = first; b < last; ++b) {
+    const int k = bins[b];
     const double r = std::log(c.value[k]) - (icpt + slope * c.x[k]);
     chi2 += (weighted ? std::pow(c.value[k] / c.err[k], 2) : 1.0) * r * r;
   }

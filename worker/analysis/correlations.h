@@ -49,8 +49,9 @@ Correlations compute_correlations(const Configuration& c, const CorrelationOptio
 // C stays above `floor` and above twice its error, weighted by (err/C)^-2
 // (unweighted if an error is zero), the slope error scaled up by
 // sqrt(chi^2/dof) when that exceeds 1. xi = -1/slope, xi_err = slope_err *
-// xi^2. The integral length is the sum of C over bins from 0 up to its first
-// non-positive bin (for exp(-x/xi) it equals xi). box_bounded: C was still
+// xi^2. Bins without pairs are skipped. The integral length is the
+// trapezoid integral of C through (0, 1) and the bin centres up to the first
+// non-positive value (for exp(-x/xi) it equals xi). box_bounded: C was still
 // above the floor in the last bin (x near L/2), so xi is limited by the box.
 struct DecayFitOptions {
   double x_min = 1.0;   // skip the first shell of neighbours
