@@ -7,11 +7,13 @@
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace rheo::report {
 
@@ -76,6 +78,35 @@ int run_gnuplot(const std::string& gnuplot, const std::string& script, const std
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
+// Tics of a log axis. Over two decades or more: powers of ten. Over less,
+// gnuplot would label only the decades (often none in range), so the tics
+// are listed: 1-2-5 steps, or every integer mantissa under one decade.
+std::string log_tics(const char* axis, double lo, double hi) {
+  std::ostringstream s;
+  if (!(lo > 0.0) || hi >= 100.0 * lo) {
+    s << "set format " << axis << " '10^{%L}'\n";
+    return s.str();
+  }
+  const bool fine = hi < 10.0 * lo;
+  const std::vector<double> mantissas =
+      fine ? std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9} : std::vector<double>{1, 2, 5};
+  // The axis reaches a little past the data (offsets): list tics there too.
+  const double a = lo / 1.5, b = hi * 1.5;
+  s << "set format " << axis << " '%g'\nset " << axis << "tics (";
+  bool first = true;
+  for (int e = static_cast<int>(std::floor(std::log10(a))); e <= static_cast<int>(std::ceil(std::log10(b))); ++e)
+    for (double m : mantissas) {
+      const double v = m * std::pow(10.0, e);
+      if (v < a || v > b) continue;
+      char text[32];
+      std::snprintf(text, sizeof text, "%.6g", v);
+      s << (first ? "" : ", ") << text;
+      first = false;
+    }
+  s << ")\n";
+  return s.str();
+}
+
 }  // namespace
 
 std::string gnuplot_quote(const std::string& s) {
@@ -97,10 +128,13 @@ std::vector<std::string> render_figure(const FigureData& fig, const std::string&
   write_file(aux + ".dat", data_blocks(fig));
 
   double x_min = std::numeric_limits<double>::infinity(), x_max = -x_min;
+  double y_min = x_min, y_max = -x_min;
   for (const auto& s : fig.series)
     for (const auto& p : s.xy) {
       x_min = std::min(x_min, p.x);
       x_max = std::max(x_max, p.x);
+      y_min = std::min(y_min, p.y);
+      y_max = std::max(y_max, p.y);
     }
 
   std::ostringstream gp;
@@ -112,8 +146,10 @@ std::vector<std::string> render_figure(const FigureData& fig, const std::string&
      << "set xlabel " << gnuplot_quote(fig.x_label) << "\n"
      << "set ylabel " << gnuplot_quote(fig.y_label) << "\n"
      << "set key outside right top\nset grid\nset bars small\n";
-  if (fig.log_x) gp << "set logscale x\nset format x '10^{%L}'\n";
-  if (fig.log_y) gp << "set logscale y\nset format y '10^{%L}'\n";
+  if (fig.log_x) gp << "set logscale x\n" << log_tics("x", x_min, x_max);
+  if (fig.log_y) gp << "set logscale y\n" << log_tics("y", y_min, y_max);
+  // Axes end at the data (plus the offsets below), not at the next decade.
+  gp << "set autoscale fix\n";
   // A single x value (one rate) would give gnuplot an empty x range.
   if (x_min == x_max) {
     double lo = fig.log_x ? x_min / 2 : x_min - std::max(1.0, std::abs(x_min)) * 0.5;
