@@ -8,10 +8,11 @@
 // resumed job gives the same bits.
 //
 // Errors: samples spaced by analysis_strain are treated as independent
-// (n_eff = number of samples); the spacing default (0.2) is several times the
-// strain over which contacts renew at the rates of interest. Functions carry
-// the standard error of the mean over samples, or, from a single sample, the
-// spread over horizontal bands of the box (docs/analysis.md).
+// (n_eff = number of samples; we do not estimate their autocorrelation).
+// Functions carry the standard error of the mean over samples, or, from a
+// single sample, the spread over horizontal bands of the box. xi_v and
+// xi_omega are fitted once, on the sample-averaged C(x) with those errors;
+// the integral lengths are averaged over samples (docs/analysis.md).
 
 #include <map>
 #include <string>
@@ -56,11 +57,18 @@ class MicrostructureAccumulator {
   // single-sample errors of the first sample (used when only one exists).
   struct FunctionSums {
     std::vector<double> x, sum, sum2, err_first;
-    int n = 0;
+    std::vector<double> samples;  // per bin: samples in which it held pairs
+    std::vector<double> count;    // per bin: pairs (or particles) over all samples
+    double bin_width = 0.0;
   };
   std::map<std::string, FunctionSums> functions_;
+  std::map<std::string, std::string> notes_;
   bool has_last_ = false;
   Configuration last_;
+
+  void add_scalar(const std::string& name, double v) { series_[name].push_back(v); }
+  void add_function(const std::string& name, const std::vector<double>& x, const std::vector<double>& value,
+                    const std::vector<double>& err, const std::vector<double>& count);
 };
 
 // Writes PREFIX.xyz (extended XYZ, docs/analysis.md), PREFIX.contacts.dat
