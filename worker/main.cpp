@@ -2,11 +2,12 @@
 // only parses its options and calls a function from its own library.
 #include <CLI/CLI.hpp>
 
+#include "worker/process/worker_process.h"
 #include "worker/run/run_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"rheosweep-worker: shears a packing of frictional soft disks to steady state"};
-  app.require_subcommand(1);
+  app.require_subcommand(0, 1);
 
   // run: one job without a scheduler (worker/run/run_command.h).
   rheo::RunCommandOptions run;
@@ -26,6 +27,17 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("job", validate_path, "job file (JSON)")->required();
   validate_cmd->add_option("--set", validate_sets, "override a job field before validating");
 
+  // --connect: a worker that dials a scheduler (worker/process/worker_process.h).
+  rheo::WorkerOptions connect;
+  double idle_exit = -1;
+  app.add_option("--connect", connect.endpoint, "scheduler endpoint: tcp://HOST:PORT or ipc://PATH");
+  app.add_option("--checkpoint-interval", connect.checkpoint_interval_s, "seconds between checkpoints (default 60)");
+  app.add_option("--idle-exit", idle_exit, "exit after this many seconds with no job (default: never)");
+  app.add_option("--server-key", connect.server_key_file, "CURVE: the scheduler's public key file (PREFIX.pub)");
+  app.add_option("--key", connect.key_file, "CURVE: this worker's secret key file (PREFIX.key)");
+  app.add_option("--worker-id", connect.worker_id, "name in the scheduler's log (default host-pid-random)");
+  app.add_option("--spool", connect.spool_dir, "keep undelivered results in this directory");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -36,5 +48,10 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return rheo::run_command(run);
   if (*validate_cmd) return rheo::validate_command(validate_path, validate_sets);
+  if (!connect.endpoint.empty()) {
+    if (idle_exit >= 0) connect.idle_exit_s = idle_exit;
+    return rheo::connect_command(connect);
+  }
+  std::cerr << "rheosweep-worker: give a subcommand (run, validate) or --connect ENDPOINT\n";
   return 2;
 }

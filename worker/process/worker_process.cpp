@@ -383,6 +383,11 @@ int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobE
   }
 }
 
+int connect_command(const WorkerOptions& options) {
+  const auto& stop = install_stop_signals();
+  return run_worker(options, stop);
+}
+
 const std::atomic<bool>& install_stop_signals() {
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;

@@ -52,4 +52,8 @@ int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobE
 // SIGTERM and SIGINT set the returned flag (async-signal-safe).
 const std::atomic<bool>& install_stop_signals();
 
+// `rheosweep-worker --connect ENDPOINT ...`: installs the stop signals, logs
+// to stderr and runs the worker with rheo::run_job.
+int connect_command(const WorkerOptions& options);
+
 }  // namespace rheo
