@@ -40,4 +40,8 @@ echo "rheosweep-workers: array task ${SLURM_ARRAY_JOB_ID:-?}_${SLURM_ARRAY_TASK_
      "on $(hostname -s), ${SLURM_NTASKS:-1} worker(s) -> $RHEO_ENDPOINT"
 # srun forwards the time-limit SIGTERM and scancel's to every worker; --kill-
 # on-bad-exit=0 keeps the other workers running when one exits non-zero.
-exec srun --kill-on-bad-exit=0 --cpus-per-task="${SLURM_CPUS_PER_TASK:-1}" "$worker" "${args[@]}"
+# Each worker is named after its array task and rank, so the scheduler's log
+# and `rheosweep status` say which Slurm task holds which job.
+exec srun --kill-on-bad-exit=0 --cpus-per-task="${SLURM_CPUS_PER_TASK:-1}" \
+  bash -c 'exec "$0" --worker-id "slurm-${SLURM_ARRAY_JOB_ID:-$SLURM_JOB_ID}_${SLURM_ARRAY_TASK_ID:-0}.${SLURM_PROCID:-0}@$(hostname -s)" "$@"' \
+  "$worker" "${args[@]}"
