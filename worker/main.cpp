@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include "worker/process/worker_process.h"
+#include "worker/run/analyze_command.h"
 #include "worker/run/run_command.h"
 
 int main(int argc, char** argv) {
@@ -38,6 +39,14 @@ int main(int argc, char** argv) {
   app.add_option("--worker-id", connect.worker_id, "name in the scheduler's log (default host-pid-random)");
   app.add_option("--spool", connect.spool_dir, "keep undelivered results in this directory");
 
+  // analyze: microstructure groups on one XYZ file (worker/run/analyze_command.h).
+  rheo::AnalyzeOptions analyze;
+  CLI::App* analyze_cmd = app.add_subcommand("analyze", "Analyse one configuration file (extended XYZ); JSON on stdout");
+  analyze_cmd->add_option("file", analyze.path, "configuration (extended XYZ, docs/analysis.md)")->required();
+  analyze_cmd->add_option("--observables", analyze.observables, "groups: correlations,connectivity,loops,snapshot")
+      ->delimiter(',');
+  analyze_cmd->add_option("--snapshot-prefix", analyze.snapshot_prefix, "snapshot files PREFIX.{xyz,png,svg}");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -48,6 +57,7 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return rheo::run_command(run);
   if (*validate_cmd) return rheo::validate_command(validate_path, validate_sets);
+  if (*analyze_cmd) return rheo::analyze_command(analyze, std::cout, std::cerr);
   if (!connect.endpoint.empty()) {
     if (idle_exit >= 0) connect.idle_exit_s = idle_exit;
     return rheo::connect_command(connect);
