@@ -34,7 +34,8 @@ Db::Db(const std::string& path, int busy_timeout_ms) {
   }
   sqlite3_busy_timeout(db_, busy_timeout_ms);
   sqlite3_extended_result_codes(db_, 1);
-  exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON;");
+  // 32 MiB of page cache: a 100 000-job submit keeps its indexes in memory.
+  exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON; PRAGMA cache_size=-32768;");
 }
 
 Db::~Db() { sqlite3_close_v2(db_); }

@@ -32,13 +32,19 @@ CREATE TABLE jobs (
   created        REAL NOT NULL,
   updated        REAL NOT NULL
 );
--- The queue, in lease order: older sweeps first, then higher rates, lower phi.
-CREATE INDEX jobs_queue ON jobs (sweep_id, rate DESC, phi, id) WHERE state = 'queued';
+-- The queue, in lease order for state = 'queued': older sweeps first, then
+-- higher rates, lower phi. The same index answers counts by state.
+CREATE INDEX jobs_queue ON jobs (state, sweep_id, rate DESC, phi, id);
+-- Counts by state of one sweep's own jobs, without visiting the rows.
+CREATE INDEX jobs_by_sweep ON jobs (sweep_id, state);
 CREATE INDEX jobs_running ON jobs (lease_deadline) WHERE state = 'running';
-CREATE INDEX jobs_state ON jobs (state);
+-- Which sweeps a job belongs to. linked = 1 when the job was first submitted
+-- by another sweep (jobs.sweep_id != sweep_id): status of a sweep counts its
+-- own jobs from jobs_by_sweep and only the linked ones by a join.
 CREATE TABLE sweep_jobs (
   sweep_id INTEGER NOT NULL REFERENCES sweeps(id),
   job_id   TEXT NOT NULL REFERENCES jobs(id),
+  linked   INTEGER NOT NULL DEFAULT 0,
   PRIMARY KEY (sweep_id, job_id)
 ) WITHOUT ROWID;
 CREATE INDEX sweep_jobs_by_job ON sweep_jobs (job_id);

@@ -163,7 +163,9 @@ SubmitCounts Store::submit(const std::string& sweep, const std::vector<json>& sp
   auto insert = db_->prepare(
       "INSERT OR IGNORE INTO jobs (id, sweep_id, phi, rate, spec, state, strain_target, created, updated) "
       "VALUES (?, ?, ?, ?, ?, 'queued', ?, ?, ?)");
-  auto link = db_->prepare("INSERT OR IGNORE INTO sweep_jobs (sweep_id, job_id) VALUES (?, ?)");
+  auto link = db_->prepare(
+      "INSERT OR IGNORE INTO sweep_jobs (sweep_id, job_id, linked) "
+      "SELECT ?1, ?2, sweep_id != ?1 FROM jobs WHERE id = ?2");
   for (const JobIdentity& j : jobs) {
     insert.reset();
     insert.bind(1, j.id).bind(2, sid).bind(3, j.full.at("phi").get<double>()).bind(4, j.full.at("rate").get<double>());
@@ -429,7 +431,7 @@ std::vector<Requeued> Store::resume(const std::optional<std::string>& sweep, boo
   std::string sql = std::string("SELECT ") + kRequeueColumns +
                     " FROM jobs j WHERE (j.state = 'cancelled' OR (j.state = 'running' AND (? OR "
                     "j.lease_deadline < ?)))";
-  if (sweep) sql += " AND j.id IN (SELECT job_id FROM sweep_jobs WHERE sweep_id = ?)";
+  if (sweep) sql += " AND EXISTS (SELECT 1 FROM sweep_jobs sj WHERE sj.sweep_id = ? AND sj.job_id = j.id)";
   auto sel = db_->prepare(sql);
   sel.bind(1, include_live_leases ? 1 : 0).bind(2, t);
   if (sweep) sel.bind(3, require_sweep(*db_, *sweep));
@@ -550,17 +552,20 @@ StatusReport Store::status(const std::optional<std::string>& sweep, std::size_t 
   db_->exec("BEGIN");
   try {
     {
-      auto q = sid ? db_->prepare("SELECT j.state, count(*) FROM sweep_jobs sj JOIN jobs j ON j.id = sj.job_id "
-                                  "WHERE sj.sweep_id = ? GROUP BY j.state")
+      // A sweep's own jobs from the index jobs_by_sweep, plus the few it
+      // shares with an older sweep (sweep_jobs.linked) by a join.
+      auto q = sid ? db_->prepare("SELECT state, count(*) FROM jobs WHERE sweep_id = ?1 GROUP BY state "
+                                  "UNION ALL SELECT j.state, count(*) FROM sweep_jobs sj JOIN jobs j "
+                                  "ON j.id = sj.job_id WHERE sj.sweep_id = ?1 AND sj.linked = 1 GROUP BY j.state")
                    : db_->prepare("SELECT state, count(*) FROM jobs GROUP BY state");
       if (sid) q.bind(1, *sid);
-      while (q.step()) rep.counts[job_state_from_string(q.text(0))] = q.int64(1);
+      while (q.step()) rep.counts[job_state_from_string(q.text(0))] += q.int64(1);
     }
     rep.running_total = rep.counts[JobState::running];
     {
       std::string sql = std::string("SELECT ") + kJobColumns +
                         " FROM jobs j JOIN sweeps s ON s.id = j.sweep_id WHERE j.state = 'running'";
-      if (sid) sql += " AND j.id IN (SELECT job_id FROM sweep_jobs WHERE sweep_id = ?)";
+      if (sid) sql += " AND EXISTS (SELECT 1 FROM sweep_jobs sj WHERE sj.sweep_id = ? AND sj.job_id = j.id)";
       sql += " ORDER BY j.lease_deadline LIMIT ?";
       auto q = db_->prepare(sql);
       int k = 1;

@@ -1,0 +1,99 @@
+// Schema versions (scheduler/sqlite_schema.h): a new file is at the current
+// version in WAL mode; a file written at version 1 opens, migrates to the
+// current version with its data intact and the new columns backfilled from
+// the stored result JSON; a file from a newer binary is refused.
+#include <catch2/catch.hpp>
+
+#include "scheduler/job_identity.h"
+#include "scheduler/sqlite_db.h"
+#include "scheduler/sqlite_schema.h"
+#include "test_store_fixture.h"
+
+using nlohmann::json;
+using namespace rheo;
+using rheo::test::small_job;
+using rheo::test::TempDir;
+
+TEST_CASE("a new file is at the current schema version, in WAL mode", "[store][schema]") {
+  TempDir dir;
+  { Store s(dir.file("s.db")); }
+  Db db(dir.file("s.db"));
+  CHECK(db.user_version() == kSchemaVersion);
+  auto q = db.prepare("PRAGMA journal_mode");
+  REQUIRE(q.step());
+  CHECK(q.text(0) == "wal");
+  // The migration steps go 1, 2, ... with no gap up to the current version.
+  for (std::size_t k = 0; k < migrations().size(); ++k) CHECK(migrations()[k].to_version == int(k) + 1);
+  CHECK(migrations().back().to_version == kSchemaVersion);
+}
+
+TEST_CASE("a version-1 file migrates with its jobs and results intact", "[store][schema]") {
+  TempDir dir;
+  const std::string path = dir.file("v1.db");
+  const json spec = small_job(0.78, 1e-4);
+  const JobIdentity id = job_identity(spec);
+  // A result as version 1 stored it: the JSON, and only the v1 columns.
+  Result r;
+  r.status = Status::converged;
+  r.strain = 2.0;
+  r.steps = 10;
+  r.job = job_from_json(spec);
+  r.observables["sigma"] = {2e-4, 4e-6, 30};
+  r.observables["closure"] = {0.001, 0.002, 30};
+  r.observables["gamma_fric"] = {5e-9, 1e-10, 30};
+  const std::string result = result_to_json(r).dump();
+  {
+    Db db(path);
+    migrate(db, 1);
+    REQUIRE(db.user_version() == 1);
+    db.exec("INSERT INTO sweeps (name, created) VALUES ('old', 1.0)");
+    db.prepare("INSERT INTO jobs (id, sweep_id, phi, rate, spec, state, attempt, created, updated) "
+               "VALUES (?, 1, 0.78, 1e-4, ?, 'done', 1, 1.0, 2.0)")
+        .bind(1, id.id)
+        .bind(2, id.full.dump())
+        .run();
+    db.prepare("INSERT INTO sweep_jobs (sweep_id, job_id) VALUES (1, ?)").bind(1, id.id).run();
+    db.prepare("INSERT INTO results (job_id, attempt, json, status, strain, steps, wall_s, target_met, "
+               "sigma, sigma_err, stored) VALUES (?, 1, ?, 'converged', 2.0, 10, 0.5, 1, 2e-4, 4e-6, 2.0)")
+        .bind(1, id.id)
+        .bind(2, result)
+        .run();
+    // The v1 results table has no closure column yet.
+    CHECK_THROWS_AS(db.prepare("SELECT closure FROM results"), StoreError);
+  }
+
+  ManualClock clock(10.0);
+  Store s(path, &clock);
+  {
+    Db db(path);
+    CHECK(db.user_version() == kSchemaVersion);
+  }
+  const auto rows = s.results({});
+  REQUIRE(rows.size() == 1);
+  CHECK(rows[0].sweep == "old");
+  CHECK(rows[0].state == JobState::done);
+  CHECK(rows[0].observables.at("sigma").first == 2e-4);
+  // Backfilled by migration 2 from the stored JSON:
+  CHECK(rows[0].observables.at("closure").first == 0.001);
+  CHECK(rows[0].observables.at("closure").second == 0.002);
+  CHECK(rows[0].observables.at("gamma_fric").first == 5e-9);
+  // The migrated store works: the same job is recognised, a new one is added.
+  const SubmitCounts c = s.submit("old", {spec, small_job(0.79, 1e-4)});
+  CHECK(c.existing == 1);
+  CHECK(c.added == 1);
+  const auto l = s.lease_next("w", 30.0);
+  REQUIRE(l);
+  CHECK(l->spec.at("phi") == 0.79);
+}
+
+TEST_CASE("migrating twice is a no-op, and a newer file is refused", "[store][schema]") {
+  TempDir dir;
+  const std::string path = dir.file("s.db");
+  { Store s(path); }
+  { Store s(path); }  // already current
+  {
+    Db db(path);
+    db.set_user_version(kSchemaVersion + 1);
+  }
+  CHECK_THROWS_WITH(Store(path), Catch::Contains("newer than this rheosweep"));
+}
