@@ -1,0 +1,226 @@
+#include "scheduler/run_embedded.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+#include <thread>
+
+#include <spdlog/sinks/basic_file_sink.h>
+#include <spdlog/spdlog.h>
+#include <zmq.hpp>
+
+#include "common/job_json.h"
+#include "scheduler/broker.h"
+#include "scheduler/run_progress.h"
+#include "scheduler/store.h"
+#include "worker/process/worker_process.h"
+
+extern char** environ;
+
+namespace rheo {
+
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+
+std::string find_worker_binary(const std::string& configured) {
+  if (!configured.empty()) return fs::exists(configured) ? configured : std::string();
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  for (const fs::path& p : {self.parent_path() / "rheosweep-worker",
+                            self.parent_path().parent_path() / "worker" / "rheosweep-worker"})
+    if (fs::exists(p)) return p.string();
+  return {};
+}
+
+namespace {
+
+// A private directory for the ipc socket and the workers' logs.
+struct RunDir {
+  fs::path path;
+  RunDir() {
+    std::string tmpl = (fs::temp_directory_path() / "rheosweep-run-XXXXXX").string();
+    if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory");
+    path = tmpl;
+  }
+  ~RunDir() {
+    std::error_code ec;
+    if (!keep) fs::remove_all(path, ec);
+  }
+  bool keep = false;
+};
+
+pid_t spawn_worker(const std::string& binary, const std::string& endpoint, const RunOptions& o, int k,
+                   const fs::path& log) {
+  std::vector<std::string> args = {binary, "--connect", endpoint, "--checkpoint-interval",
+                                   std::to_string(o.checkpoint_interval_s), "--worker-id",
+                                   "run-" + std::to_string(getpid()) + "-" + std::to_string(k)};
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_addopen(&fa, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  // Own process group: a terminal's Ctrl-C reaches us, and we stop the
+  // workers in order (checkpoint, hand back) while the broker still listens.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, binary.c_str(), &fa, &attr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  posix_spawnattr_destroy(&attr);
+  return rc == 0 ? pid : -1;
+}
+
+// Sends SIGTERM to every live worker and waits up to `grace` for them.
+void stop_workers(std::vector<pid_t>& pids, std::chrono::milliseconds grace) {
+  for (pid_t p : pids)
+    if (p > 0) kill(p, SIGTERM);
+  const auto until = std::chrono::steady_clock::now() + grace;
+  for (pid_t& p : pids) {
+    while (p > 0) {
+      int status = 0;
+      const pid_t r = waitpid(p, &status, WNOHANG);
+      if (r == p || r < 0) {
+        p = -1;
+        break;
+      }
+      if (std::chrono::steady_clock::now() > until) {
+        kill(p, SIGKILL);
+        waitpid(p, &status, 0);
+        p = -1;
+        break;
+      }
+      std::this_thread::sleep_for(20ms);
+    }
+  }
+}
+
+int live_workers(std::vector<pid_t>& pids) {
+  int n = 0;
+  for (pid_t& p : pids) {
+    if (p <= 0) continue;
+    int status = 0;
+    if (waitpid(p, &status, WNOHANG) == p) p = -1;
+    else ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+int run_embedded(const RunOptions& o) {
+  if (o.sweep.empty()) {
+    std::cerr << "--sweep: a sweep name is required\n";
+    return 2;
+  }
+  if (o.workers < 0 || o.workers > 4096) {
+    std::cerr << "--workers: must be in [0, 4096] (0: one per core) (got " << o.workers << ")\n";
+    return 2;
+  }
+  if (!(o.checkpoint_interval_s > 0)) {
+    std::cerr << "--checkpoint-interval: must be > 0 seconds (got " << o.checkpoint_interval_s << ")\n";
+    return 2;
+  }
+  const std::string binary = find_worker_binary(o.worker_binary);
+  if (binary.empty()) {
+    std::cerr << "rheosweep-worker not found next to rheosweep or in ../worker/ (give --worker-binary PATH)\n";
+    return 1;
+  }
+  const int k = o.workers > 0 ? o.workers : std::max(1u, std::thread::hardware_concurrency());
+
+  RunDir dir;
+  // The broker's log goes to a file: the terminal shows progress instead.
+  auto previous_logger = spdlog::default_logger();
+  auto file_logger = std::make_shared<spdlog::logger>(
+      "run", std::make_shared<spdlog::sinks::basic_file_sink_mt>((dir.path / "scheduler.log").string()));
+  file_logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(file_logger);
+  struct RestoreLogger {
+    std::shared_ptr<spdlog::logger> l;
+    ~RestoreLogger() { spdlog::set_default_logger(l); }
+  } restore{previous_logger};
+
+  std::optional<Store> store;
+  try {
+    store.emplace(o.db);
+    if (!o.specs.empty()) {
+      const auto c = store->submit(o.sweep, o.specs);
+      std::cout << "sweep " << o.sweep << ": " << c.added << " new jobs, " << c.existing << " already in " << o.db
+                << "\n";
+    } else if (!store->has_sweep(o.sweep)) {
+      std::cerr << "--sweep " << o.sweep << ": no such sweep in " << o.db << " and no grid given\n";
+      return 2;
+    }
+    // Nobody else works on this file in embedded mode: jobs left running by
+    // an earlier, interrupted run are re-queued with their checkpoints.
+    const auto requeued = store->resume(o.sweep, /*include_live_leases=*/true);
+    if (!requeued.empty()) std::cout << "resuming " << requeued.size() << " interrupted jobs\n";
+  } catch (const JobError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const StoreError& e) {
+    std::cerr << "--db " << o.db << ": " << e.what() << "\n";
+    return 2;
+  }
+
+  const auto& stop = install_stop_signals();
+  zmq::context_t ctx;
+  BrokerOptions bo;
+  bo.bind = "ipc://" + (dir.path / "broker.ipc").string();
+  bo.policy.lease_s = o.lease_s;
+  Store broker_store(o.db);
+  Broker broker(broker_store, ctx, bo);
+  std::atomic<bool> broker_stop{false};
+  std::thread broker_thread([&] { broker.run(broker_stop); });
+
+  std::vector<pid_t> pids;
+  for (int w = 0; w < k; ++w)
+    pids.push_back(spawn_worker(binary, broker.endpoint(), o, w, dir.path / ("worker-" + std::to_string(w) + ".log")));
+
+  ProgressView view(std::cout, o.tty ? *o.tty : isatty(STDOUT_FILENO) == 1);
+  int code = 0;
+  for (;;) {
+    const StatusReport rep = store->status(o.sweep, 50);
+    view.show(rep);
+    const auto left = rep.counts.at(JobState::queued) + rep.counts.at(JobState::running);
+    if (left == 0) break;
+    if (stop) {
+      code = 130;
+      break;
+    }
+    if (live_workers(pids) == 0) {
+      dir.keep = true;
+      std::cerr << "all workers exited; logs in " << dir.path.string() << "\n";
+      code = 1;
+      break;
+    }
+    std::this_thread::sleep_for(250ms);
+  }
+  // Workers checkpoint and hand back their jobs while the broker listens.
+  stop_workers(pids, 15s);
+  broker_stop = true;
+  broker_thread.join();
+  view.finish(store->status(o.sweep, 50));
+  if (code == 130) {
+    std::cout << "interrupted: running jobs were checkpointed and handed back; run the same command to resume\n";
+    return code;
+  }
+  print_results_table(std::cout, *store, o.sweep);
+  return code;
+}
+
+}  // namespace rheo
