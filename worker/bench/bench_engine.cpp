@@ -1,0 +1,85 @@
+// Engine speed in particle-steps per second (issue 2 "Speed";
+// docs/performance.md "Engine speed"). For each N: prepare a packing at
+// phi = 0.80 (FIRE), shear it at rate 1e-4 with dt = 0.05, mu = 1 (the
+// paper's model, drag and all) for a warm-up, then time `--steps` steps
+// `--repeats` times and print the median, once with no measurement and once
+// with measure() every 0.01 strain (2000 steps at these settings).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "common/job_spec.h"
+#include "worker/engine/simulation.h"
+#include "worker/engine/simulation_impl.h"
+
+using namespace rheo;
+using namespace rheo::engine;
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t k = v.size() / 2;
+  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rheosweep engine benchmark: particle-steps per second"};
+  std::vector<int> sizes = {2500, 10000};
+  int repeats = 5, steps = 4000, warmup = 4000;
+  double phi = 0.80, rate = 1e-4, dt = 0.05, mu = 1.0, sample_strain = 0.01;
+  app.add_option("--n", sizes, "particle counts")->capture_default_str();
+  app.add_option("--repeats", repeats, "timed repeats per case (median reported)")->capture_default_str();
+  app.add_option("--steps", steps, "steps per timed repeat")->capture_default_str();
+  app.add_option("--warmup", warmup, "steps before timing")->capture_default_str();
+  app.add_option("--phi", phi)->capture_default_str();
+  app.add_option("--rate", rate)->capture_default_str();
+  app.add_option("--dt", dt)->capture_default_str();
+  app.add_option("--mu", mu)->capture_default_str();
+  CLI11_PARSE(app, argc, argv);
+
+  std::printf("%8s %10s %14s %14s %8s %8s %8s\n", "N", "measure", "median ps/s", "min..max", "pairs/N", "z", "builds");
+  for (int n : sizes) {
+    JobSpec job;
+    job.n = n;
+    job.phi = phi;
+    job.rate = rate;
+    job.model.mu = mu;
+    job.numerics.dt = dt;
+    const auto t_prep = std::chrono::steady_clock::now();
+    Simulation sim = Simulation::prepare(job);
+    const double prep_s = seconds_since(t_prep);
+    sim.run(warmup);
+    const int measure_every = static_cast<int>(sample_strain / (rate * dt) + 0.5);
+    for (bool with_measure : {false, true}) {
+      std::vector<double> rates;
+      const auto builds0 = sim.internals().nl.builds();
+      double sink = 0.0;
+      for (int r = 0; r < repeats; ++r) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int s = 0; s < steps; ++s) {
+          sim.step();
+          if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
+        }
+        rates.push_back(static_cast<double>(n) * steps / seconds_since(t0));
+      }
+      const auto m = sim.measure();
+      std::printf("%8d %10s %14.3e %7.2e..%7.2e %8.2f %8.2f %8lld%s\n", n, with_measure ? "0.01" : "off",
+                  median(rates), *std::min_element(rates.begin(), rates.end()),
+                  *std::max_element(rates.begin(), rates.end()),
+                  static_cast<double>(sim.internals().nl.pairs()) / n, 2.0 * m.n_contacts / n,
+                  static_cast<long long>(sim.internals().nl.builds() - builds0), sink == 12345.0 ? "!" : "");
+    }
+    std::printf("# N=%d: preparation (FIRE) %.2f s\n", n, prep_s);
+  }
+  return 0;
+}
