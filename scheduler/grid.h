@@ -1,0 +1,58 @@
+#pragma once
+// The grid syntax of `rheosweep submit` and `rheosweep run` (docs/store.md):
+//   list       0.78,0.79          the values as written
+//   range      0.76:0.80:0.01     start:stop:step, inclusive; value k is
+//                                 start + k*step rounded to 12 significant
+//                                 digits, so 0.76 + 4*0.01 is 0.8, not
+//                                 0.8000000000000000444
+//   log range  1e-6:1e-3:7log     7 points log-spaced from start to stop,
+//                                 both included (rounded the same way)
+// and a grid file (JSON) with the same meaning:
+//   {"sweep": "NAME", "phi": [0.78, 0.79] or "0.76:0.80:0.01",
+//    "rate": "1e-6:1e-3:7log", "set": {"run.strain_max": 3, ...}}
+// Bad syntax throws GridError with one line naming the field.
+
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+namespace rheo {
+
+struct GridError : std::invalid_argument {
+  using std::invalid_argument::invalid_argument;
+};
+
+// Parses one axis; `field` names it in errors ("--phi", "grid.rate").
+std::vector<double> parse_axis(const std::string& field, const std::string& text);
+
+// The same from JSON: a string in the syntax above, a number, or a list of
+// numbers.
+std::vector<double> axis_from_json(const std::string& field, const nlohmann::json& value);
+
+// x rounded to 12 significant digits (the grid's arithmetic).
+double round12(double x);
+
+// What a user asked for on the command line and/or in a grid file. Command
+// line values override the file's; --set assignments apply after the file's
+// "set".
+struct GridArgs {
+  std::optional<std::string> grid_file;
+  std::optional<std::string> sweep;
+  std::optional<std::string> phi, rate;
+  std::vector<std::string> set;  // key=value, dotted keys (common/job_json.h)
+};
+
+struct SweepRequest {
+  std::string sweep;
+  std::vector<double> phi, rate;
+  std::vector<nlohmann::json> specs;  // phi-major, then rate; not yet validated as jobs
+};
+
+// Throws GridError for the grid, JobError (common/job_json.h) for a malformed
+// --set. The specs are validated later, by the store's submit.
+SweepRequest build_sweep(const GridArgs& args);
+
+}  // namespace rheo
