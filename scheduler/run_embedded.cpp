@@ -223,4 +223,19 @@ int run_embedded(const RunOptions& o) {
   return code;
 }
 
+int run_command(const GridArgs& grid, RunOptions options) {
+  try {
+    SweepRequest req = build_sweep(grid);
+    options.sweep = req.sweep;
+    options.specs = std::move(req.specs);
+  } catch (const GridError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  } catch (const JobError& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
+  return run_embedded(options);
+}
+
 }  // namespace rheo

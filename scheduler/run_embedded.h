@@ -17,6 +17,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scheduler/grid.h"
+
 namespace rheo {
 
 struct RunOptions {
@@ -39,5 +41,9 @@ std::string find_worker_binary(const std::string& configured);
 // they are in the table), 130 when interrupted, 2 on bad input, 1 when the
 // workers could not run.
 int run_embedded(const RunOptions& options);
+
+// The command: expands the grid (scheduler/grid.h; a bad grid or --set is a
+// one-line reason and exit 2), then run_embedded.
+int run_command(const GridArgs& grid, RunOptions options);
 
 }  // namespace rheo
