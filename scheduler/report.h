@@ -55,7 +55,9 @@ Summary write_report(const std::string& sweep, const std::vector<Point>& points,
 // `rheosweep report --sweep NAME --out DIR [--db FILE]` (report_command.cpp):
 // opens the store (the file must exist), loads, writes, prints one line per
 // figure (written or skipped, and why) and the index path. Returns the exit
-// status: 0, or 1 with a one-line reason on stderr.
+// status (as every rheosweep command): 0 done; 2 bad input (no such DB file,
+// unknown sweep), 1 failure (a file not written, gnuplot failed), each with a
+// one-line reason on stderr.
 int run_report_command(const std::string& db_path, const std::string& sweep, const std::string& out_dir,
                        const Options& options = {});
 

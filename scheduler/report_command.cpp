@@ -14,7 +14,7 @@ int run_report_command(const std::string& db_path, const std::string& sweep, con
     // say so instead of reporting an empty store.
     if (!std::filesystem::exists(db_path)) {
       std::cerr << "rheosweep report: --db: no such file " << db_path << "\n";
-      return 1;
+      return 2;
     }
     Options options = options_in;
     if (options.db_label.empty()) options.db_label = db_path;
@@ -22,6 +22,10 @@ int run_report_command(const std::string& db_path, const std::string& sweep, con
     std::size_t unreadable = 0;
     {
       Store store(db_path);
+      if (!store.has_sweep(sweep)) {
+        std::cerr << "rheosweep report: --sweep: no sweep named '" << sweep << "' in " << db_path << "\n";
+        return 2;
+      }
       points = load_points(store, sweep, &unreadable);
     }
     Summary s = write_report(sweep, points, out_dir, options);
