@@ -1,5 +1,9 @@
 #include "worker/process/job_thread.h"
 
+#include <unistd.h>
+
+#include <cstdint>
+
 namespace rheo {
 
 namespace {
@@ -26,7 +30,8 @@ msg::Progress to_message(const Progress& p) {
 }
 
 JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
-                     double progress_interval_s) {
+                     double progress_interval_s, int wake_fd)
+    : wake_fd_(wake_fd) {
   thread_ = std::thread([this, executor = std::move(executor), spec = std::move(spec), resume = std::move(resume),
                          checkpoint_interval_s, progress_interval_s] {
     RunHooks hooks;
@@ -48,6 +53,7 @@ JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> res
       posted_.finished = std::move(f);
     }
     done_ = true;
+    wake();
   });
 }
 
@@ -65,6 +71,14 @@ void JobThread::post_checkpoint(const Blob& b, const Progress& p) {
   std::lock_guard<std::mutex> lock(mutex_);
   posted_.progress = to_message(p);
   posted_.checkpoints.emplace_back(b, to_message(p));
+  wake();
+}
+
+void JobThread::wake() {
+  if (wake_fd_ < 0) return;
+  const std::uint64_t one = 1;
+  // An eventfd write of 8 bytes cannot be short; a full counter cannot happen.
+  [[maybe_unused]] const auto n = ::write(wake_fd_, &one, sizeof one);
 }
 
 JobThread::Posted JobThread::take() {

@@ -28,8 +28,10 @@ class JobThread {
     std::optional<Finished> finished;                         // after every checkpoint
   };
 
+  // `wake_fd` (an eventfd, or -1) is written whenever a checkpoint or the
+  // end is posted, so the socket thread's poll returns at once.
   JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
-            double progress_interval_s);
+            double progress_interval_s, int wake_fd = -1);
   ~JobThread();  // asks the runner to stop and waits
   JobThread(const JobThread&) = delete;
   JobThread& operator=(const JobThread&) = delete;
@@ -43,7 +45,9 @@ class JobThread {
  private:
   void post_progress(const Progress& p);
   void post_checkpoint(const Blob& b, const Progress& p);
+  void wake();
 
+  int wake_fd_ = -1;
   std::atomic<bool> stop_{false}, done_{false};
   std::mutex mutex_;
   Posted posted_;

@@ -9,6 +9,7 @@
 #include <sstream>
 #include <thread>
 
+#include <sys/eventfd.h>
 #include <unistd.h>
 
 #include <spdlog/spdlog.h>
@@ -61,7 +62,7 @@ struct Pending {
 class Session {
  public:
   Session(const WorkerOptions& o, const std::atomic<bool>& stop, JobExecutor exec)
-      : opt_(o), stop_(stop), exec_(std::move(exec)), ctx_(1) {
+      : opt_(o), stop_(stop), exec_(std::move(exec)), ctx_(1), wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
     worker_id_ = opt_.worker_id.empty() ? default_worker_id() : opt_.worker_id;
     if (!opt_.server_key_file.empty()) {
       server_key_ = curve::read_key_file(opt_.server_key_file);
@@ -69,6 +70,11 @@ class Session {
       public_key_ = curve::public_from_secret(secret_key_);
     }
     load_spool();
+  }
+
+  ~Session() {
+    job_.reset();  // joins before the eventfd goes
+    if (wake_fd_ >= 0) ::close(wake_fd_);
   }
 
   int run() {
@@ -120,17 +126,19 @@ class Session {
   }
 
   void poll_socket() {
-    if (!sock_) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-      return;
-    }
-    zmq::pollitem_t item{sock_->handle(), 0, ZMQ_POLLIN, 0};
+    // The job thread's eventfd wakes the poll when it posts a checkpoint or
+    // ends; the timeout bounds how late a signal or deadline is noticed.
+    zmq::pollitem_t items[2] = {{nullptr, wake_fd_, ZMQ_POLLIN, 0}, {sock_ ? sock_->handle() : nullptr, 0, ZMQ_POLLIN, 0}};
     try {
-      zmq::poll(&item, 1, std::chrono::milliseconds(20));
+      zmq::poll(items, sock_ ? 2 : 1, std::chrono::milliseconds(20));
     } catch (const zmq::error_t&) {
       return;  // EINTR: the signal flag is looked at below
     }
-    if (!(item.revents & ZMQ_POLLIN)) return;
+    if (items[0].revents & ZMQ_POLLIN) {
+      std::uint64_t count;
+      [[maybe_unused]] const auto n = ::read(wake_fd_, &count, sizeof count);
+    }
+    if (!sock_ || !(items[1].revents & ZMQ_POLLIN)) return;
     while (auto got = wire::receive(*sock_, /*router=*/false)) {
       if (auto* bad = std::get_if<wire::Malformed>(&*got)) {
         spdlog::warn("worker {}: dropped message from scheduler: {}", worker_id_, bad->reason);
@@ -180,7 +188,8 @@ class Session {
     spdlog::info("worker {}: job {} attempt {} (phi {}, rate {}){}{}", worker_id_, j.ref.job_id, j.ref.attempt,
                  j.spec.phi, j.spec.rate, blob ? ", resuming from checkpoint" : "",
                  j.note.empty() ? "" : ", " + j.note);
-    job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s);
+    job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s,
+                                       wake_fd_);
     if (stopping_) job_->request_stop();
   }
 
@@ -345,6 +354,7 @@ class Session {
   JobExecutor exec_;
   zmq::context_t ctx_;
   std::unique_ptr<zmq::socket_t> sock_;
+  int wake_fd_;
   std::string worker_id_, server_key_, public_key_, secret_key_;
   steady::time_point last_heard_, next_beat_, reconnect_at_, idle_since_, stop_deadline_;
   std::chrono::milliseconds backoff_ = P::kReconnectInitial;
