@@ -15,7 +15,7 @@ namespace {
 class BandAccumulator {
  public:
   BandAccumulator(const Configuration& c, const std::vector<double>& f, int nbins, double width, int bands)
-      : f_(f), nbins_(nbins), width_(width), bands_(std::max(1, bands)), band_(c.size()),
+      : f_(f), nbins_(nbins), width_(width), inv_width_(1.0 / width), bands_(std::max(1, bands)), band_(c.size()),
         sum_(bands_ * nbins, 0.0), cnt_(bands_ * nbins, 0.0), self_(bands_, 0.0), nself_(bands_, 0.0) {
     if (static_cast<int>(f.size()) != c.size())
       throw std::invalid_argument("correlation: field has " + std::to_string(f.size()) + " values for " +
@@ -30,7 +30,7 @@ class BandAccumulator {
     }
   }
   void add(int i, int j, double distance) {
-    const int bin = static_cast<int>(distance / width_);
+    const int bin = static_cast<int>(distance * inv_width_);
     if (bin >= nbins_) return;
     const int k = band_[i] * nbins_ + bin;
     sum_[k] += f_[i] * f_[j];
@@ -70,7 +70,7 @@ class BandAccumulator {
  private:
   const std::vector<double>& f_;
   int nbins_;
-  double width_;
+  double width_, inv_width_;
   int bands_;
   std::vector<int> band_;
   std::vector<double> sum_, cnt_, self_, nself_;
@@ -98,22 +98,39 @@ std::vector<double> deviations(const std::vector<double>& v, bool absolute) {
   return d;
 }
 
+// One pass over the layer pairs for several fields (C_v and C_|omega| share it).
+template <class PairLoop>
+std::vector<BinnedFunction> layer_pass(const Configuration& c, const std::vector<const std::vector<double>*>& fields,
+                                       const CorrelationOptions& o, PairLoop&& loop) {
+  std::vector<BandAccumulator> acc;
+  acc.reserve(fields.size());
+  for (const auto* f : fields) acc.emplace_back(c, *f, layer_bins(c, o), o.bin_width, o.bands);
+  loop([&](int i, int j, double dx, double) {
+    const double d = std::abs(dx);
+    for (auto& a : acc) a.add(i, j, d);
+  });
+  std::vector<BinnedFunction> out;
+  for (const auto& a : acc) out.push_back(a.result());
+  return out;
+}
+
+std::vector<BinnedFunction> layer_correlations(const Configuration& c,
+                                               const std::vector<const std::vector<double>*>& fields,
+                                               const CorrelationOptions& o) {
+  LayerRows rows(c, o.layer_half_height);
+  return layer_pass(c, fields, o, [&](auto&& f) { rows.for_each_pair_in_layer(f); });
+}
+
 }  // namespace
 
 BinnedFunction layer_correlation(const Configuration& c, const std::vector<double>& f,
                                  const CorrelationOptions& o) {
-  BandAccumulator acc(c, f, layer_bins(c, o), o.bin_width, o.bands);
-  LayerRows rows(c, o.layer_half_height);
-  rows.for_each_pair_in_layer([&](int i, int j, double dx, double) { acc.add(i, j, std::abs(dx)); });
-  return acc.result();
+  return layer_correlations(c, {&f}, o)[0];
 }
 
 BinnedFunction layer_correlation_reference(const Configuration& c, const std::vector<double>& f,
                                            const CorrelationOptions& o) {
-  BandAccumulator acc(c, f, layer_bins(c, o), o.bin_width, o.bands);
-  for_each_pair_all_in_layer(c, o.layer_half_height,
-                             [&](int i, int j, double dx, double) { acc.add(i, j, std::abs(dx)); });
-  return acc.result();
+  return layer_pass(c, {&f}, o, [&](auto&& g) { for_each_pair_all_in_layer(c, o.layer_half_height, g); })[0];
 }
 
 BinnedFunction radial_correlation(const Configuration& c, const std::vector<double>& f,
@@ -140,8 +157,10 @@ Correlations compute_correlations(const Configuration& c, const CorrelationOptio
   if (static_cast<int>(c.omega.size()) != c.size())
     throw std::invalid_argument("correlations: configuration has no spins (omega)");
   Correlations out;
-  out.c_v = layer_correlation(c, c.uy, o);
-  out.c_absomega = layer_correlation(c, deviations(c.omega, true), o);
+  const std::vector<double> abs_omega = deviations(c.omega, true);
+  auto layer = layer_correlations(c, {&c.uy, &abs_omega}, o);
+  out.c_v = std::move(layer[0]);
+  out.c_absomega = std::move(layer[1]);
   out.c_omega = radial_correlation(c, deviations(c.omega, false), o);
   return out;
 }

@@ -4,7 +4,7 @@
 //    diameter), binned by |dx| up to L/2, divided by C_v(0) = <u_y^2>.
 //  - C_|omega|(x): the same with delta|omega|_i = |omega_i| - <|omega|>.
 //  - C_omega(r): delta omega_i = omega_i - <omega>, all pairs binned by r up to
-//    radial_max (contacts at r = 1.0, 1.2, 1.4 anti-correlate), divided by
+//    radial_max = 6 (contacts at r = 1.0, 1.2, 1.4 anti-correlate), divided by
 //    <delta omega^2>.
 // Errors of one configuration: the box is cut into `bands` horizontal bands; a
 // pair belongs to the band of its first particle; the error is the standard
@@ -24,7 +24,7 @@ struct CorrelationOptions {
   double layer_half_height = 1.0;  // same layer: |dy| below one small diameter
   double bin_width = 0.5;          // bins along x
   double radial_bin_width = 0.1;   // resolves the contact shells 1.0, 1.2, 1.4
-  double radial_max = 10.0;        // C_omega(r) is short-ranged; beyond, use C_|omega|(x)
+  double radial_max = 6.0;         // C_omega(r) is short-ranged (a few shells); beyond, C_|omega|(x)
   int bands = 8;
 };
 

@@ -28,6 +28,18 @@ struct LeesEdwardsBox {
     dx -= L * std::round(dx / L);
   }
 
+  // The same for two points already in [0, L)^2 (so |dx|, |dy| < L): no
+  // rounding calls, for the inner loops of the pair searches.
+  void minimum_image_in_box(double& dx, double& dy) const {
+    const double h = 0.5 * L;
+    if (dy > h) dy -= L, dx -= offset;
+    else if (dy < -h) dy += L, dx += offset;
+    if (dx > h) dx -= L;
+    if (dx > h) dx -= L;
+    if (dx < -h) dx += L;
+    if (dx < -h) dx += L;
+  }
+
   // Maps a point into the primary box [0, L)^2, carrying the x shift when y
   // wraps (a particle leaving through the top re-enters shifted by -offset).
   void wrap(double& x, double& y) const {

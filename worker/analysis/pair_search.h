@@ -84,7 +84,7 @@ void CellGrid::for_each_pair_within(F&& f) const {
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j) {
         double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
-        box_.minimum_image(dx, dy);
+        box_.minimum_image_in_box(dx, dy);
         if (dx * dx + dy * dy < rc_ * rc_) f(i, j, dx, dy);
       }
     return;
@@ -107,7 +107,7 @@ void CellGrid::for_each_pair_within(F&& f) const {
           const int j = order_[k];
           if (j <= i) continue;
           double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
-          box_.minimum_image(dx, dy);
+          box_.minimum_image_in_box(dx, dy);
           if (dx * dx + dy * dy < rc2) f(i, j, dx, dy);
         }
       }
@@ -122,7 +122,7 @@ void LayerRows::for_each_pair_in_layer(F&& f) const {
     for (int i = 0; i < n; ++i)
       for (int j = i + 1; j < n; ++j) {
         double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
-        box_.minimum_image(dx, dy);
+        box_.minimum_image_in_box(dx, dy);
         if (std::abs(dy) < h_) f(i, j, dx, dy);
       }
     return;
@@ -134,7 +134,7 @@ void LayerRows::for_each_pair_in_layer(F&& f) const {
         const int j = order_[k];
         if (j <= i) continue;
         double dx = x_[i] - x_[j], dy = y_[i] - y_[j];
-        box_.minimum_image(dx, dy);
+        box_.minimum_image_in_box(dx, dy);
         if (std::abs(dy) < h_) f(i, j, dx, dy);
       }
     }
