@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--checkpoint", run.checkpoint_path, "write checkpoints to this file");
   run_cmd->add_option("--checkpoint-every", run.checkpoint_every_s, "seconds between checkpoints (default 60)");
   run_cmd->add_option("--resume", run.resume_path, "continue from this checkpoint");
+  run_cmd->add_option("--snapshot", run.snapshot_prefix,
+                      "prefix of the snapshot files of a job asking for \"snapshot\" (default: beside --out)");
 
   // validate: check a job file (exit 0, or 2 with the reason).
   std::string validate_path;

@@ -203,3 +203,51 @@ TEST_CASE("progress reports phases in order and ends with done", "[runner]") {
   run_job(job, hooks);
   CHECK(phases == std::vector<Phase>{Phase::preparing, Phase::transient, Phase::measuring, Phase::done});
 }
+
+TEST_CASE("checkpoints paced by wall time resume to the same bits", "[runner]") {
+  const JobSpec job = small_job();
+  const Result whole = run_job(job);
+  std::vector<Blob> blobs;
+  RunHooks hooks;
+  hooks.checkpoint_interval_s = 1e-12;  // at every chance: every 50 steps
+  hooks.on_checkpoint = [&](const Blob& b, const Progress&) { blobs.push_back(b); };
+  const Result r = run_job(job, hooks);
+  CHECK(comparable(r) == comparable(whole));  // checkpointing changes nothing
+  // 4000 steps / 50, plus the final state.
+  REQUIRE(blobs.size() == 81);
+  for (std::size_t k : {std::size_t{1}, blobs.size() / 2, blobs.size() - 2}) {
+    INFO("checkpoint " << k);
+    CHECK(comparable(run_job(job, {}, &blobs[k])) == comparable(whole));
+  }
+}
+
+TEST_CASE("a finished job extended to a longer budget gives the bits of the longer job", "[runner]") {
+  JobSpec shorter = small_job();
+  shorter.run.strain_max = 1.0;
+  Blob final_state;
+  RunHooks hooks;
+  hooks.on_checkpoint = [&](const Blob& b, const Progress&) { final_state = b; };
+  const Result first = run_job(shorter, hooks);
+  REQUIRE(first.status == Status::budget_exhausted);
+  REQUIRE_FALSE(final_state.empty());
+
+  const JobSpec longer = small_job();  // strain_max 2: only `run` differs
+  CHECK(comparable(run_job(longer, {}, &final_state)) == comparable(run_job(longer)));
+}
+
+TEST_CASE("a job asking for a snapshot hands over its last analysed configuration", "[runner]") {
+  JobSpec job = small_job();
+  job.observables = {"flow", "snapshot"};
+  int calls = 0;
+  RunHooks hooks;
+  hooks.on_snapshot = [&](const Configuration& c) {
+    ++calls;
+    CHECK(c.size() == job.n);
+    CHECK(c.strain > job.run.strain_transient_min);
+  };
+  run_job(job, hooks);
+  CHECK(calls == 1);
+  job.observables = {"flow"};
+  run_job(job, hooks);
+  CHECK(calls == 1);
+}

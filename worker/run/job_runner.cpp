@@ -123,6 +123,8 @@ class Runner {
       }
     }
     session_steps_ = counters_.steps - loop_steps0_;
+    if (status != Status::unstable && reason.empty() && hooks_.on_checkpoint)
+      hooks_.on_checkpoint(checkpoint_now(), current_progress());  // the final state, for extending
     return finish(status, reason);
   }
 
@@ -306,6 +308,7 @@ class Runner {
         if (!st_.sigma.plateau) result_.notes["sigma_stderr_plateau"] = "false";
         result_.notes["steady_samples"] = std::to_string(series_.size() - st_.mser.start);
         micro_.finish(result_);
+        if (hooks_.on_snapshot && micro_.last_configuration()) hooks_.on_snapshot(*micro_.last_configuration());
       } else {
         result_.notes["steady_state"] = "none: too few samples past strain_transient_min";
       }

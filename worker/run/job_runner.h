@@ -12,6 +12,7 @@
 
 #include "common/job_spec.h"
 #include "common/result.h"
+#include "worker/analysis/configuration.h"
 
 namespace rheo {
 
@@ -40,7 +41,13 @@ struct RunHooks {
   // Polled between steps; true makes the runner checkpoint (on_checkpoint) and
   // return a Result with status budget_exhausted and reason "interrupted".
   std::function<bool()> should_stop;
+  // At the end of a job that asked for the "snapshot" group: its last
+  // analysed configuration (write it with write_snapshot, microstructure.h).
+  std::function<void(const Configuration&)> on_snapshot;
 };
+// on_checkpoint also receives the final state when a job ends converged or
+// budget_exhausted, so that it can be extended later (resume it with a job
+// that differs only in `run` or `observables`, runner_checkpoint.h).
 
 // Runs one job to its end. `resume` is a checkpoint blob from an earlier run
 // of the same job (or nullptr for a fresh start); a blob that does not match

@@ -12,6 +12,7 @@
 #include "common/job_json.h"
 #include "common/result_json.h"
 #include "worker/run/job_runner.h"
+#include "worker/run/microstructure.h"
 #include "worker/run/result_table.h"
 
 namespace rheo {
@@ -94,6 +95,22 @@ int run_command(const RunCommandOptions& o) {
     };
   }
 
+  std::string snapshot_prefix = o.snapshot_prefix;
+  if (snapshot_prefix.empty()) {
+    snapshot_prefix = o.out_path.empty() ? "snapshot" : o.out_path;
+    if (snapshot_prefix.size() > 5 && snapshot_prefix.compare(snapshot_prefix.size() - 5, 5, ".json") == 0)
+      snapshot_prefix.resize(snapshot_prefix.size() - 5);
+    if (!o.out_path.empty()) snapshot_prefix += ".snapshot";
+  }
+  std::string snapshot_error;
+  hooks.on_snapshot = [&](const Configuration& c) {
+    try {
+      write_snapshot(c, snapshot_prefix);
+    } catch (const std::exception& e) {
+      snapshot_error = e.what();
+    }
+  };
+
   const Result r = run_job(job, hooks, o.resume_path.empty() ? nullptr : &resume);
   const std::string text = result_to_json(r).dump(2) + "\n";
   if (!o.out_path.empty()) {
@@ -107,6 +124,10 @@ int run_command(const RunCommandOptions& o) {
   else if (o.out_path.empty())
     std::cout << text;
   std::cout.flush();
+  if (!snapshot_error.empty()) {
+    std::cerr << snapshot_error << "\n";
+    return 3;
+  }
   if (checkpoint_failed) {
     std::cerr << o.checkpoint_path << ": cannot write checkpoint\n";
     return 3;

@@ -19,6 +19,10 @@ struct RunCommandOptions {
   std::string checkpoint_path;        // empty: no checkpoints
   double checkpoint_every_s = 60.0;
   std::string resume_path;            // empty: fresh start
+  // Where a job asking for "snapshot" writes PREFIX.xyz, .contacts.dat, .png,
+  // .svg; empty: RESULT.snapshot beside --out (minus .json), else
+  // ./snapshot.
+  std::string snapshot_prefix;
 };
 
 int run_command(const RunCommandOptions& o);
