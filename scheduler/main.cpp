@@ -1,0 +1,170 @@
+// `rheosweep`: the command researchers use (PRODUCT.md). One short block per
+// subcommand: it declares the options and calls one function that does the
+// work (store_commands.h, serve.h, run_embedded.h, ...). Exit codes: 0 done,
+// 2 bad input (a one-line reason on stderr, nothing written), 1 failure.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "scheduler/grid.h"
+#include "scheduler/store_commands.h"
+
+namespace {
+
+using rheo::GridArgs;
+
+// CLI11 fills plain strings; an option given on the command line becomes a
+// value, one left out stays empty.
+std::optional<std::string> given(const CLI::Option* opt, const std::string& value) {
+  return opt->count() ? std::optional<std::string>(value) : std::nullopt;
+}
+
+CLI::Option* add_db(CLI::App* cmd, std::string& db) {
+  return cmd->add_option("--db", db, "SQLite file of the sweep service")->capture_default_str();
+}
+
+// ---- submit --------------------------------------------------------------
+void add_submit(CLI::App& app, int& rc) {
+  struct Args {
+    std::string db = "rheosweep.db", sweep, phi, rate, grid;
+    std::vector<std::string> set;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("submit", "Queue a phi x rate grid (jobs already in the store are not added again)");
+  add_db(cmd, a->db);
+  auto* sweep = cmd->add_option("--sweep", a->sweep, "sweep name");
+  auto* phi = cmd->add_option("--phi", a->phi, "packing fractions: 0.78,0.79 or 0.76:0.80:0.01");
+  auto* rate = cmd->add_option("--rate", a->rate, "shear rates: 1e-5,1e-4 or 1e-6:1e-3:7log");
+  auto* grid = cmd->add_option("--grid", a->grid, "grid file (JSON: sweep, phi, rate, set)");
+  cmd->add_option("--set", a->set, "job override key=value with a dotted key, e.g. run.strain_max=3")
+      ->take_all();
+  cmd->callback([a, &rc, sweep, phi, rate, grid] {
+    GridArgs g;
+    g.grid_file = given(grid, a->grid);
+    g.sweep = given(sweep, a->sweep);
+    g.phi = given(phi, a->phi);
+    g.rate = given(rate, a->rate);
+    g.set = a->set;
+    rc = rheo::submit_command(a->db, g);
+  });
+}
+
+// ---- status --------------------------------------------------------------
+void add_status(CLI::App& app, int& rc) {
+  struct Args {
+    std::string db = "rheosweep.db", sweep;
+    std::size_t limit = 50;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("status", "Counts by state, running jobs with their progress, throughput and ETA");
+  add_db(cmd, a->db);
+  auto* sweep = cmd->add_option("--sweep", a->sweep, "only this sweep");
+  cmd->add_option("--running", a->limit, "list at most this many running jobs")->capture_default_str();
+  cmd->callback([a, &rc, sweep] {
+    rheo::StatusOptions o;
+    o.sweep = given(sweep, a->sweep);
+    o.running_limit = a->limit;
+    rc = rheo::status_command(a->db, o);
+  });
+}
+
+// ---- results -------------------------------------------------------------
+void add_results(CLI::App& app, int& rc) {
+  struct Args {
+    std::string db = "rheosweep.db", sweep, phi, rate, state, format = "table";
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("results", "Jobs and their results, every figure with its error");
+  add_db(cmd, a->db);
+  auto* sweep = cmd->add_option("--sweep", a->sweep, "only this sweep");
+  auto* phi = cmd->add_option("--phi", a->phi, "only this packing fraction");
+  auto* rate = cmd->add_option("--rate", a->rate, "only this shear rate");
+  auto* state = cmd->add_option("--state", a->state, "only jobs in this state: queued, running, done, failed, cancelled");
+  cmd->add_option("--format", a->format, "table, csv or json")->capture_default_str();
+  cmd->callback([a, &rc, sweep, phi, rate, state] {
+    rheo::ResultsOptions o;
+    o.sweep = given(sweep, a->sweep);
+    o.phi = given(phi, a->phi);
+    o.rate = given(rate, a->rate);
+    o.state = given(state, a->state);
+    o.format = a->format;
+    rc = rheo::results_command(a->db, o);
+  });
+}
+
+// ---- resume --------------------------------------------------------------
+void add_resume(CLI::App& app, int& rc) {
+  struct Args {
+    std::string db = "rheosweep.db", sweep;
+    bool running = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("resume", "Re-queue interrupted jobs: cancelled ones and expired leases");
+  add_db(cmd, a->db);
+  auto* sweep = cmd->add_option("--sweep", a->sweep, "only this sweep");
+  cmd->add_flag("--running", a->running,
+                "also re-queue running jobs whose lease still holds (only when no scheduler is serving them)");
+  cmd->callback([a, &rc, sweep] { rc = rheo::resume_command(a->db, given(sweep, a->sweep), a->running); });
+}
+
+// ---- cancel --------------------------------------------------------------
+void add_cancel(CLI::App& app, int& rc) {
+  struct Args {
+    std::string db = "rheosweep.db", sweep;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("cancel", "Stop a sweep's queued and running jobs");
+  add_db(cmd, a->db);
+  cmd->add_option("--sweep", a->sweep, "sweep name")->required();
+  cmd->callback([a, &rc] { rc = rheo::cancel_command(a->db, a->sweep); });
+}
+
+// ---- extend --------------------------------------------------------------
+void add_extend(CLI::App& app, int& rc) {
+  struct Args {
+    std::string db = "rheosweep.db", sweep;
+    std::vector<std::string> ids;
+    double rel_error = 0.0, strain_max = 0.0;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand(
+      "extend", "Continue finished jobs from their final state to a tighter error target (same job ids)");
+  add_db(cmd, a->db);
+  auto* sweep = cmd->add_option("--sweep", a->sweep, "the sweep's finished jobs");
+  cmd->add_option("--id", a->ids, "a job id (or a unique prefix of 6+ digits); repeatable");
+  cmd->add_option("--rel-error", a->rel_error, "new run.rel_error, below the jobs' current one")->required();
+  auto* strain = cmd->add_option("--strain-max", a->strain_max, "raise run.strain_max to at least this");
+  cmd->callback([a, &rc, sweep, strain] {
+    rheo::ExtendOptions o;
+    o.sweep = given(sweep, a->sweep);
+    o.ids = a->ids;
+    o.rel_error = a->rel_error;
+    if (strain->count()) o.strain_max = a->strain_max;
+    rc = rheo::extend_command(a->db, o);
+  });
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"rheosweep: flow-curve sweeps of dense frictional suspensions (phi x shear rate)"};
+  app.require_subcommand(1);
+  int rc = 0;
+  add_submit(app, rc);
+  add_status(app, rc);
+  add_results(app, rc);
+  add_resume(app, rc);
+  add_cancel(app, rc);
+  add_extend(app, rc);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help exits 0; a malformed command line exits 2 with CLI11's one line.
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  return rc;
+}
