@@ -1,8 +1,8 @@
 // Coulomb sliding: two disks pressed together (fixed overlap) with a constant
 // relative tangential velocity. The tangential spring loads until
-// |F_t| = mu F_n, then stays at the cap; the energy the resets remove
-// (slide_energy) equals the work done on the spring minus what is stored in
-// it, exactly (contact_law.h), and tends to mu F_n v_t T.
+// |F_t| = mu F_n, then stays at the cap; from then on each step dissipates
+// exactly Coulomb's force times the slip, mu F_n v_t dt (contact_law.h), so
+// the slide energy is the work done on the spring minus what it stores.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -23,12 +23,14 @@ TEST_CASE("the contact law caps F_t at mu F_n and books the removed energy", "[e
   double xi = 0.0, slide = 0.0, work = 0.0;
   int sliding_steps = 0;
   for (int k = 0; k < 2000; ++k) {
-    // Work done on the spring over the step: the midpoint rule
-    // k_t (xi_old + v_t dt / 2) v_t dt = change of 0.5 k_t xi^2 without reset.
-    work += p.kt * (xi + 0.5 * vt * dt) * vt * dt;
     const ContactForce c = contact_force<true, false>(p, delta, 0.0, vt, xi, dt);
     CHECK(std::fabs(c.ft) <= p.mu * fn * (1 + 1e-15));
     CHECK(c.fn == fn);
+    // Work done on the spring over the step as velocity Verlet pairs it: the
+    // slip v_t dt times the mean of the spring forces at both ends.
+    work += p.kt * 0.5 * (xi + c.xi) * vt * dt;
+    // At the cap at both ends of the step: Coulomb's force times the slip.
+    if (c.sliding && std::fabs(xi) == std::fabs(c.xi)) CHECK(c.slide_energy == Approx(p.mu * fn * vt * dt).epsilon(1e-12));
     xi = c.xi;
     slide += c.slide_energy;
     sliding_steps += c.sliding;
@@ -38,10 +40,10 @@ TEST_CASE("the contact law caps F_t at mu F_n and books the removed energy", "[e
   CHECK(sliding_steps == 2000 - 72);
   CHECK(-p.kt * xi == Approx(-p.mu * fn).epsilon(1e-14));  // F_t opposes the slip
   CHECK(slide == Approx(work - 0.5 * p.kt * xi * xi).epsilon(1e-12));
-  // Over the sliding time the dissipation rate is mu F_n v_t, plus the O(dt)
-  // term 0.5 k_t (v_t dt)^2 per step that each reset also removes (0.7 % here).
+  // Over the sliding time the dissipation rate is mu F_n v_t (the first,
+  // partial sliding step is within one step's share, 5e-4, of that).
   const double T = 2000 * dt;
-  CHECK(slide == Approx(p.mu * fn * vt * (T - 0.04 / vt)).epsilon(2e-2));
+  CHECK(slide == Approx(p.mu * fn * vt * (T - 0.04 / vt)).epsilon(1e-3));
 }
 
 TEST_CASE("two pressed disks sliding past each other in the force loop", "[engine][sliding]") {
@@ -68,11 +70,11 @@ TEST_CASE("two pressed disks sliding past each other in the force loop", "[engin
   double slide = 0.0, work = 0.0;
   for (int k = 0; k < 1000; ++k) {
     const double vt = -0.02, xi = nl.xi[0];
-    work += p.kt * (xi + 0.5 * vt * dt) * vt * dt;
     std::fill(s.fx.begin(), s.fx.end(), 0.0);
     std::fill(s.fy.begin(), s.fy.end(), 0.0);
     std::fill(s.torque.begin(), s.torque.end(), 0.0);
     slide += add_contact_forces(s, nl, p, dt);
+    work += p.kt * 0.5 * (xi + nl.xi[0]) * vt * dt;
   }
   CHECK(nl.sliding[0] == 1);
   CHECK(s.fx[0] == Approx(-p.mu * fn).epsilon(1e-12));

@@ -7,10 +7,19 @@
 //   xi  <- xi + v_t dt,  F_t = -k_t xi     (along t = (-n_y, n_x) on i)
 //   |k_t xi| > mu max(F_n, 0): xi <- sign(xi) mu max(F_n, 0) / k_t
 //
-// The Coulomb reset removes 0.5 k_t (xi_trial^2 - xi^2) from the spring: that
-// is the sliding dissipation of the step, and with the midpoint work
-// k_t (xi_old + v_t dt / 2) v_t dt done on the spring it closes the energy
-// balance exactly. A contact that opens loses its spring energy 0.5 k_t xi^2.
+// Sliding dissipation of a reset (docs/model.md "Sliding dissipation"): the
+// work the particles do on the spring over the step, paired as velocity
+// Verlet pairs it (the half-step slip v_t dt = xi_trial - xi_old times the
+// mean of the forces at both ends, k_t (xi_old + xi) / 2), minus the change
+// of the spring energy 0.5 k_t (xi^2 - xi_old^2):
+//   dE = 0.5 k_t (xi_old + xi) (xi_trial - xi).
+// In steady sliding this is exactly mu F_n times the slip k_t-length
+// (xi_trial - xi), Coulomb's force times sliding distance. The spring-only
+// bookkeeping 0.5 k_t (xi_trial^2 - xi^2) differs from it by
+// 0.5 k_t (xi_trial - xi)^2 per step, an O(dt) excess that left the steady
+// shear power balance open by -2.2 % at dt = 0.05 (-1.1 % at dt = 0.025);
+// with the form above it closes to 1e-4 (tests/validation).
+// A contact that opens loses its spring energy 0.5 k_t xi^2.
 
 #include <cmath>
 
@@ -51,7 +60,7 @@ inline ContactForce contact_force(const ContactParams& p, double delta, double v
     const double cap = p.mu * (c.fn > 0.0 ? c.fn : 0.0);
     if (p.kt * std::fabs(trial) > cap) {
       c.xi = std::copysign(cap / p.kt, trial);
-      c.slide_energy = 0.5 * p.kt * (trial * trial - c.xi * c.xi);
+      c.slide_energy = 0.5 * p.kt * (xi_old + c.xi) * (trial - c.xi);
       c.sliding = true;
     } else {
       c.xi = trial;

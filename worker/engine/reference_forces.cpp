@@ -50,7 +50,7 @@ ReferenceForces reference_contact_forces(const State& s, const ContactParams& p,
         const double cap = p.mu * std::max(fn, 0.0);
         if (std::abs(p.kt * xi) > cap) {
           const double capped = (xi > 0 ? 1.0 : -1.0) * cap / p.kt;
-          out.slide_energy += 0.5 * p.kt * (xi * xi - capped * capped);
+          out.slide_energy += 0.5 * p.kt * (xi_old + capped) * (xi - capped);
           xi = capped;
         }
         ft = -p.kt * xi;
