@@ -81,8 +81,10 @@ int main(int argc, char** argv) {
   row("all four", all);
   const auto dir = std::filesystem::temp_directory_path() / "bench_analysis";
   std::filesystem::create_directories(dir);
+  // Once per job, at its end: not a per-sample cost.
   const double snap_s = seconds([&] { rheo::write_snapshot(c, (dir / "snap").string()); }, 1);
-  row("write_snapshot", snap_s);
+  std::printf("%-14s %12.2f %12.1f   once per job (xyz, contacts, png, svg)\n", "write_snapshot", 1e3 * snap_s,
+              snap_s / step_s);
   std::filesystem::remove_all(dir);
   return 0;
 }
