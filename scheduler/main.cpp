@@ -3,6 +3,7 @@
 // work (store_commands.h, serve.h, run_embedded.h, ...). Exit codes: 0 done,
 // 2 bad input (a one-line reason on stderr, nothing written), 1 failure.
 
+#include <iostream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -162,9 +163,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    // --help exits 0; a malformed command line exits 2 with CLI11's one line.
-    const int code = app.exit(e);
-    return code == 0 ? 0 : 2;
+    // --help prints and exits 0; a malformed command line exits 2 with one
+    // line (CLI11's own message, without its second "Run with --help" line).
+    if (e.get_exit_code() == 0) return app.exit(e);
+    std::cerr << "rheosweep: " << e.what() << " (see --help)\n";
+    return 2;
   }
   return rc;
 }
