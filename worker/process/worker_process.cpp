@@ -313,7 +313,9 @@ class Session {
     if (!sock_ || now < next_beat_) return;
     next_beat_ = now + P::kHeartbeatInterval;
     msg::Heartbeat hb;
-    if (current_) {
+    // Only a running job renews its lease: once the runner has returned, the
+    // result (sent first after any reconnect) settles the job.
+    if (current_ && job_) {
       hb.job = *current_;
       hb.progress = progress_;
     }
