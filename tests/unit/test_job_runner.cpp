@@ -146,6 +146,11 @@ TEST_CASE("a checkpoint that is corrupt or from another job gives status invalid
   CHECK(foreign.status == Status::invalid);
   CHECK(foreign.reason.rfind("checkpoint: belongs to another job", 0) == 0);
 
+  // Another sampling interval would give a series with two spacings.
+  JobSpec resampled = job;
+  resampled.run.sample_strain = 0.02;
+  CHECK(run_job(resampled, {}, &blob).status == Status::invalid);
+
   blob[blob.size() / 2] ^= 0x01;
   const Result corrupt = run_job(job, {}, &blob);
   CHECK(corrupt.status == Status::invalid);

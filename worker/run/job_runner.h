@@ -35,7 +35,7 @@ struct RunHooks {
   std::function<void(const Progress&)> on_progress;
   double progress_interval_s = 1.0;
   // Called with a full checkpoint about every checkpoint_interval_s of wall
-  // time; <= 0 disables. The blob restores bit-identically (checkpoint.h).
+  // time; <= 0 disables. The blob restores bit-identically (runner_checkpoint.h).
   std::function<void(const Blob&, const Progress&)> on_checkpoint;
   double checkpoint_interval_s = 0.0;
   // Polled between steps; true makes the runner checkpoint (on_checkpoint) and
@@ -47,7 +47,8 @@ struct RunHooks {
 };
 // on_checkpoint also receives the final state when a job ends converged or
 // budget_exhausted, so that it can be extended later (resume it with a job
-// that differs only in `run` or `observables`, runner_checkpoint.h).
+// that differs only in `run`, sample_strain aside, or `observables`;
+// runner_checkpoint.h).
 
 // Runs one job to its end. `resume` is a checkpoint blob from an earlier run
 // of the same job (or nullptr for a fresh start); a blob that does not match

@@ -14,8 +14,12 @@ constexpr std::uint32_t kVersion = 1;
 
 std::string physics_identity(const JobSpec& job) {
   nlohmann::json j = job_to_json(job);
+  // The sampling interval stays: a series with two spacings would break the
+  // blocking estimate. Budgets, targets and groups may change.
+  const double sample_strain = j["run"]["sample_strain"];
   j.erase("run");
   j.erase("observables");
+  j["run"] = {{"sample_strain", sample_strain}};
   return j.dump();
 }
 
@@ -42,7 +46,8 @@ RunnerCheckpoint decode_checkpoint(const JobSpec& job, const Blob& blob) {
     throw std::runtime_error("checkpoint: version " + std::to_string(version) + " not supported (this binary reads " +
                              std::to_string(kVersion) + ")");
   if (r.get_string() != physics_identity(job))
-    throw std::runtime_error("checkpoint: belongs to another job (phi, rate, n, seed, model, numerics or init differ)");
+    throw std::runtime_error(
+        "checkpoint: belongs to another job (phi, rate, n, seed, model, numerics, init or run.sample_strain differ)");
   RunnerCheckpoint c;
   c.counters.steps = r.get<std::int64_t>();
   c.counters.slide_energy_at_sample = r.get<double>();

@@ -6,9 +6,10 @@
 // (common/binary_io.h).
 //
 // A checkpoint belongs to one physical job: phi, rate, n, seed, model,
-// numerics and init must match the job it is resumed with. `run` and
-// `observables` may differ, so that a finished job can be extended to a
-// tighter error target or a longer budget from its final state.
+// numerics, init and run.sample_strain must match the job it is resumed
+// with. The rest of `run` and `observables` may differ, so that a finished
+// job can be extended to a tighter error target or a longer budget from its
+// final state.
 
 #include <cstdint>
 #include <string>
