@@ -106,6 +106,20 @@ FigureData per_phi(FigureData fig, const std::vector<Point>& points, const Gette
   return fig;
 }
 
+// A skipped figure says why a result lacks the quantity when the result
+// itself says so (e.g. notes.xi_v_fit: "no fit: fewer than 3 bins ...").
+FigureData with_note(FigureData fig, const std::vector<Point>& points, const char* note) {
+  if (!fig.series.empty()) return fig;
+  for (const auto& p : points) {
+    auto it = p.notes.find(note);
+    if (it == p.notes.end()) continue;
+    fig.skip_reason += "; the result at phi " + short_num(p.phi) + ", rate " + short_num(p.rate) + " says " +
+                       note + ": " + it->second;
+    break;
+  }
+  return fig;
+}
+
 Getter obs(const char* name) {
   return [name](const Point& p) { return get(p, name); };
 }
@@ -269,7 +283,7 @@ std::vector<FigureData> build_figures(const std::vector<Point>& points) {
     f.log_x = true;
     figs.push_back(per_phi(f, points, rate_of(),
                            [](const Point& p) { return ratio(get(p, kGammaFric), get(p, kGammaTotal)); },
-                           "gamma_fric and gamma_total (group dissipation)"));
+                           "both gamma_fric and gamma_total (group dissipation)"));
   }
   {
     FigureData f;
@@ -280,7 +294,7 @@ std::vector<FigureData> build_figures(const std::vector<Point>& points) {
     f.x_column = "sigma";
     f.y_column = "z";
     f.log_x = true;
-    figs.push_back(per_phi(f, points, obs(kSigma), obs(kZ), "sigma and z (groups flow, contacts)"));
+    figs.push_back(per_phi(f, points, obs(kSigma), obs(kZ), "both sigma and z (groups flow, contacts)"));
   }
   {
     FigureData f;
@@ -291,7 +305,7 @@ std::vector<FigureData> build_figures(const std::vector<Point>& points) {
     f.x_column = "sigma";
     f.y_column = "n3_over_nl";
     f.log_x = true;
-    figs.push_back(per_phi(f, points, obs(kSigma), n3_over_nl_of, "sigma and n3_over_nl (group loops)"));
+    figs.push_back(per_phi(f, points, obs(kSigma), n3_over_nl_of, "both sigma and n3_over_nl (group loops)"));
   }
   {
     FigureData f;
@@ -305,13 +319,14 @@ std::vector<FigureData> build_figures(const std::vector<Point>& points) {
     f.lines = false;
     f.ref_slope = kPaperDvXiSlope;
     f.ref_label = "paper: δv = 1.7 ξ_v γ̇";
-    figs.push_back(per_phi(f, points, obs(kXiV),
-                           [](const Point& p) -> std::optional<Estimate> {
-                             auto dv = get(p, kDeltaV);
-                             if (!dv || p.rate <= 0.0) return std::nullopt;
-                             return Estimate{dv->mean / p.rate, dv->stderr_ / p.rate, dv->n_eff};
-                           },
-                           "delta_v and xi_v (groups velocities, correlations)"));
+    auto dv_over_rate = [](const Point& p) -> std::optional<Estimate> {
+      auto dv = get(p, kDeltaV);
+      if (!dv || p.rate <= 0.0) return std::nullopt;
+      return Estimate{dv->mean / p.rate, dv->stderr_ / p.rate, dv->n_eff};
+    };
+    figs.push_back(with_note(per_phi(f, points, obs(kXiV), dv_over_rate,
+                                     "both delta_v and xi_v (groups velocities, correlations)"),
+                             points, "xi_v_fit"));
   }
   for (auto& f : p_q_figures(points)) figs.push_back(std::move(f));
   return figs;

@@ -16,6 +16,7 @@ struct Point {
   double phi = 0.0, rate = 0.0;
   std::map<std::string, Estimate> observables;
   std::map<std::string, Function1D> functions;
+  std::map<std::string, std::string> notes;  // e.g. why xi_v has no fit (xi_v_fit)
 };
 
 // A point of a series with its standard errors (0: none known).

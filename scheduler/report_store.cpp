@@ -26,7 +26,8 @@ std::vector<Point> load_points(const Store& store, const std::string& sweep, std
     }
     try {
       Result r = result_from_json(nlohmann::json::parse(*text));
-      points.push_back({row.job_id, row.phi, row.rate, std::move(r.observables), std::move(r.functions)});
+      points.push_back(
+          {row.job_id, row.phi, row.rate, std::move(r.observables), std::move(r.functions), std::move(r.notes)});
     } catch (const std::exception&) {
       ++bad;  // counted and named in the index; one bad row must not stop a report
     }

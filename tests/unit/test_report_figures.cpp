@@ -127,3 +127,12 @@ TEST_CASE("P(q): one figure per phi, one series per rate, with the function's er
   CHECK(a.series[0].xy[1].y_err == 0.02);
   CHECK(figure(figs, "p_q_phi0.8").series.size() == 1);
 }
+
+TEST_CASE("a skipped figure passes on the result's own note on why the quantity is missing", "[report]") {
+  Point p = point(0.8, 1e-2, {{"delta_v", {1e-3, 1e-4, 5}}});
+  p.notes["xi_v_fit"] = "no fit: fewer than 3 bins above the noise floor";
+  const auto f = figure(build_figures({p}), "dv_xi");
+  CHECK(f.series.empty());
+  CHECK_THAT(f.skip_reason, Catch::Contains("both delta_v and xi_v"));
+  CHECK_THAT(f.skip_reason, Catch::Contains("xi_v_fit: no fit: fewer than 3 bins"));
+}
