@@ -4,8 +4,12 @@
 // paper's model, drag and all) for a warm-up, then time `--steps` steps
 // `--repeats` times and print the median, once with no measurement and once
 // with measure() every 0.01 strain (2000 steps at these settings).
+// Two clocks: wall time, and this thread's CPU time (CLOCK_THREAD_CPUTIME_ID),
+// which stays meaningful when other processes share the core (the wall
+// figure is the one to quote only when the machine is otherwise idle).
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <vector>
 
@@ -22,6 +26,12 @@ namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
 double median(std::vector<double> v) {
@@ -47,7 +57,8 @@ int main(int argc, char** argv) {
   app.add_option("--mu", mu)->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
-  std::printf("%8s %10s %14s %14s %8s %8s %8s\n", "N", "measure", "median ps/s", "min..max", "pairs/N", "z", "builds");
+  std::printf("%8s %8s %12s %19s %12s %8s %6s %7s\n", "N", "measure", "wall ps/s", "wall min..max", "cpu ps/s",
+              "pairs/N", "z", "builds");
   for (int n : sizes) {
     JobSpec job;
     job.n = n;
@@ -61,21 +72,23 @@ int main(int argc, char** argv) {
     sim.run(warmup);
     const int measure_every = static_cast<int>(sample_strain / (rate * dt) + 0.5);
     for (bool with_measure : {false, true}) {
-      std::vector<double> rates;
+      std::vector<double> rates, cpu_rates;
       const auto builds0 = sim.internals().nl.builds();
       double sink = 0.0;
       for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
+        const double c0 = thread_cpu_s();
         for (int s = 0; s < steps; ++s) {
           sim.step();
           if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
         }
         rates.push_back(static_cast<double>(n) * steps / seconds_since(t0));
+        cpu_rates.push_back(static_cast<double>(n) * steps / (thread_cpu_s() - c0));
       }
       const auto m = sim.measure();
-      std::printf("%8d %10s %14.3e %7.2e..%7.2e %8.2f %8.2f %8lld%s\n", n, with_measure ? "0.01" : "off",
+      std::printf("%8d %8s %12.3e %9.2e..%8.2e %12.3e %8.2f %6.2f %7lld%s\n", n, with_measure ? "0.01" : "off",
                   median(rates), *std::min_element(rates.begin(), rates.end()),
-                  *std::max_element(rates.begin(), rates.end()),
+                  *std::max_element(rates.begin(), rates.end()), median(cpu_rates),
                   static_cast<double>(sim.internals().nl.pairs()) / n, 2.0 * m.n_contacts / n,
                   static_cast<long long>(sim.internals().nl.builds() - builds0), sink == 12345.0 ? "!" : "");
     }
