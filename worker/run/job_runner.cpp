@@ -12,6 +12,7 @@
 #include "worker/run/job_runner.h"
 
 #include <chrono>
+#include <limits>
 #include <cmath>
 #include <optional>
 #include <stdexcept>
@@ -52,8 +53,12 @@ constexpr double kMinNEff = 20.0;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
+// Whole steps for a strain interval, at least one; saturates instead of
+// overflowing for absurd budgets (strain_max 1e7 at gdot dt 1e-12).
 std::int64_t steps_for(double strain, double strain_per_step) {
-  return std::max<std::int64_t>(1, std::llround(strain / strain_per_step));
+  const double s = std::round(strain / strain_per_step);
+  if (!(s < 9.0e18)) return std::numeric_limits<std::int64_t>::max();
+  return std::max<std::int64_t>(1, static_cast<std::int64_t>(s));
 }
 
 // What the stopping rule knows after a sample.
@@ -74,7 +79,7 @@ class Runner {
     strain_per_step_ = (job.rate > 0.0 ? job.rate : 1.0) * job.numerics.dt;
     steps_per_sample_ = steps_for(job.run.sample_strain, strain_per_step_);
     steps_per_analysis_ = steps_for(job.run.analysis_strain, strain_per_step_);
-    transient_steps_ = std::llround(job.run.strain_transient_min / strain_per_step_);
+    transient_steps_ = job.run.strain_transient_min > 0.0 ? steps_for(job.run.strain_transient_min, strain_per_step_) : 0;
     budget_steps_ = steps_for(job.run.strain_max, strain_per_step_);
     if (job.run.steps_max > 0) budget_steps_ = std::min(budget_steps_, job.run.steps_max);
     sampling_ = !job.observables.empty();
