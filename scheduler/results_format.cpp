@@ -1,6 +1,7 @@
 #include "scheduler/results_format.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <ostream>
 #include <stdexcept>
@@ -29,10 +30,14 @@ std::string csv_field(const std::string& s) {
   return q + "\"";
 }
 
-// A mean and its error to the error's second significant digit, e.g.
-// "2.013e-04 ± 4.1e-06".
+// A mean written down to the error's second significant digit, and the
+// error to two digits: "2.013e-04 ± 4.1e-06".
 std::string with_error(double mean, double err) {
-  return fixed("%.4g", mean) + " ± " + fixed("%.2g", err);
+  if (!(err > 0.0) || mean == 0.0) return fixed("%.4g", mean) + " ± " + fixed("%.2g", err);
+  const int digits = static_cast<int>(std::floor(std::log10(std::abs(mean))) - std::floor(std::log10(err))) + 1;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*e", std::clamp(digits, 1, 8), mean);
+  return std::string(buf) + " ± " + fixed("%.1e", err);
 }
 
 }  // namespace
