@@ -11,6 +11,9 @@
 #include <CLI/CLI.hpp>
 
 #include "scheduler/grid.h"
+#include "scheduler/keygen.h"
+#include "scheduler/run_embedded.h"
+#include "scheduler/serve.h"
 #include "scheduler/store_commands.h"
 
 namespace {
@@ -148,6 +151,71 @@ void add_extend(CLI::App& app, int& rc) {
   });
 }
 
+// ---- serve (scheduler/serve.h) ---------------------------------------------
+void add_serve(CLI::App& app, int& rc) {
+  auto o = std::make_shared<rheo::ServeOptions>();
+  auto* cmd = app.add_subcommand("serve", "The scheduler as a daemon: hands queued jobs to workers over ZeroMQ");
+  add_db(cmd, o->db);
+  cmd->add_option("--bind", o->bind, "endpoint: tcp://127.0.0.1:PORT, ipc://PATH; other tcp needs CURVE")
+      ->capture_default_str();
+  cmd->add_option("--lease", o->lease_s, "lease seconds, renewed by heartbeats")->capture_default_str();
+  cmd->add_option("--curve-secret", o->curve_secret, "CURVE: the scheduler's secret key file (PREFIX.key)");
+  cmd->add_option("--authorized-keys", o->authorized_keys, "CURVE: directory of authorised worker public keys");
+  cmd->callback([o, &rc] { rc = rheo::serve_command(*o); });
+}
+
+// ---- run (scheduler/run_embedded.h) -------------------------------------------
+void add_run(CLI::App& app, int& rc) {
+  struct Args {
+    std::string sweep, phi, rate, grid;
+    std::vector<std::string> set;
+    rheo::RunOptions run;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("run", "Run a sweep here: scheduler, one worker per core, progress, results");
+  auto* grid = cmd->add_option("grid", a->grid, "grid file (JSON: sweep, phi, rate, set)");
+  add_db(cmd, a->run.db);
+  auto* sweep = cmd->add_option("--sweep", a->sweep, "sweep name");
+  auto* phi = cmd->add_option("--phi", a->phi, "packing fractions: 0.78,0.79 or 0.76:0.80:0.01");
+  auto* rate = cmd->add_option("--rate", a->rate, "shear rates: 1e-5,1e-4 or 1e-6:1e-3:7log");
+  cmd->add_option("--set", a->set, "job override key=value with a dotted key")->take_all();
+  cmd->add_option("--workers", a->run.workers, "worker processes (0: one per core)")->capture_default_str();
+  cmd->add_option("--checkpoint-interval", a->run.checkpoint_interval_s, "seconds between checkpoints")
+      ->capture_default_str();
+  cmd->add_option("--worker-binary", a->run.worker_binary, "rheosweep-worker to spawn (default: next to rheosweep)");
+  cmd->callback([a, &rc, grid, sweep, phi, rate] {
+    GridArgs g;
+    g.grid_file = given(grid, a->grid);
+    g.sweep = given(sweep, a->sweep);
+    g.phi = given(phi, a->phi);
+    g.rate = given(rate, a->rate);
+    g.set = a->set;
+    rc = rheo::run_command(g, a->run);
+  });
+}
+
+// ---- keygen (scheduler/keygen.h) ------------------------------------------------
+void add_keygen(CLI::App& app, int& rc) {
+  struct Args {
+    std::string out;
+    bool force = false;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("keygen", "Make a CURVE key pair: PREFIX.key (secret, 0600), PREFIX.pub (0644)");
+  cmd->add_option("--out", a->out, "path prefix of the two files")->required();
+  cmd->add_flag("--force", a->force, "overwrite existing files");
+  cmd->callback([a, &rc] {
+    try {
+      const auto p = rheo::write_keypair(a->out, a->force);
+      std::cout << p.secret_file << "\n" << p.public_file << "\n";
+      rc = 0;
+    } catch (const std::exception& e) {
+      std::cerr << "rheosweep keygen: " << e.what() << "\n";
+      rc = 2;
+    }
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -160,6 +228,9 @@ int main(int argc, char** argv) {
   add_resume(app, rc);
   add_cancel(app, rc);
   add_extend(app, rc);
+  add_serve(app, rc);
+  add_run(app, rc);
+  add_keygen(app, rc);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

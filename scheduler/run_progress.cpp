@@ -3,6 +3,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "scheduler/results_format.h"
+
 namespace rheo {
 
 namespace {
@@ -78,20 +80,7 @@ void ProgressView::finish(const StatusReport& rep) {
 void print_results_table(std::ostream& out, const Store& store, const std::string& sweep) {
   ResultFilter f;
   f.sweep = sweep;
-  const auto rows = store.results(f);
-  char line[256];
-  std::snprintf(line, sizeof line, "%-8s %-10s %-9s %-17s %-8s %-24s\n", "phi", "rate", "state", "status", "strain",
-                "sigma +- err");
-  out << line;
-  for (const auto& r : rows) {
-    std::string sigma = "-";
-    if (auto it = r.observables.find("sigma"); it != r.observables.end())
-      sigma = fmt("%.5g", it->second.first) + " +- " + fmt("%.2g", it->second.second);
-    std::snprintf(line, sizeof line, "%-8.4f %-10.3g %-9s %-17s %-8.3g %-24s\n", r.phi, r.rate, to_string(r.state),
-                  r.has_result ? r.status.c_str() : "-", r.strain, sigma.c_str());
-    out << line;
-    if (!r.reason.empty()) out << "         reason: " << r.reason << "\n";
-  }
+  write_results_table(out, store.results(f));
 }
 
 }  // namespace rheo

@@ -31,7 +31,7 @@ class ProgressView {
   std::string last_text_;
 };
 
-// The results table of one sweep (`rheosweep results`' table format).
+// The results table of one sweep (scheduler/results_format.h, as `rheosweep results`).
 void print_results_table(std::ostream& out, const Store& store, const std::string& sweep);
 
 }  // namespace rheo
