@@ -1,0 +1,100 @@
+// Error-targeted stopping is calibrated (issue 6): with a 2 % target on the
+// relative stderr of sigma, the runner stops when its estimate says 2 %; over
+// independent seeds the actual error of the mean must then be as small as
+// claimed, not smaller only on paper.
+//
+// The truth is unknown, so each seed is compared with the mean of the others
+// (leave-one-out): d_s = m_s - mean_{k != s} m_k, whose variance, if the
+// reported stderrs e_k are right, is e_s^2 + sum_{k != s} e_k^2 / (K-1)^2.
+// Two checks:
+//  - Share: |d_s| / sigma <= target in at least the share a calibrated
+//    Gaussian estimator gives. A run stopped at e_s <= target has
+//    P(|m_s - truth| <= target) >= P(|Z| <= 1) = 0.683; the leave-one-out
+//    comparison adds the others' error, so the expected share is
+//    P(|Z| <= target / sd(d_s)), computed per seed. The test requires the
+//    observed count to be above the 1st percentile of that binomial.
+//  - Scale: z_s = d_s / sd(d_s); a calibrated estimator gives mean z^2 = 1,
+//    an optimistic one more. sum z_s^2 must be below the 99 % quantile of
+//    chi^2 with K degrees of freedom (the z_s are weakly correlated through
+//    the shared mean, which only lowers sum z^2).
+// N = 100 at phi 0.80, rate 1e-2 so that each seed takes about a second.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <iostream>
+#include <vector>
+
+#include "worker/analysis/steady_state.h"
+#include "worker/run/job_runner.h"
+
+namespace {
+
+// P(X <= k) for X ~ Binomial(n, p), by summing the terms (prob_k varies per
+// seed, so the count is a Poisson-binomial; the smallest p is a bound).
+double binomial_cdf(int k, int n, double p) {
+  double c = 0.0;
+  for (int i = 0; i <= k; ++i) c += std::exp(std::lgamma(n + 1.0) - std::lgamma(i + 1.0) - std::lgamma(n - i + 1.0) +
+                                             i * std::log(p) + (n - i) * std::log1p(-p));
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("a 2 % error target gives means that are within 2 % as often as claimed", "[validation]") {
+  const double target = 0.02;
+  const int seeds = 16;
+  std::vector<double> m, e;
+  for (int s = 1; s <= seeds; ++s) {
+    rheo::JobSpec job;
+    job.phi = 0.80;
+    job.rate = 1e-2;
+    job.n = 100;
+    job.seed = 1000 + s;
+    job.run.rel_error = target;
+    job.run.strain_max = 400.0;
+    job.observables = {"flow"};
+    const rheo::Result r = rheo::run_job(job);
+    INFO("seed " << job.seed << ": " << rheo::to_string(r.status) << " " << r.reason);
+    REQUIRE(r.status == rheo::Status::converged);
+    REQUIRE(r.target_met);
+    const rheo::Estimate sig = r.observables.at("sigma");
+    CHECK(sig.stderr_ <= target * sig.mean * (1 + 1e-12));
+    m.push_back(sig.mean);
+    e.push_back(sig.stderr_);
+    std::cout << "seed " << job.seed << ": strain " << r.strain << " (steady from " << r.steady_state_strain
+              << "), sigma " << sig.mean << " +- " << sig.stderr_ << " (n_eff " << sig.n_eff << ")\n";
+  }
+  double sum = 0, sum_e2 = 0;
+  for (int s = 0; s < seeds; ++s) {
+    sum += m[s];
+    sum_e2 += e[s] * e[s];
+  }
+  const double grand = sum / seeds;
+  int within = 0;
+  double chi2 = 0, p_min = 1.0, p_sum = 0.0;
+  for (int s = 0; s < seeds; ++s) {
+    const double others = (sum - m[s]) / (seeds - 1);
+    const double d = m[s] - others;
+    const double sd = std::sqrt(e[s] * e[s] + (sum_e2 - e[s] * e[s]) / ((seeds - 1.0) * (seeds - 1.0)));
+    const double p = std::erf(target * grand / sd / std::sqrt(2.0));  // P(|d| <= target sigma) if calibrated
+    p_min = std::min(p_min, p);
+    p_sum += p;
+    if (std::fabs(d) <= target * grand) ++within;
+    chi2 += (d / sd) * (d / sd);
+  }
+  // Smallest count that is not below the 1st percentile of Binomial(K, p_min).
+  int k_min = 0;
+  while (binomial_cdf(k_min, seeds, p_min) < 0.01) ++k_min;
+  const double spread = [&] {
+    double v = 0;
+    for (double x : m) v += (x - grand) * (x - grand);
+    return std::sqrt(v / (seeds - 1));
+  }();
+  std::cout << "K = " << seeds << ": mean sigma " << grand << ", spread of means (sd) " << spread / grand * 100
+            << " %, rms reported stderr " << std::sqrt(sum_e2 / seeds) / grand * 100 << " %\n"
+            << "within 2 %: " << within << " of " << seeds << " (expected " << p_sum << ", at least " << k_min
+            << " required); sum z^2 = " << chi2 << " (99 % quantile " << rheo::analysis::chi2_quantile_99(seeds)
+            << ")\n";
+  CHECK(within >= k_min);
+  CHECK(chi2 <= rheo::analysis::chi2_quantile_99(seeds));
+}
