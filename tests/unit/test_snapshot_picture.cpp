@@ -62,7 +62,28 @@ TEST_CASE("PNG: a valid file whose pixels vary") {
   CHECK(colours.size() > 20);
 }
 
-TEST_CASE("SVG: XML with one circle per particle, contact lines and arrows") {
+TEST_CASE("SVG: disks cut by the frame also appear at their periodic images") {
+  // Box 10 without strain: a disk in the middle (1 circle), one across the
+  // right edge (2: itself and x - L), one at the bottom-left corner (4: itself,
+  // x + L, y + L, both).
+  Configuration c;
+  c.L = 10;
+  c.strain = 0.0;
+  c.x = {5.0, 9.8, 0.1};
+  c.y = {5.0, 5.0, 0.1};
+  c.radius = {0.5, 0.5, 0.5};
+  const auto path = scratch("images.svg");
+  io::write_svg(path.string(), c);
+  CHECK(count(slurp(path), "<circle ") == 1 + 2 + 4);
+  // With an offset of 2.5 the image above of the corner disk is at x = 2.6,
+  // inside the frame in x: that disk shows at (0.1, 0.1), (10.1, 0.1) and
+  // (2.6, 10.1) only.
+  c.strain = 3.25;
+  io::write_svg(path.string(), c);
+  CHECK(count(slurp(path), "<circle ") == 1 + 2 + 3);
+}
+
+TEST_CASE("SVG: XML with a circle for every particle, contact lines and arrows") {
   auto c = bench::disordered_packing(120, 0.84, 5, 0.0);
   const auto net = analysis::contact_network(c);
   for (std::size_t k = 0; k < net.bonds.size(); ++k)
@@ -73,7 +94,7 @@ TEST_CASE("SVG: XML with one circle per particle, contact lines and arrows") {
   CHECK(s.rfind("<?xml", 0) == 0);
   CHECK(s.find("<svg xmlns=\"http://www.w3.org/2000/svg\"") != std::string::npos);
   CHECK(s.find("</svg>") != std::string::npos);
-  CHECK(count(s, "<circle ") == c.size());
+  CHECK(count(s, "<circle ") >= c.size());
   CHECK(count(s, "class=\"sliding\"") >= static_cast<int>((net.bonds.size() + 3) / 4));
   CHECK(count(s, "marker-end") == c.size());  // every particle moves
   // Tags balance: every <g> is closed.

@@ -61,9 +61,26 @@ Scene build_scene(const Configuration& c, const PictureOptions& o) {
     for (double w : c.omega) var += (w - mean) * (w - mean) / n;
   }
   const double scale = o.omega_scale > 0 ? o.omega_scale : 2.0 * std::sqrt(var);
+  const double frac = c.strain - std::floor(c.strain);
+  const double offset = frac * c.L;  // Lees-Edwards: the image above is shifted by +offset
   for (int i = 0; i < n; ++i) {
     const double sgn = has_omega && scale > 0 ? (c.omega[i] - mean) / scale : 0.0;
-    s.disks.push_back({c.x[i], c.y[i], c.radius[i], diverging(sgn)});
+    const Rgb fill = diverging(sgn);
+    const double r = c.radius[i];
+    s.disks.push_back({c.x[i], c.y[i], r, fill});
+    // Periodic images of disks cut by the frame, so the picture tiles.
+    for (int ny = -1; ny <= 1; ++ny) {
+      const double y = c.y[i] + ny * c.L;
+      if (y + r <= 0 || y - r >= c.L) continue;
+      double x0 = c.x[i] + ny * offset;
+      x0 -= c.L * std::floor(x0 / c.L);
+      for (int nx = -1; nx <= 1; ++nx) {
+        const double x = x0 + nx * c.L;
+        if (x + r <= 0 || x - r >= c.L) continue;
+        if (ny == 0 && std::abs(x - c.x[i]) < 1e-9 * c.L) continue;  // the disk itself
+        s.disks.push_back({x, y, r, fill});
+      }
+    }
   }
   if (o.contacts) {
     const auto net = analysis::contact_network(c);
