@@ -111,3 +111,17 @@ TEST_CASE("write_snapshot writes xyz, contacts, png and svg") {
   for (const char* ext : {".xyz", ".contacts.dat", ".png", ".svg"})
     CHECK(std::filesystem::file_size(prefix + ext) > 0);
 }
+
+TEST_CASE("a configuration that cannot be analysed is refused with the field, and nothing is counted") {
+  MicrostructureAccumulator m(job_with({"loops"}));
+  auto c = test::square_lattice(4);
+  c.radius.pop_back();
+  CHECK_THROWS_WITH(m.sample(c), "configuration.radius: 15 values for 16 particles");
+  c = test::square_lattice(4);
+  c.contacts.push_back({3, 16});
+  CHECK_THROWS_WITH(m.sample(c), Catch::StartsWith("configuration.contacts: contact 0 pairs (3, 16)"));
+  c = test::square_lattice(4);
+  c.L = 0;
+  CHECK_THROWS_WITH(m.sample(c), Catch::StartsWith("configuration.L: must be a finite number > 0"));
+  CHECK(m.samples() == 0);
+}

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include "worker/analysis/binned_function.h"
+#include "worker/analysis/configuration_check.h"
 #include "worker/analysis/connectivity.h"
 #include "worker/analysis/contact_network.h"
 #include "worker/analysis/correlations.h"
@@ -84,6 +85,7 @@ void MicrostructureAccumulator::add_function(const std::string& name, const std:
 }
 
 void MicrostructureAccumulator::sample(const Configuration& c) {
+  analysis::check_configuration(c);
   ++samples_;
   if (snapshot_) {
     last_ = c;

@@ -34,7 +34,9 @@ class MicrostructureAccumulator {
   bool active() const;
   bool wants_snapshot() const { return snapshot_; }
 
-  // Runs the requested groups on one configuration and accumulates.
+  // Runs the requested groups on one configuration and accumulates. Throws
+  // std::invalid_argument (analysis/configuration_check.h) on a configuration
+  // that cannot be analysed, before changing anything.
   void sample(const Configuration& c);
   int samples() const { return samples_; }
 
