@@ -12,6 +12,7 @@
 
 #include "scheduler/grid.h"
 #include "scheduler/keygen.h"
+#include "scheduler/report.h"
 #include "scheduler/run_embedded.h"
 #include "scheduler/serve.h"
 #include "scheduler/store_commands.h"
@@ -216,6 +217,24 @@ void add_keygen(CLI::App& app, int& rc) {
   });
 }
 
+// ---- report (scheduler/report.h) ---------------------------------------------
+void add_report(CLI::App& app, int& rc) {
+  struct Args {
+    std::string db = "rheosweep.db", sweep, out, gnuplot = "gnuplot";
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("report", "Figures of the paper's kind (PNG, SVG), CSV tables and index.html");
+  add_db(cmd, a->db);
+  cmd->add_option("--sweep", a->sweep, "sweep name")->required();
+  cmd->add_option("--out", a->out, "output directory (created)")->required();
+  cmd->add_option("--gnuplot", a->gnuplot, "gnuplot binary")->capture_default_str();
+  cmd->callback([a, &rc] {
+    rheo::report::Options o;
+    o.gnuplot = a->gnuplot;
+    rc = rheo::report::run_report_command(a->db, a->sweep, a->out, o);
+  });
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -231,6 +250,7 @@ int main(int argc, char** argv) {
   add_serve(app, rc);
   add_run(app, rc);
   add_keygen(app, rc);
+  add_report(app, rc);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
