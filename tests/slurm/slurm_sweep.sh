@@ -1,0 +1,213 @@
+#!/usr/bin/env bash
+# Slurm scale-out, end to end on a single-node Slurm (ENVIRONMENT.md §2):
+#  1. a sweep served by `rheosweep serve` is finished by a job array of
+#     workers started with deploy/slurm/workers.sbatch;
+#  2. one array task cancelled with scancel while it runs a job: that job is
+#     handed back (or its lease expires) and finishes on another worker, from
+#     its checkpoint (attempt > 1, resumed at a strain > 0).
+# Every daemon started here is stopped by its pid in the EXIT trap.
+# Args: $1 source dir, $2 build dir.
+set -euo pipefail
+src=$(cd "${1:?source dir}" && pwd)
+build=$(cd "${2:?build dir}" && pwd)
+rheosweep=$build/scheduler/rheosweep
+worker=$build/worker/rheosweep-worker
+for b in "$rheosweep" "$worker"; do
+  [[ -x $b ]] || { echo "FAIL: $b not built" >&2; exit 1; }
+done
+if [[ $(id -u) -ne 0 ]]; then
+  echo "FAIL: the single-node Slurm runs its daemons as root" >&2; exit 1
+fi
+"$src/deploy/install-deps.sh" --slurm
+
+base=$(mktemp -d /tmp/rheo-slurm.XXXXXX)
+chmod 755 "$base"   # munged refuses a socket dir without o+x, and checks its parents
+export SLURM_CONF=$base/slurm.conf
+daemon_pids=()   # munged, slurmctld, slurmd: read from their pidfiles once started
+serve_pid=""
+cleanup() {
+  local rc=$?
+  # scancel first and wait for the steps to end, so no worker outlives the
+  # test; then the scheduler; then the daemons, by pid, newest first (slurmd,
+  # slurmctld, munged).
+  if [[ ${#array_jobs[@]} -gt 0 ]]; then
+    timeout 5 scancel --quiet "${array_jobs[@]}" 2>/dev/null || true
+    for _ in $(seq 60); do
+      [[ -z $(timeout 5 squeue -h 2>/dev/null) ]] && break
+      sleep 0.25
+    done
+  fi
+  [[ -n "$serve_pid" ]] && kill "$serve_pid" 2>/dev/null && wait "$serve_pid" 2>/dev/null || true
+  local i
+  for ((i = ${#daemon_pids[@]} - 1; i >= 0; i--)); do kill "${daemon_pids[i]}" 2>/dev/null || true; done
+  for _ in $(seq 50); do
+    local alive=0 p
+    for p in "${daemon_pids[@]}"; do kill -0 "$p" 2>/dev/null && alive=1; done
+    [[ $alive -eq 0 ]] && break
+    sleep 0.1
+  done
+  if [[ $rc -ne 0 ]]; then
+    echo "--- logs ($base) ---" >&2
+    tail -n 30 "$base"/serve.log "$base"/out/*.out "$base"/slurmctld.log 2>/dev/null >&2 || true
+  fi
+  rm -rf "$base"
+  exit $rc
+}
+array_jobs=()
+trap cleanup EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# wait_for SECONDS DESCRIPTION COMMAND...: polls COMMAND every 0.25 s.
+wait_for() {
+  local t=$1 what=$2; shift 2
+  local deadline=$((SECONDS + t))
+  until "$@"; do
+    (( SECONDS < deadline )) || fail "timed out after ${t}s waiting for $what"
+    sleep 0.25
+  done
+}
+
+# --- single-node Slurm --------------------------------------------------------
+mkdir -p "$base"/{munge,state,spool,out}
+chmod 755 "$base/munge"
+host=$(hostname -s)
+node=$(slurmd -C | head -1)
+cat >"$SLURM_CONF" <<EOF
+ClusterName=rheotest
+SlurmctldHost=$host
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$base/munge/munge.socket.2
+StateSaveLocation=$base/state
+SlurmdSpoolDir=$base/spool
+SlurmctldPidFile=$base/slurmctld.pid
+SlurmdPidFile=$base/slurmd.pid
+SlurmctldLogFile=$base/slurmctld.log
+SlurmdLogFile=$base/slurmd.log
+SlurmctldPort=${RHEO_SLURMCTLD_PORT:-6817}
+SlurmdPort=${RHEO_SLURMD_PORT:-6818}
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+JobCompType=jobcomp/filetxt
+JobCompLoc=$base/jobcomp.txt
+MpiDefault=none
+ReturnToService=2
+MailProg=/bin/true
+KillWait=10
+$node State=UNKNOWN
+PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
+EOF
+mungekey --create --keyfile="$base/munge/munge.key" >/dev/null
+chmod 600 "$base/munge/munge.key"
+munged --key-file="$base/munge/munge.key" --socket="$base/munge/munge.socket.2" \
+       --pid-file="$base/munge/munged.pid" --log-file="$base/munge/munged.log" \
+       --seed-file="$base/munge/munged.seed"
+started() {  # started PIDFILE: the daemon wrote its pid; remember it
+  [[ -s $1 ]] || return 1
+  daemon_pids+=("$(cat "$1")")
+}
+wait_for 10 "munged's pidfile" started "$base/munge/munged.pid"
+timeout 20 slurmctld
+wait_for 10 "slurmctld's pidfile" started "$base/slurmctld.pid"
+timeout 20 slurmd
+wait_for 10 "slurmd's pidfile" started "$base/slurmd.pid"
+node_idle() { [[ $(timeout 5 sinfo -h -o %T 2>/dev/null) == idle ]]; }
+wait_for 30 "the Slurm node to be idle" node_idle
+echo "slurm up: $(sinfo -h -o '%N %T %c cpus')"
+
+# --- the scheduler -------------------------------------------------------------
+db=$base/sweep.db
+endpoint=ipc://$base/scheduler.ipc
+# Small jobs for part 1 (well under a second each); longer ones for part 2,
+# with a tiny error target so they run their whole strain budget (~5 s each).
+"$rheosweep" submit --db "$db" --sweep quick --phi 0.8 --rate 1e-2,2e-2,3e-2,4e-2 \
+  --set n=64 --set run.strain_max=1 --set run.strain_transient_min=0.2 >/dev/null
+"$rheosweep" serve --db "$db" --bind "$endpoint" >"$base/serve.log" 2>&1 &
+serve_pid=$!
+wait_for 10 "the scheduler socket" test -S "$base/scheduler.ipc"
+
+# sql QUERY: the store's documented schema (docs/store.md), read-only.
+sql() { sqlite3 -readonly -batch -noheader "file:$db?mode=ro" "$@"; }
+count_done() { sql "SELECT count(*) FROM jobs j JOIN sweep_jobs s ON s.job_id = j.id
+                    JOIN sweeps w ON w.id = s.sweep_id WHERE w.name = '$1' AND j.state = 'done'"; }
+# jobcomp/filetxt writes one line per ended array task, "... JobState=S ...
+# ArrayJobId=J ArrayTaskId=T ...". task_line J T: that task's line.
+task_line() { grep " ArrayJobId=$1 ArrayTaskId=$2 " "$base/jobcomp.txt" 2>/dev/null || true; }
+array_finished() {  # array_finished J N: all N tasks of array J have ended
+  [[ $(grep -c " ArrayJobId=$1 " "$base/jobcomp.txt" 2>/dev/null || true) -ge $2 ]]
+}
+# results_done SWEEP N: `rheosweep results` lists N jobs of SWEEP, all done,
+# each with sigma and its error.
+results_done() {
+  "$rheosweep" results --db "$db" --sweep "$1" --format json | /usr/bin/python3 -c '
+import json, sys
+rows, n = json.load(sys.stdin), int(sys.argv[1])
+bad = [r["job_id"][:12] for r in rows if r["state"] != "done" or r["sigma"] is None or r["sigma_err"] is None]
+sys.exit(f"{len(rows)} rows, expected {n}; not done or no sigma: {bad}" if len(rows) != n or bad else 0)' "$2"
+}
+submit_workers() {  # submit_workers ARRAY IDLE_EXIT [EXTRA WORKER ARGS]
+  RHEO_ENDPOINT=$endpoint RHEO_WORKER=$worker RHEO_IDLE_EXIT=$2 RHEO_WORKER_ARGS=${3:-} \
+    timeout 10 sbatch --parsable --array="$1" --output="$base/out/w-%A_%a.out" \
+    "$src/deploy/slurm/workers.sbatch"
+}
+
+# --- 1. an array of workers finishes a sweep and exits when idle ----------------
+t0=$SECONDS
+jid=$(submit_workers 0-1 2)
+array_jobs+=("$jid")
+quick_done() { [[ $(count_done quick) -eq 4 ]]; }
+wait_for 40 "the 4 jobs of sweep quick" quick_done
+wait_for 30 "both array tasks to exit on their own (idle exit)" array_finished "$jid" 2
+for t in 0 1; do
+  [[ $(task_line "$jid" $t) == *JobState=COMPLETED* ]] ||
+    fail "array task ${jid}_$t did not complete cleanly: $(task_line "$jid" $t)"
+done
+results_done quick 4 || fail "rheosweep results: sweep quick is not complete"
+"$rheosweep" status --db "$db" --sweep quick | head -n 1
+workers_seen=$(sql "SELECT count(DISTINCT substr(text, instr(text, ' to ') + 4)) FROM events WHERE kind = 'lease'")
+echo "part 1: sweep quick done by array $jid in $((SECONDS - t0)) s, leases to $workers_seen worker(s)"
+
+# --- 2. scancel one array task mid-job: its job finishes elsewhere, from its checkpoint
+"$rheosweep" submit --db "$db" --sweep long --phi 0.8 --rate 1e-3,1.1e-3 \
+  --set n=256 --set run.strain_max=5 --set run.strain_transient_min=0.5 --set run.rel_error=1e-6 >/dev/null
+t0=$SECONDS
+jid=$(submit_workers 0-1 3 "--checkpoint-interval 0.5")
+array_jobs+=("$jid")
+victim_job() {  # the job that array task 1 holds, once it has a checkpoint
+  sql "SELECT j.id FROM jobs j JOIN checkpoints c ON c.job_id = j.id
+       WHERE j.state = 'running' AND j.worker LIKE 'slurm-${jid}_1.%' AND c.strain > 0 LIMIT 1"
+}
+has_victim() { [[ -n $(victim_job) ]]; }
+wait_for 40 "array task ${jid}_1 to run a job and checkpoint it" has_victim
+victim=$(victim_job)
+timeout 10 scancel "${jid}_1"
+echo "part 2: cancelled array task ${jid}_1 while it ran job ${victim:0:12}"
+long_done() { [[ $(count_done long) -eq 2 ]]; }
+wait_for 60 "both jobs of sweep long, after the scancel" long_done
+results_done long 2 || fail "rheosweep results: sweep long is not complete"
+attempt=$("$rheosweep" results --db "$db" --sweep long --format json | /usr/bin/python3 -c '
+import json, sys
+print(next(r["attempt"] for r in json.load(sys.stdin) if r["job_id"] == sys.argv[1]))' "$victim")
+resumed=$(sql "SELECT text FROM events WHERE job_id = '$victim' AND kind = 'lease' ORDER BY seq DESC LIMIT 1")
+handback=$(sql "SELECT kind || ': ' || text FROM events WHERE job_id = '$victim'
+                AND kind IN ('release', 'expire') ORDER BY seq LIMIT 1")
+echo "  handed back: $handback"
+echo "  last lease:  $resumed"
+echo "  finished on attempt $attempt"
+(( attempt > 1 )) || fail "job $victim finished on attempt $attempt: it was never re-leased"
+[[ $resumed =~ from\ checkpoint\ at\ strain\ ([0-9.e+-]+) ]] ||
+  fail "the re-lease of $victim did not resume from a checkpoint: $resumed"
+awk -v s="${BASH_REMATCH[1]}" 'BEGIN { exit !(s > 0) }' || fail "resumed at strain ${BASH_REMATCH[1]}, not > 0"
+[[ $resumed != *"slurm-${jid}_1."* ]] || fail "the job was resumed by the cancelled task itself"
+wait_for 30 "the remaining array task to exit when idle" array_finished "$jid" 2
+[[ $(task_line "$jid" 1) == *JobState=CANCELLED* ]] ||
+  fail "array task ${jid}_1 is not recorded as cancelled: $(task_line "$jid" 1)"
+echo "part 2: done in $((SECONDS - t0)) s"
+kill -0 "$serve_pid" 2>/dev/null || fail "the scheduler died"
+echo "PASS: Slurm array finished a sweep; a cancelled task's job resumed elsewhere from its checkpoint"
