@@ -72,6 +72,14 @@ mkdir -p "$base"/{munge,state,spool,out}
 chmod 755 "$base/munge"
 host=$(hostname -s)
 node=$(slurmd -C | head -1)
+# Ports the kernel says are free (not Slurm's fixed 6817/6818), so two runs
+# on one machine, or a real Slurm, do not collide.
+free_port() {
+  /usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])'
+}
+ctld_port=${RHEO_SLURMCTLD_PORT:-$(free_port)}
+slurmd_port=${RHEO_SLURMD_PORT:-$(free_port)}
+while [[ $slurmd_port == "$ctld_port" ]]; do slurmd_port=$(free_port); done
 cat >"$SLURM_CONF" <<EOF
 ClusterName=rheotest
 SlurmctldHost=$host
@@ -86,8 +94,8 @@ SlurmctldPidFile=$base/slurmctld.pid
 SlurmdPidFile=$base/slurmd.pid
 SlurmctldLogFile=$base/slurmctld.log
 SlurmdLogFile=$base/slurmd.log
-SlurmctldPort=${RHEO_SLURMCTLD_PORT:-6817}
-SlurmdPort=${RHEO_SLURMD_PORT:-6818}
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
 ProctrackType=proctrack/linuxproc
 TaskPlugin=task/none
 SelectType=select/cons_tres
