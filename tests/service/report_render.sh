@@ -38,8 +38,9 @@ from pathlib import Path
 
 out = Path(sys.argv[1])
 
-def png_pixels(path):
-    """Decodes an 8-bit RGB/RGBA non-interlaced PNG (what pngcairo writes)."""
+def png_pixels(path, enough=None):
+    """Decodes an 8-bit RGB/RGBA non-interlaced PNG (what pngcairo writes),
+    row by row; stops early once enough(pixels, width) says so."""
     data = path.read_bytes()
     assert data[:8] == b"\x89PNG\r\n\x1a\n", f"{path.name}: no PNG signature"
     pos, idat, ihdr = 8, b"", None
@@ -68,23 +69,30 @@ def png_pixels(path):
                 line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
         px.extend(tuple(line[i:i + 3]) for i in range(0, stride, bpp))
         prev = line
+        if enough and enough(px, w):
+            break
     return w, h, px
+
+def saturated(px, w):
+    """Pixels of a series colour inside the plot area: the left 70 % of the
+    image (the key, with its colour samples, sits outside on the right).
+    Axes, grid, text and background are grey; series colours are saturated."""
+    return sum(1 for k, (r, g, b) in enumerate(px) if k % w < 0.7 * w and max(r, g, b) - min(r, g, b) > 60)
 
 index = (out / "index.html").read_text()
 figures = re.findall(r'<img src="([^"]+)\.png"', index)
 assert figures, "index.html shows no figure"
 for name in figures:
-    w, h, px = png_pixels(out / f"{name}.png")
-    colours = set(px)
-    saturated = sum(1 for r, g, b in px if max(r, g, b) - min(r, g, b) > 60)
+    w, h, px = png_pixels(out / f"{name}.png", lambda px, w: len(px) % (16 * w) == 0 and saturated(px, w) > 50)
+    colours, series_px = set(px), saturated(px, w)
     assert len(colours) > 1, f"{name}.png is blank (one colour)"
-    assert saturated > 50, f"{name}.png has no data drawn ({saturated} saturated pixels)"
+    assert series_px > 50, f"{name}.png has no data drawn ({series_px} series-colour pixels in the plot area)"
     svg = ET.parse(out / f"{name}.svg").getroot()
     assert svg.tag.endswith("svg"), f"{name}.svg: root is {svg.tag}"
     paths = sum(1 for e in svg.iter() if e.tag.split("}")[-1] in ("path", "polyline", "line"))
     assert paths > 10, f"{name}.svg draws only {paths} paths"
     assert f'href="{name}.svg"' in index, f"index.html does not link {name}.svg"
-    print(f"{name}: png {w}x{h}, {len(colours)} colours, {saturated} series pixels; svg {paths} paths")
+    print(f"{name}: png {w}x{h}, {len(colours)} colours and {series_px} series pixels in the first {len(px) // w} rows; svg {paths} paths")
 
 rows = (out / "results.csv").read_text().strip().splitlines()
 assert len(rows) == 1 + 4, f"results.csv has {len(rows) - 1} rows, expected 4 points"
