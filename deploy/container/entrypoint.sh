@@ -11,7 +11,7 @@ set -eu
 keys=${RHEO_KEYS:-/keys}
 case "${1:-serve}" in
   serve)
-    shift || true
+    if [ $# -gt 0 ]; then shift; fi
     bind=${RHEO_BIND:-tcp://0.0.0.0:5555}
     set -- --db "${RHEO_DB:-/data/rheosweep.db}" --bind "$bind" "$@"
     if [ -f "$keys/server.key" ]; then
@@ -20,7 +20,7 @@ case "${1:-serve}" in
     exec rheosweep serve "$@"
     ;;
   worker)
-    shift || true
+    if [ $# -gt 0 ]; then shift; fi
     : "${RHEO_ENDPOINT:?set RHEO_ENDPOINT to the scheduler, e.g. tcp://sched:5555}"
     set -- --connect "$RHEO_ENDPOINT" "$@"
     [ -f "$keys/server.pub" ] && set -- "$@" --server-key "$keys/server.pub"
