@@ -3,6 +3,7 @@
 # need. Idempotent, and quiet when everything is already there.
 #   deploy/install-deps.sh            build + tests
 #   deploy/install-deps.sh --slurm    also slurm-wlm and munge (Slurm tests)
+#   deploy/install-deps.sh --bench    also lammps (engine speed side by side, docs/performance.md)
 set -euo pipefail
 
 packages=(
@@ -17,6 +18,9 @@ packages=(
 )
 if [[ "${1:-}" == "--slurm" ]]; then
   packages+=(slurm-wlm munge)
+fi
+if [[ "${1:-}" == "--bench" ]]; then
+  packages+=(lammps)
 fi
 
 missing=()

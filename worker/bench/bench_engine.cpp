@@ -11,6 +11,8 @@
 #include <chrono>
 #include <ctime>
 #include <cstdio>
+#include <string>
+#include <stdexcept>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -40,13 +42,28 @@ double median(std::vector<double> v) {
   return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
 }
 
+// The prepared packing as a LAMMPS data file (atom_style sphere: id type
+// diameter density x y z; 2D density is per area), so worker/bench/lammps/
+// in.shear shears the same system.
+void write_lammps_data(const std::string& path, const Simulation& sim) {
+  const Configuration c = sim.configuration();
+  FILE* f = std::fopen(path.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + path);
+  std::fprintf(f, "rheosweep packing N=%d L=%.17g\n\n%d atoms\n1 atom types\n\n", c.size(), c.L, c.size());
+  std::fprintf(f, "0 %.17g xlo xhi\n0 %.17g ylo yhi\n-0.5 0.5 zlo zhi\n0 0 0 xy xz yz\n\nAtoms # sphere\n\n", c.L, c.L);
+  for (int i = 0; i < c.size(); ++i)
+    std::fprintf(f, "%d 1 %.17g 1 %.17g %.17g 0\n", i + 1, 2 * c.radius[i], c.x[i], c.y[i]);
+  std::fclose(f);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"rheosweep engine benchmark: particle-steps per second"};
   std::vector<int> sizes = {2500, 10000};
   int repeats = 5, steps = 4000, warmup = 4000;
-  double phi = 0.80, rate = 1e-4, dt = 0.05, mu = 1.0, sample_strain = 0.01;
+  double phi = 0.80, rate = 1e-4, dt = 0.05, mu = 1.0, sample_strain = 0.01, skin = 0.2;
+  int sort_interval = Numerics{}.sort_interval;
   app.add_option("--n", sizes, "particle counts")->capture_default_str();
   app.add_option("--repeats", repeats, "timed repeats per case (median reported)")->capture_default_str();
   app.add_option("--steps", steps, "steps per timed repeat")->capture_default_str();
@@ -55,6 +72,11 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate)->capture_default_str();
   app.add_option("--dt", dt)->capture_default_str();
   app.add_option("--mu", mu)->capture_default_str();
+  app.add_option("--skin", skin)->capture_default_str();
+  app.add_option("--sort-interval", sort_interval, "spatial sort every this many list builds")->capture_default_str();
+  std::string lammps_prefix;
+  app.add_option("--write-lammps-data", lammps_prefix,
+                 "also write each prepared packing to PREFIX<N>.data for worker/bench/lammps/in.shear");
   CLI11_PARSE(app, argc, argv);
 
   std::printf("%8s %8s %12s %19s %12s %8s %6s %7s\n", "N", "measure", "wall ps/s", "wall min..max", "cpu ps/s",
@@ -66,9 +88,12 @@ int main(int argc, char** argv) {
     job.rate = rate;
     job.model.mu = mu;
     job.numerics.dt = dt;
+    job.numerics.skin = skin;
+    job.numerics.sort_interval = sort_interval;
     const auto t_prep = std::chrono::steady_clock::now();
     Simulation sim = Simulation::prepare(job);
     const double prep_s = seconds_since(t_prep);
+    if (!lammps_prefix.empty()) write_lammps_data(lammps_prefix + std::to_string(n) + ".data", sim);
     sim.run(warmup);
     const int measure_every = static_cast<int>(sample_strain / (rate * dt) + 0.5);
     for (bool with_measure : {false, true}) {
