@@ -12,7 +12,7 @@ source "$(dirname "$0")/service_lib.bash"
 
 db=$base/s.db
 ep=ipc://$base/s.ipc
-# About 4 s of shearing at n = 64; rel_error 1e-6 is never met, so the job
+# About 3 s of shearing at n = 64; rel_error 1e-6 is never met, so the job
 # runs to strain_max and the two runs stop at the same step.
 sets=(--set n=64 --set seed=11 --set run.strain_max=100 --set run.strain_transient_min=1 --set run.rel_error=1e-6)
 "$rheosweep" submit --db "$db" --sweep kill --phi 0.8 --rate 0.01 "${sets[@]}" >/dev/null

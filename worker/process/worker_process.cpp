@@ -105,11 +105,13 @@ class Session {
     last_heard_ = steady::now();
     next_beat_ = last_heard_;
     waiting_ = false;
-    wire::send(*sock_, msg::encode(msg::Hello{worker_id_, P::kVersion, 1, host_name()}));
+    wire::send(*sock_, hello());
     // Whatever was in flight on the old connection goes again.
     for (auto& p : outbox_) p.sent = false;
     spdlog::info("worker {}: connected to {}", worker_id_, opt_.endpoint);
   }
+
+  msg::Envelope hello() const { return msg::encode(msg::Hello{worker_id_, P::kVersion, 1, host_name()}); }
 
   void check_liveness() {
     const auto now = steady::now();
@@ -197,7 +199,10 @@ class Session {
     if (outbox_.empty() || !same(outbox_.front().ref, a.ref) || outbox_.front().of != a.of) return;
     if (!outbox_.front().spool_path.empty()) fs::remove(outbox_.front().spool_path);
     outbox_.pop_front();
-    if (a.of != P::kCheckpoint) finish_job(a.ref);
+    if (a.of != P::kCheckpoint) {
+      spdlog::info("worker {}: {} of job {} attempt {} acknowledged", worker_id_, a.of, a.ref.job_id, a.ref.attempt);
+      finish_job(a.ref);
+    }
   }
 
   // The scheduler no longer wants this attempt: stop and forget it.
@@ -325,6 +330,9 @@ class Session {
   void ask_for_work() {
     if (!sock_ || waiting_ || job_ || current_ || !outbox_.empty() || stopping_) return;
     if (opt_.max_jobs > 0 && jobs_done_ >= opt_.max_jobs) return;
+    // Hello again first: a scheduler restarted behind the same endpoint
+    // (libzmq reconnects silently) then knows this connection at once.
+    wire::send(*sock_, hello());
     if (wire::send(*sock_, msg::encode(msg::Ready{}))) waiting_ = true;
   }
 
