@@ -1,6 +1,7 @@
 #include "scheduler/report.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -173,9 +174,10 @@ void write_text(const fs::path& path, const std::string& text) {
 }
 
 std::string csv_num(double x) {
-  std::ostringstream s;
-  s << std::setprecision(std::numeric_limits<double>::max_digits10) << x;
-  return s.str();
+  // Shortest text that reads back to the same double (0.79, not 0.79000000000000004).
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
 }
 
 // The long-format table of one figure: series key, x, x_err, y, y_err.

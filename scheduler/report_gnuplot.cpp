@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -19,11 +20,11 @@ namespace rheo::report {
 
 namespace {
 
-// Enough digits that the data file round-trips the doubles.
 std::string num(double x) {
-  std::ostringstream s;
-  s << std::setprecision(std::numeric_limits<double>::max_digits10) << x;
-  return s.str();
+  // Shortest text that reads back to the same double (0.79, not 0.79000000000000004).
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, x);
+  return std::string(buf, r.ptr);
 }
 
 void write_file(const std::string& path, const std::string& text) {
