@@ -22,8 +22,11 @@ done
 
 ns_s=rheo-sched-$$
 ns_w=rheo-work-$$
-if ! ip netns add "$ns_s" 2>/dev/null; then
-  echo "SKIP: 'ip netns add' is not permitted here (needs root and CAP_SYS_ADMIN)"
+for tool in ip tcpdump sqlite3 ss; do
+  command -v "$tool" >/dev/null || { echo "FAIL: $tool not installed (deploy/install-deps.sh)" >&2; exit 1; }
+done
+if ! why=$(ip netns add "$ns_s" 2>&1); then
+  echo "SKIP: 'ip netns add' is not permitted here (needs root and CAP_SYS_ADMIN): $why"
   exit 0
 fi
 base=$(mktemp -d /tmp/rheo-netns.XXXXXX)
