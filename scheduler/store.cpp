@@ -609,9 +609,11 @@ StatusReport Store::status(const std::optional<std::string>& sweep, std::size_t 
   }
   const double remaining =
       static_cast<double>(rep.counts[JobState::queued] + rep.counts[JobState::running]);
+  // An ETA needs a measured rate and someone working: with nothing running
+  // (no scheduler, no worker) the queue does not move, whatever the rate was.
   if (remaining == 0.0)
     rep.eta_s = 0.0;
-  else if (rep.jobs_per_hour > 0.0)
+  else if (rep.jobs_per_hour > 0.0 && rep.running_total > 0)
     rep.eta_s = 3600.0 * remaining / rep.jobs_per_hour;
   return rep;
 }

@@ -152,7 +152,9 @@ struct StatusReport {
   // (completions - 1) / (last - first completion time) in the window; 0 when
   // fewer than 2 completions (not enough to measure a rate).
   double jobs_per_hour = 0.0;
-  std::optional<double> eta_s;            // (queued + running) / throughput; none if unknown
+  // (queued + running) / throughput; none without a measured rate or when
+  // nothing is running (the queue is not moving); 0 when nothing is left.
+  std::optional<double> eta_s;
   std::optional<double> last_completion;  // clock time of the latest result in the window
   double now = 0.0;
 };

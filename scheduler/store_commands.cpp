@@ -103,7 +103,10 @@ int status_command(const std::string& db, const StatusOptions& o) {
       std::cout << "throughput: " << fmt("%.3g", r.jobs_per_hour) << " jobs/h from " << r.completed_in_window
                 << " completions in the last " << duration(r.window_s) << " (latest "
                 << duration(r.now - *r.last_completion) << " ago)";
-      if (remaining > 0) std::cout << "; ETA " << duration(*r.eta_s) << " for " << remaining << " jobs at that rate";
+      if (remaining > 0 && r.eta_s)
+        std::cout << "; ETA " << duration(*r.eta_s) << " for " << remaining << " jobs at that rate";
+      else if (remaining > 0)
+        std::cout << "; ETA unknown: nothing is running (is a scheduler serving " << db << "?)";
       std::cout << '\n';
     } else if (remaining == 0) {
       std::cout << "nothing left to run\n";

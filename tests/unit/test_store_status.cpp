@@ -51,6 +51,13 @@ TEST_CASE("status counts states, lists running jobs and measures throughput", "[
   REQUIRE(r.eta_s);
   CHECK(*r.eta_s == Approx(7 * 60.0));  // 7 remaining at one a minute
 
+  // With nothing running the queue does not move: no ETA, however fast the
+  // last completions were.
+  REQUIRE(s.release(running->job_id, running->attempt, "worker stopping"));
+  const StatusReport idle = s.status(std::nullopt);
+  CHECK(idle.jobs_per_hour == Approx(60.0));
+  CHECK_FALSE(idle.eta_s);
+
   // Completions older than the window no longer count.
   clock.advance(7200.0);
   CHECK(s.status(std::nullopt).completed_in_window == 0);
