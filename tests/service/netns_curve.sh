@@ -83,7 +83,7 @@ db=$base/sweep.db
   --set n=64 --set run.strain_max=0.5 --set run.strain_transient_min=0.1 --set run.sample_strain=0.01 >/dev/null
 
 # Capture everything on the scheduler's veth end from before the first byte.
-ip netns exec "$ns_s" tcpdump -i veth-s -U -s 0 -w "$base/wire.pcap" "tcp port $port" \
+ip netns exec "$ns_s" tcpdump -i veth-s --immediate-mode -U -s 0 -w "$base/wire.pcap" "tcp port $port" \
   >"$base/tcpdump.log" 2>&1 &
 pids+=($!)
 wait_for 10 "tcpdump to listen" grep -q "listening on" "$base/tcpdump.log"
@@ -124,7 +124,9 @@ worker_pub=$(grep -v '^#' "$base/worker.pub" | grep -m1 .)
 grep -qF -- "accepted worker key $worker_pub" "$base/serve.log" || fail "the authorised key was not logged as accepted"
 
 # --- 3. nothing readable on the wire ------------------------------------------------
-sleep 0.5
+# tcpdump runs in immediate mode and writes each packet as it comes (-U);
+# give the last ones a moment before stopping it.
+sleep 1
 kill -INT "${pids[0]}"; wait "${pids[0]}" 2>/dev/null || true
 packets=$(tcpdump -r "$base/wire.pcap" -nn 2>/dev/null | wc -l)
 payload=$(tcpdump -r "$base/wire.pcap" -nn 2>/dev/null |
@@ -141,7 +143,7 @@ done
 # over the same veth (a bare TCP socket on another port), so the check above
 # could have failed.
 sqlite3 -readonly -batch -noheader "file:$db?mode=ro" "SELECT spec FROM jobs LIMIT 1" >"$base/job.json"
-ip netns exec "$ns_s" tcpdump -i veth-s -U -s 0 -w "$base/control.pcap" "tcp port $((port + 1))" \
+ip netns exec "$ns_s" tcpdump -i veth-s --immediate-mode -U -s 0 -w "$base/control.pcap" "tcp port $((port + 1))" \
   >"$base/tcpdump-control.log" 2>&1 &
 pids+=($!)
 control_dump=$!
@@ -160,8 +162,8 @@ ip netns exec "$ns_w" timeout 10 /usr/bin/python3 -c "
 import socket, sys
 socket.create_connection(('10.213.0.1', $((port + 1)))).sendall(open(sys.argv[1], 'rb').read())" "$base/job.json"
 wait "$control_sink" 2>/dev/null || true
-sleep 0.5
+control_seen() { grep -aq strain_max "$base/control.pcap"; }
+wait_for 10 "control: the capture to show the plaintext job spec" control_seen
 kill -INT "$control_dump"; wait "$control_dump" 2>/dev/null || true
-grep -aq strain_max "$base/control.pcap" || fail "control: the capture did not show a plaintext job spec"
 echo "control: a plaintext job spec on the same veth is seen by the same check"
 echo "PASS: unauthorised worker refused, sweep done over CURVE, no plaintext on the veth"
