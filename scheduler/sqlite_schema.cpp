@@ -108,6 +108,10 @@ UPDATE results SET
   delta_v = json_extract(json, '$.observables.delta_v.mean'),
   delta_v_err = json_extract(json, '$.observables.delta_v.stderr');
 )SQL"},
+      {3, "index of events by job", R"SQL(
+-- A job's history (Store::job_events) without scanning the whole log.
+CREATE INDEX events_by_job ON events (job_id, seq);
+)SQL"},
   };
   return steps;
 }

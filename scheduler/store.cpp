@@ -687,6 +687,15 @@ std::vector<Event> Store::events(std::int64_t after_seq, std::size_t limit) cons
   return out;
 }
 
+std::vector<Event> Store::job_events(const std::string& job_id, const std::string& kind) const {
+  auto q = db_->prepare(
+      "SELECT seq, time, job_id, kind, text FROM events WHERE job_id = ?1 AND (?2 = '' OR kind = ?2) ORDER BY seq");
+  q.bind(1, job_id).bind(2, kind);
+  std::vector<Event> out;
+  while (q.step()) out.push_back({q.int64(0), q.real(1), q.text(2), q.text(3), q.text(4)});
+  return out;
+}
+
 std::int64_t Store::queued_count() const {
   auto q = db_->prepare("SELECT count(*) FROM jobs WHERE state = 'queued'");
   q.step();

@@ -282,6 +282,8 @@ class Store {
   std::vector<std::string> sweeps() const;  // in creation order
   bool has_sweep(const std::string& name) const;
   std::vector<Event> events(std::int64_t after_seq = 0, std::size_t limit = 1000) const;
+  // One job's events in order, optionally of one kind only (index events_by_job).
+  std::vector<Event> job_events(const std::string& job_id, const std::string& kind = {}) const;
   // Number of queued jobs (the broker polls this to pick up a new submit).
   std::int64_t queued_count() const;
 

@@ -404,3 +404,22 @@ TEST_CASE("two connections to one file see each other's commits", "[store]") {
   CHECK(scheduler.lease_next("w", 30.0));
   CHECK(command.status(std::nullopt).counts.at(JobState::running) == 1);
 }
+
+TEST_CASE("a job's events tell its history in order", "[store]") {
+  TempDir dir;
+  ManualClock clock(1000.0);
+  Store s(dir.file("s.db"), &clock);
+  const json spec = small_job(0.78, 1e-4);
+  s.submit("a", {spec, small_job(0.79, 1e-4)});
+  const auto l = s.lease_next("w1", 30.0);
+  REQUIRE(s.store_checkpoint(l->job_id, 1, 0.5, kBlob));
+  s.log_event(l->job_id, "retry-halve-dt", "dt 0.05 -> 0.025");
+  REQUIRE(s.complete(l->job_id, 1, result_for(spec)));
+  std::vector<std::string> kinds;
+  for (const Event& e : s.job_events(l->job_id)) kinds.push_back(e.kind);
+  CHECK(kinds == std::vector<std::string>{"lease", "checkpoint", "retry-halve-dt", "complete"});
+  const auto retry = s.job_events(l->job_id, "retry-halve-dt");
+  REQUIRE(retry.size() == 1);
+  CHECK(retry[0].text == "dt 0.05 -> 0.025");
+  CHECK(s.job_events(id_of(small_job(0.79, 1e-4))).empty());
+}
