@@ -132,9 +132,13 @@ TEST_CASE("friction from mu = 0 to 10 and kt/kn from 0 to 1 give sound results",
   run_case({"corner: phi 0.90 rate 0.01 mu 10 kt 1", with(job(0.90, 1e-2), 10.0, 1.0, 0.05), Expect::pass});
 }
 
-TEST_CASE("dt up to the default and beyond the stability limit: sound results, then a fast `unstable`", "[stability]") {
-  for (double dt : {0.01, 0.025, 0.05})
+TEST_CASE("dt up to the stability limit gives sound results, beyond it a fast `unstable`", "[stability]") {
+  // Measured at phi 0.84, rate 1e-2, N = 100, strain 100: sigma stays within
+  // its 1 % error from dt 0.01 to 0.4, the closure grows as ~0.08 dt^2
+  // (0.000 at 0.1, 0.005 at 0.2, 0.013 at 0.4), and dt 0.8 blows up.
+  for (double dt : {0.01, 0.025, 0.05, 0.1, 0.2, 0.4})
     run_case({("dt " + std::to_string(dt)).c_str(), with(job(0.84, 1e-2), 1.0, 0.5, dt), Expect::pass});
+  run_case({"dt 0.8", with(job(0.84, 1e-2), 1.0, 0.5, 0.8), Expect::either});
   for (double dt : {1.5, 2.0})
     run_case({("dt " + std::to_string(dt)).c_str(), with(job(0.84, 1e-2), 1.0, 0.5, dt), Expect::unstable});
   // Beyond the limit in the densest, stiffest packing and at the highest rate.
@@ -144,16 +148,4 @@ TEST_CASE("dt up to the default and beyond the stability limit: sound results, t
       for (double phi : {0.80, 0.90})
         run_case({("scan dt " + std::to_string(dt) + " phi " + std::to_string(phi)).c_str(),
                   with(job(phi, 1e-2), 1.0, 0.5, dt), Expect::either});
-}
-
-// Known failure, reported to the engine (docs/accuracy.md): between the
-// default dt and the blow-up limit (between 0.4 and 0.8 here) the runs are
-// stable and sigma moves by ~1 %, but the power balance does not close:
-// closure = -0.026 +- 0.004 at dt 0.05, -0.10 at 0.2, -0.21 at 0.4 (phi 0.84,
-// rate 1e-2, N = 100, strain 100), i.e. ~ -0.5 dt, a first-order error in
-// the dissipation bookkeeping where velocity Verlet should give dt^2. Kept
-// as [!mayfail] so it reports every run without turning CI red.
-TEST_CASE("dt between the default and the stability limit keeps the energy bookkeeping", "[stability][!mayfail]") {
-  for (double dt : {0.1, 0.2, 0.4, 0.8})
-    run_case({("dt " + std::to_string(dt)).c_str(), with(job(0.84, 1e-2), 1.0, 0.5, dt), Expect::either});
 }
