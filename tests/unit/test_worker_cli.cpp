@@ -105,3 +105,25 @@ TEST_CASE("validate exits 0 on a good job and 2 with the reason on a bad one", "
   CHECK(o.err.rfind("job.modle: unknown key", 0) == 0);
   CHECK(std::count(o.err.begin(), o.err.end(), '\n') == 1);
 }
+
+TEST_CASE("run --checkpoint keeps the final state and --resume extends it to the longer job's bits", "[cli]") {
+  const std::string job = write_job("small.json", kSmallJob);
+  const std::string ckpt = kTmp + "/state.ckpt";
+  std::remove(ckpt.c_str());
+  REQUIRE(run("run " + job + " --set run.strain_max=0.5 --checkpoint " + ckpt).code == 0);
+  REQUIRE(!slurp(ckpt).empty());
+  const Outcome extended = run("run " + job + " --resume " + ckpt);
+  const Outcome at_once = run("run " + job);
+  REQUIRE(extended.code == 0);
+  REQUIRE(at_once.code == 0);
+  auto a = nlohmann::json::parse(extended.out), b = nlohmann::json::parse(at_once.out);
+  for (auto* j : {&a, &b}) {
+    j->erase("wall_s");
+    j->erase("particle_steps_per_s");
+  }
+  CHECK(a == b);
+
+  const Outcome foreign = run("run " + job + " --set seed=4 --resume " + ckpt);
+  CHECK(foreign.code == 1);
+  CHECK(nlohmann::json::parse(foreign.out).at("status") == "invalid");
+}
