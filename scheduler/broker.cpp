@@ -181,16 +181,14 @@ void Broker::on_result(const std::string& identity, const json& body) {
   const auto job = store_.job(m.ref.job_id);
   if (!job) return refuse(identity, m.ref, P::kResult, "unknown job");
   const bool retry_job = m.result.contains("job") && wants_retry(m.result["job"]);
-  std::optional<std::string> retried;
+  std::optional<RetryRecord> retried;
   if (retry_job) retried = retry_record(store_, m.ref.job_id);
   // A live attempt's blow-up, retried once with dt halved (lease_policy.h).
   // The event is written first: if we crash before the release, the lease
   // expires and the job still runs with dt halved.
   if (job->state == JobState::running && job->attempt == m.ref.attempt &&
       should_retry_halved_dt(m.result, retried.has_value())) {
-    const std::string why = "unstable at attempt " + std::to_string(m.ref.attempt) + " (" +
-                            m.result.value("reason", std::string("no reason")) +
-                            "); retried once from the last checkpoint with dt halved";
+    const std::string why = retry_event_text(m.ref.attempt, m.result.value("reason", std::string("no reason")));
     store_.log_event(m.ref.job_id, kRetryEvent, why);
     const Verdict v = store_.release(m.ref.job_id, m.ref.attempt, why);
     if (!v) return refuse(identity, m.ref, P::kResult, v.reason);
@@ -199,7 +197,7 @@ void Broker::on_result(const std::string& identity, const json& body) {
     next_queue_look_ = steady::now();
     return ack(identity, m.ref, P::kResult);
   }
-  if (retried) m.result["notes"]["retry"] = *retried;
+  if (retried) m.result["notes"]["retry"] = retried->text;
   // Committed before the ack: an acked result is on disk.
   const Verdict v = store_.complete(m.ref.job_id, m.ref.attempt, m.result.dump());
   if (!v) return refuse(identity, m.ref, P::kResult, v.reason);
@@ -267,9 +265,13 @@ void Broker::dispatch() {
     job.ref = {lease->job_id, lease->attempt};
     job.lease_s = options_.policy.lease_s;
     json spec = lease->spec;
-    if (wants_retry(spec) && retry_record(store_, lease->job_id)) {
-      spec = halved_dt_spec(spec);
-      job.note = "retry with dt halved after an unstable run";
+    if (wants_retry(spec)) {
+      if (const auto retry = retry_record(store_, lease->job_id)) {
+        spec = halved_dt_spec(spec);
+        job.note = "retry with dt halved after an unstable run";
+        const auto cp = store_.checkpoint(lease->job_id);
+        if (lease->checkpoint && !(cp && retry_may_resume_from(*retry, cp->attempt))) lease->checkpoint.reset();
+      }
     }
     try {
       job.spec = job_from_json(spec);

@@ -1,5 +1,7 @@
 #include "scheduler/lease_policy.h"
 
+#include <cstdio>
+
 #include "scheduler/store.h"
 
 namespace rheo {
@@ -18,16 +20,30 @@ bool should_retry_halved_dt(const nlohmann::json& result, bool already_retried) 
   return job != result.end() && wants_retry(*job);
 }
 
-std::optional<std::string> retry_record(const Store& store, const std::string& job_id) {
+std::string retry_event_text(std::int64_t unstable_attempt, const std::string& reason) {
+  return "unstable at attempt " + std::to_string(unstable_attempt) + " (" + reason +
+         "); retried once with dt halved, from the preparation";
+}
+
+std::optional<RetryRecord> retry_record(const Store& store, const std::string& job_id) {
   std::int64_t after = 0;
   for (;;) {
     const auto page = store.events(after, 1000);
     if (page.empty()) return std::nullopt;
     for (const auto& e : page) {
-      if (e.job_id == job_id && e.kind == kRetryEvent) return e.text;
       after = e.seq;
+      if (e.job_id != job_id || e.kind != kRetryEvent) continue;
+      RetryRecord r;
+      r.text = e.text;
+      long long a = 0;
+      if (std::sscanf(e.text.c_str(), "unstable at attempt %lld", &a) == 1) r.unstable_attempt = a;
+      return r;
     }
   }
+}
+
+bool retry_may_resume_from(const RetryRecord& retry, std::int64_t checkpoint_attempt) {
+  return checkpoint_attempt > retry.unstable_attempt;
 }
 
 nlohmann::json halved_dt_spec(const nlohmann::json& spec) {

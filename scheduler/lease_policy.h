@@ -9,12 +9,14 @@
 // sign of life, and resumes from its latest checkpoint.
 //
 // Retry: a job that blows up (result status "unstable") is final, unless its
-// spec says numerics.retry_halve_dt: then it is retried once, from its latest
-// checkpoint (the runner sends the last good state), with dt halved. The retry
-// is recorded in the event log (kind kRetryEvent) before the job is re-queued,
-// and the final result carries notes.retry saying so.
+// spec says numerics.retry_halve_dt: then it is retried once with dt halved.
+// The retry is recorded in the event log (kind kRetryEvent) before the job is
+// re-queued, and the final result carries notes.retry saying so. It starts
+// from the preparation, not from the unstable run's last good state: see
+// retry_may_resume_from().
 
 #include <chrono>
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -40,9 +42,22 @@ inline constexpr const char* kRetryEvent = "retry-halve-dt";
 // unstable, the spec asks for it, and it was not retried before.
 bool should_retry_halved_dt(const nlohmann::json& result, bool already_retried);
 
-// The event text of the job's earlier retry, if any. Scans the event log,
-// which is only done for jobs whose spec asks for retries.
-std::optional<std::string> retry_record(const Store& store, const std::string& job_id);
+// A job's earlier retry, from the event log (kind kRetryEvent, text starting
+// "unstable at attempt N"). Scanning the log is only done for jobs whose spec
+// asks for retries.
+struct RetryRecord {
+  std::int64_t unstable_attempt = 0;  // the attempt that blew up
+  std::string text;
+};
+std::optional<RetryRecord> retry_record(const Store& store, const std::string& job_id);
+std::string retry_event_text(std::int64_t unstable_attempt, const std::string& reason);
+
+// Whether a retried job may resume from a checkpoint written by `attempt`.
+// Only checkpoints of the retry itself (dt halved) qualify: the runner's
+// checkpoint identity includes dt (worker/run/runner_checkpoint.h), so the
+// last good state of the unstable run cannot be resumed with dt / 2 and the
+// retry starts again from the preparation.
+bool retry_may_resume_from(const RetryRecord& retry, std::int64_t checkpoint_attempt);
 
 // The spec a retried job runs with: numerics.dt halved. retry_halve_dt stays
 // set (it marks the job for retry_record); the event record keeps a second

@@ -221,6 +221,10 @@ TEST_CASE("an unstable job with numerics.retry_halve_dt is retried once with dt 
   REQUIRE(e);
   auto job = decode_job(*e);
   CHECK(job.spec.numerics.dt == 0.04);
+  // The runner hands over its last good state before reporting the blow-up.
+  w.send(msg::encode(msg::Checkpoint{job.ref, msg::Progress{"transient", 0.01, 0.05, 2, std::nullopt, 0}},
+                     msg::Blob{4, 4}));
+  REQUIRE(w.expect(protocol::kAck));
   w.send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(spec, Status::unstable)}));
   REQUIRE(w.expect(protocol::kAck));
   w.send(msg::encode(msg::Ready{}));
@@ -230,6 +234,9 @@ TEST_CASE("an unstable job with numerics.retry_halve_dt is retried once with dt 
   CHECK(retry.ref.attempt == job.ref.attempt + 1);
   CHECK(retry.spec.numerics.dt == 0.02);  // halved, exactly
   CHECK(retry.note.find("dt halved") != std::string::npos);
+  // A checkpoint's identity includes dt, so the retry starts from the
+  // preparation (lease_policy.h, retry_may_resume_from).
+  CHECK_FALSE(retry.has_checkpoint);
   CHECK(count_events(store, job.ref.job_id, kRetryEvent) == 1);
 
   // Unstable again: no second retry; the job fails, and the result records the retry.
