@@ -97,3 +97,19 @@ TEST_CASE("migrating twice is a no-op, and a newer file is refused", "[store][sc
   }
   CHECK_THROWS_WITH(Store(path), Catch::Contains("newer than this rheosweep"));
 }
+
+TEST_CASE("released migration steps are never edited", "[store][schema]") {
+  // Files in the wild were written by these exact steps; changing one would
+  // leave those files with a schema the code does not expect. A change of
+  // schema is a new step at the end (and a new line here), never an edit.
+  const std::vector<std::string> released = {
+      "6778d3693b9a6952557594359ed81c89f47f03adac534ca8d825251dd4966ba0",  // v1
+      "90c68919147fd2f0e6b5fce1541483fa6c1caba0706076338c0e185adee0c372",  // v2
+      "79c47254f222bc0a5d59f631b8f911765709483b6762867643b8c8c8f1bf7aad",  // v3
+  };
+  REQUIRE(migrations().size() >= released.size());
+  for (std::size_t k = 0; k < released.size(); ++k) {
+    INFO("migration to version " << migrations()[k].to_version);
+    CHECK(sha256_hex(migrations()[k].sql) == released[k]);
+  }
+}
