@@ -176,3 +176,34 @@ TEST_CASE("a cancelled job is stopped on its worker and its output discarded", "
   CHECK(store.results({})[0].state == JobState::cancelled);
   CHECK_FALSE(store.result_json(store.results({})[0].job_id));
 }
+
+TEST_CASE("with a spool directory an undelivered result survives the worker's restart", "[service][worker]") {
+  TempDir dir;
+  {
+    Store store(dir / "s.db");
+    store.submit("s", {small_job(0.8, 0.01)});
+  }
+  FakeRunner runner;
+  runner.duration = 800ms;
+  auto broker = std::make_unique<BrokerThread>(dir / "s.db", broker_options(dir));
+  WorkerOptions o = worker_options(broker->endpoint());
+  o.spool_dir = dir / "spool";
+  o.shutdown_grace_s = 0.5;
+  Store store(dir / "s.db");
+  {
+    WorkerThread w(o, runner.executor());
+    REQUIRE(eventually([&] { return store.results({})[0].state == JobState::running; }));
+    broker.reset();  // nobody to deliver to
+    REQUIRE(eventually([&] {
+      return std::filesystem::exists(dir / "spool") && !std::filesystem::is_empty(dir / "spool");
+    }));
+    w.stop = true;  // gives up after the grace; the result stays in the spool
+  }
+  CHECK(store.results({})[0].state == JobState::running);
+  broker = std::make_unique<BrokerThread>(dir / "s.db", broker_options(dir));
+  WorkerThread again(o, runner.executor());
+  REQUIRE(eventually([&] { return store.results({})[0].state == JobState::done; }));
+  again.join();
+  CHECK(runner.runs == 1);  // delivered from the spool, not run again
+  CHECK(std::filesystem::is_empty(dir / "spool"));
+}
