@@ -256,3 +256,18 @@ TEST_CASE("a job asking for a snapshot hands over its last analysed configuratio
   run_job(job, hooks);
   CHECK(calls == 1);
 }
+
+TEST_CASE("at rate 0 the job's strains are read as times", "[runner]") {
+  JobSpec job = small_job();
+  job.rate = 0.0;
+  job.run.strain_max = 5.0;            // time 5 = 100 steps of 0.05
+  job.run.strain_transient_min = 1.0;
+  job.run.rel_error = 1e-12;           // never met: run to the budget
+  const Result r = run_job(job);
+  CHECK(r.status == Status::budget_exhausted);
+  CHECK(r.steps == 100);
+  CHECK(r.strain == 0.0);
+  CHECK(r.observables.count("eta") == 0);      // sigma / 0
+  CHECK(r.observables.count("closure") == 0);  // (.) / Gamma with Gamma = 0
+  CHECK(r.observables.count("p") == 1);
+}
