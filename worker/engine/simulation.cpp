@@ -50,7 +50,10 @@ Simulation Simulation::prepare(const JobSpec& job) {
   impl->st.strain = 0.0;
   impl->st.time = 0.0;
   impl->st.step = 0;
-  impl->nl.build(impl->st, false);
+  // Shearing starts spatially sorted: FIRE moved particles by up to a
+  // diameter since its last sort, and the order decides the cache reuse
+  // (about 10 % at N = 10000, docs/performance.md).
+  impl->nl.build(impl->st, true);
   impl->nl.clear_histories();
   compute_forces(impl->st, impl->nl, impl->dyn);
   return Simulation(std::move(impl));
