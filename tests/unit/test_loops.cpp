@@ -8,6 +8,7 @@
 #include "worker/analysis/contact_network.h"
 #include "worker/analysis/loops.h"
 #include "worker/analysis/loops_reference.h"
+#include "worker/analysis/minimum_image.h"
 #include "worker/bench/disordered_packing.h"
 
 using namespace rheo;
@@ -179,4 +180,29 @@ TEST_CASE("a compressed random packing is one spanning network: Euler holds") {
   CHECK(s.wrapping_faces == 0);
   // The paper's n_l = z/2 - 1, with z of the pruned network (Euler).
   CHECK(s.n_loops() == Approx(double(s.contacts) / s.particles - 1.0));
+}
+
+TEST_CASE("loops do not depend on where the packing sits in a sheared box, nor on labels") {
+  // Translating every particle (and re-wrapping with the Lees-Edwards offset)
+  // or relabelling them is a symmetry: the loop census must not change.
+  const auto c = bench::disordered_packing(300, 0.84, 11, 2.61);
+  const auto s0 = count_loops(contact_network(c));
+  auto moved = c;
+  const auto box = LeesEdwardsBox::of(c);
+  for (int i = 0; i < moved.size(); ++i) {
+    moved.x[i] += 3.3, moved.y[i] += 0.61 * c.L;
+    box.wrap(moved.x[i], moved.y[i]);
+  }
+  auto relabelled = c;
+  for (int i = 0; i < c.size(); ++i) {
+    const int k = c.size() - 1 - i;
+    relabelled.x[k] = c.x[i], relabelled.y[k] = c.y[i], relabelled.radius[k] = c.radius[i];
+  }
+  for (const auto& other : {moved, relabelled}) {
+    const auto s = count_loops(contact_network(other));
+    CHECK(s.by_size == s0.by_size);
+    CHECK(s.contacts == s0.contacts);
+    CHECK(s.particles == s0.particles);
+  }
+  CHECK(s0.loops > 100);
 }
