@@ -1,7 +1,7 @@
 // The run loop (docs/result.md "How a run ends"):
 //   prepare or restore -> shear, checking health every kHealthInterval steps
 //   -> every sample_strain: measure, append to the series, keep the state as
-//      "last good" -> past strain_transient_min: MSER on sigma for the end of
+//      "last good" (at most every kGoodStateSpacing steps) -> past strain_transient_min: MSER on sigma for the end of
 //      the transient, blocking for the stderr of its mean -> stop when the
 //      target is met, the budget is spent, the state blows up, or the caller
 //      asks.
@@ -46,6 +46,11 @@ using engine::Simulation;
 // orders of magnitude within tens of steps, so this catches it before the
 // numbers overflow, at a cost below 1 % of a step's work.
 constexpr std::int64_t kHealthInterval = 50;
+// The last good state (handed over on a blow-up) is kept at a sample at
+// least this many steps after the previous one: saving the engine costs
+// about 20 steps' work at N = 10^4, so at high rates (20 steps per sample)
+// keeping every sample would double the run time; this bounds it to ~2 %.
+constexpr std::int64_t kGoodStateSpacing = 1000;
 // Convergence also requires this many effectively independent samples of
 // sigma: below it, the stderr estimate itself is uncertain by more than
 // ~1/sqrt(2 * 20) = 16 %.
@@ -112,7 +117,7 @@ class Runner {
       }
       if (sample_now) {
         take_sample();
-        remember_good_state();
+        if (counters_.steps - good_counters_.steps >= kGoodStateSpacing) remember_good_state();
         if (sampling_ && evaluate_now() && converged()) {
           status = Status::converged;
           break;
