@@ -1,5 +1,6 @@
 #include "common/messages.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <set>
@@ -109,6 +110,28 @@ void put_ref(json& j, const JobRef& r) {
 }
 
 Envelope envelope(const char* command, const json& body) { return Envelope{command, body.dump(), std::nullopt}; }
+
+// Deepest nesting of arrays and objects in JSON text, strings skipped. The
+// parser, dump() and the destructor of nlohmann::json recurse per level, so
+// a hostile "[[[[..." of a few megabytes would overflow the stack: the depth
+// is checked on the raw text before anything is parsed.
+std::size_t nesting_depth(const std::string& text) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) escaped = false;
+      else if (c == '\\') escaped = true;
+      else if (c == '"') in_string = false;
+      continue;
+    }
+    if (c == '"') in_string = true;
+    else if (c == '[' || c == '{') deepest = std::max(deepest, ++depth);
+    else if ((c == ']' || c == '}') && depth > 0) --depth;
+  }
+  return deepest;
+}
+constexpr std::size_t kMaxNesting = 64;  // a result (functions inside observables) needs about 5
 
 }  // namespace
 
@@ -336,6 +359,8 @@ json parse_body(const Envelope& e) {
   if (e.body.size() > protocol::kMaxJsonBytes)
     throw MessageError(e.command + ": body of " + std::to_string(e.body.size()) + " bytes exceeds " +
                        std::to_string(protocol::kMaxJsonBytes));
+  if (nesting_depth(e.body) > kMaxNesting)
+    throw MessageError(e.command + ": body nested deeper than " + std::to_string(kMaxNesting) + " levels");
   json j = json::parse(e.body, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) throw MessageError(e.command + ": body is not valid JSON");
   if (!j.is_object()) throw MessageError(e.command + ": body must be a JSON object");

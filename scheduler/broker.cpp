@@ -80,15 +80,22 @@ void Broker::step(std::chrono::milliseconds max_wait) {
     }
   }
   const auto t = steady::now();
-  if (t >= next_sweep_) {
-    sweep_leases();
-    next_sweep_ = t + options_.policy.expiry_sweep_interval;
+  // A store that fails (disk full, locked past the busy timeout) must not
+  // end the loop: the deadline comes round again and the call is retried.
+  try {
+    if (t >= next_sweep_) {
+      next_sweep_ = t + options_.policy.expiry_sweep_interval;
+      sweep_leases();
+    }
+    if (t >= next_beat_) {
+      next_beat_ = t + P::kHeartbeatInterval;
+      beat_and_purge();
+    }
+    if (!waiting_.empty() && t >= next_queue_look_) dispatch();
+  } catch (const StoreError& e) {
+    spdlog::error("broker: store error: {}", e.what());
+    next_queue_look_ = t + options_.policy.queue_poll_interval;
   }
-  if (t >= next_beat_) {
-    beat_and_purge();
-    next_beat_ = t + P::kHeartbeatInterval;
-  }
-  if (!waiting_.empty() && t >= next_queue_look_) dispatch();
 }
 
 void Broker::handle(const std::string& identity, const msg::Envelope& e) {

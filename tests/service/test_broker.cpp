@@ -140,6 +140,7 @@ TEST_CASE("garbage, invalid and oversized messages are dropped with a log line; 
                            msg::Blob{1}});                                    // bad phase
     bad.send(msg::Envelope{"checkpoint", R"({"job_id":"j","attempt":1})", std::nullopt});  // blob missing
     bad.send(msg::Envelope{"ready", std::string(protocol::kMaxJsonBytes + 1, ' '), std::nullopt});  // body too big
+    bad.send(msg::Envelope{"hello", std::string(1 << 20, '['), std::nullopt});  // would overflow a recursive parser
     std::this_thread::sleep_for(300ms);
   }
   CHECK(log.contains("dropped message from"));
@@ -149,6 +150,7 @@ TEST_CASE("garbage, invalid and oversized messages are dropped with a log line; 
   CHECK(log.contains("checkpoint.progress.phase"));
   CHECK(log.contains("checkpoint: blob frame missing"));
   CHECK(log.contains("exceeds"));
+  CHECK(log.contains("body nested deeper than 64 levels"));
 
   {
     // A frame above ZMQ_MAXMSGSIZE: libzmq drops the connection.

@@ -94,6 +94,10 @@ TEST_CASE("a bad message is refused with one line naming the field", "[messages]
   CHECK(reason("hello", R"({"worker_id":"w","version":1,"cores":2,"gpu":1})") == "hello.gpu: unknown key (got 1)");
   CHECK(reason("ready", "[1,2]") == "ready: body must be a JSON object");
   CHECK(reason("bogus", "{}") == "unknown command \"bogus\"");
+  // Nesting is bounded before parsing: the parser recurses per level, and a
+  // megabyte of '[' would otherwise overflow the stack.
+  CHECK(reason("hello", "{\"worker_id\":" + std::string(200000, '[') + std::string(200000, ']') + "}") ==
+        "hello: body nested deeper than 64 levels");
   CHECK(reason("job", R"({"job_id":"j","attempt":1,"spec":{"phi":2,"rate":0},"lease_s":1})")
             .rfind("job.spec: job.phi:", 0) == 0);
 }
