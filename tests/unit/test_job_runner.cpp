@@ -8,6 +8,7 @@
 
 #include "common/job_json.h"
 #include "common/result_json.h"
+#include "worker/io/xyz.h"
 #include "worker/run/job_runner.h"
 
 using nlohmann::json;
@@ -270,4 +271,33 @@ TEST_CASE("at rate 0 the job's strains are read as times", "[runner]") {
   CHECK(r.observables.count("eta") == 0);      // sigma / 0
   CHECK(r.observables.count("closure") == 0);  // (.) / Gamma with Gamma = 0
   CHECK(r.observables.count("p") == 1);
+}
+
+TEST_CASE("a job can start from a configuration file, and a missing one makes it invalid", "[runner]") {
+  // The final configuration of one job, written as extended XYZ, starts another.
+  JobSpec first = small_job();
+  first.observables = {"flow", "snapshot"};
+  first.run.strain_max = 1.0;
+  Configuration last;
+  RunHooks hooks;
+  hooks.on_snapshot = [&](const Configuration& c) { last = c; };
+  run_job(first, hooks);
+  REQUIRE(last.size() == first.n);
+  const std::string path = std::string(RHEO_BINARY_DIR) + "/tests/job_runner_start.xyz";
+  io::write_xyz_file(path, last);
+
+  JobSpec second = small_job();
+  second.init.from_file = path;
+  second.run.strain_max = 0.5;
+  second.run.strain_transient_min = 0.1;
+  const Result r = run_job(second);
+  CHECK(r.status == Status::budget_exhausted);
+  CHECK(r.steps == 1000);
+  // Sheared on in the same direction, it carries a positive stress.
+  CHECK(r.observables.at("sigma").mean > 0.0);
+
+  second.init.from_file = path + ".missing";
+  const Result bad = run_job(second);
+  CHECK(bad.status == Status::invalid);
+  CHECK(bad.reason.find(".missing") != std::string::npos);
 }
