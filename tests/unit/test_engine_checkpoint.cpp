@@ -132,3 +132,20 @@ TEST_CASE("corrupt or mismatched blobs are refused with the reason", "[engine][c
   std::vector<std::uint8_t> truncated(blob.begin(), blob.begin() + 5);
   CHECK_THROWS(Simulation::restore(job, truncated));
 }
+
+TEST_CASE("a run started from a configuration with larger disks restores bit-identically", "[engine][checkpoint]") {
+  // Radii 5 % above the standard ones change the list's cell size and
+  // rebuild criterion (2 R_max + skin); the checkpoint carries R_max.
+  const JobSpec job = sheared_job();
+  Configuration c = Simulation::prepare(job).configuration();
+  for (double& R : c.radius) R *= 1.05;
+  Simulation a = Simulation::from_configuration(job, c);
+  CHECK(a.internals().nl.r_max() == Approx(0.7 * 1.05));
+  a.run(300);
+  const auto blob = a.save();
+  Simulation b = Simulation::restore(job, blob);
+  CHECK(b.internals().nl.r_max() == a.internals().nl.r_max());
+  a.run(1500);
+  b.run(1500);
+  require_identical(a, b);
+}

@@ -36,6 +36,7 @@ std::vector<std::uint8_t> write_checkpoint(const JobSpec& job, const State& st, 
   for (const auto* v : {&st.x, &st.y, &st.ux, &st.uy, &st.omega, &st.fx, &st.fy, &st.torque, &st.radius})
     w.put_vector(*v);
   w.put_vector(st.id);
+  w.put(nl.r_max());  // from the radii (from_configuration may bring larger ones)
   w.put(nl.strain_at_build());
   w.put(nl.builds());
   w.put_vector(nl.start);
@@ -83,7 +84,8 @@ EngineSnapshot read_checkpoint(const JobSpec& job, const std::vector<std::uint8_
   for (std::size_t i = 0; i < n; ++i) st.set_radius(static_cast<int>(i), st.radius[i]);
 
   NeighborList& nl = snap.nl;
-  nl = NeighborList(job.numerics.skin, kRadiusLarge);
+  const double r_max = r.get<double>();
+  nl = NeighborList(job.numerics.skin, r_max);
   const double strain_at_build = r.get<double>();
   const auto builds = r.get<std::int64_t>();
   nl.set_bookkeeping(strain_at_build, builds);
