@@ -3,6 +3,7 @@
 #include <iostream>
 #include <optional>
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <zmq.hpp>
 
@@ -25,11 +26,18 @@ int serve_command(const ServeOptions& o) {
     b.curve = CurveServerConfig{o.curve_secret, o.authorized_keys};
   try {
     check_bind_security(b.bind, b.curve ? &*b.curve : nullptr);
+    // Checked before the store is opened: a refused start writes nothing.
+    if (b.curve) curve::read_key_file(b.curve->secret_key_file);
   } catch (const std::invalid_argument& e) {
     std::cerr << e.what() << "\n";
     return 2;
+  } catch (const curve::KeyError& e) {
+    std::cerr << "--curve-secret: " << e.what() << "\n";
+    return 2;
   }
   const auto& stop = install_stop_signals();
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("serve", std::make_shared<spdlog::sinks::stderr_color_sink_mt>()));
   try {
     Store store(o.db);
     zmq::context_t ctx;

@@ -12,6 +12,7 @@
 #include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <zmq.hpp>
 
@@ -404,6 +405,9 @@ int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobE
 }
 
 int connect_command(const WorkerOptions& options) {
+  // stdout stays free for programs; the conversation is logged on stderr.
+  spdlog::set_default_logger(
+      std::make_shared<spdlog::logger>("worker", std::make_shared<spdlog::sinks::stderr_color_sink_mt>()));
   const auto& stop = install_stop_signals();
   return run_worker(options, stop);
 }
