@@ -8,8 +8,9 @@
 //  - `unstable`: dt is beyond the velocity-Verlet limit dt * omega_max < 2;
 //                for one contact of two small disks omega_0 = sqrt(k_n/m_eff)
 //                = 1.60 (m_eff = pi/8), i.e. dt < 1.25, and a disk held by
-//                z contacts has omega up to ~sqrt(z) omega_0, so dt = 1.5 and
-//                2.0 are beyond the limit for every particle in a packing.
+//                z contacts has omega up to ~sqrt(z) omega_0, so dt = 1.0
+//                (the largest a job may ask for) is beyond the limit in a
+//                packing (measured: the blow-up sets in between 0.4 and 0.8).
 //                The job must fail fast with status unstable and a reason.
 //  - `either`:   near the limit; one of the two, never garbage.
 //
@@ -138,11 +139,18 @@ TEST_CASE("dt up to the stability limit gives sound results, beyond it a fast `u
   // (0.000 at 0.1, 0.005 at 0.2, 0.013 at 0.4), and dt 0.8 blows up.
   for (double dt : {0.01, 0.025, 0.05, 0.1, 0.2, 0.4})
     run_case({("dt " + std::to_string(dt)).c_str(), with(job(0.84, 1e-2), 1.0, 0.5, dt), Expect::pass});
-  run_case({"dt 0.8", with(job(0.84, 1e-2), 1.0, 0.5, 0.8), Expect::either});
-  for (double dt : {1.5, 2.0})
-    run_case({("dt " + std::to_string(dt)).c_str(), with(job(0.84, 1e-2), 1.0, 0.5, dt), Expect::unstable});
+  // Beyond the limit. With the default overlap threshold the blow-up is
+  // caught within a strain of 0.3; with the suite's 1.0 R_small a run at
+  // dt 0.8 must still fail or stay sound, not come back with a broken power
+  // balance (seen: budget_exhausted, closure -6.3, sigma 27 % low).
+  rheo::JobSpec beyond = with(job(0.84, 1e-2), 1.0, 0.5, 0.8);
+  run_case({"dt 0.8", beyond, Expect::either});
+  beyond.numerics.max_overlap = rheo::Numerics{}.max_overlap;
+  run_case({"dt 0.8, default max_overlap", beyond, Expect::unstable});
+  // dt = 1.0 is the largest a job may ask for (docs/job.md: dt in (0, 1]).
+  run_case({"dt 1.0", with(job(0.84, 1e-2), 1.0, 0.5, 1.0), Expect::unstable});
   // Beyond the limit in the densest, stiffest packing and at the highest rate.
-  run_case({"dt 2.0 at phi 0.90 rate 0.1 kt 1", with(job(0.90, 1e-1), 10.0, 1.0, 2.0), Expect::unstable});
+  run_case({"dt 1.0 at phi 0.90 rate 0.1 kt 1", with(job(0.90, 1e-1), 10.0, 1.0, 1.0), Expect::unstable});
   if (stability::long_variant())
     for (double dt = 0.3; dt <= 1.41; dt += 0.1)
       for (double phi : {0.80, 0.90})
