@@ -35,7 +35,16 @@ Db::Db(const std::string& path, int busy_timeout_ms) {
   sqlite3_busy_timeout(db_, busy_timeout_ms);
   sqlite3_extended_result_codes(db_, 1);
   // 32 MiB of page cache: a 100 000-job submit keeps its indexes in memory.
-  exec("PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON; PRAGMA cache_size=-32768;");
+  // The first statement is where a file that is not a database shows itself.
+  char* err = nullptr;
+  if (sqlite3_exec(db_, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON; "
+                        "PRAGMA cache_size=-32768;", nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : sqlite3_errmsg(db_);
+    sqlite3_free(err);
+    sqlite3_close(db_);
+    db_ = nullptr;
+    throw StoreError(path + ": cannot use as a database: " + msg);
+  }
 }
 
 Db::~Db() { sqlite3_close_v2(db_); }

@@ -46,6 +46,9 @@ expect_bad "unknown job id abcdef12" extend --db "$db" --id abcdef12 --rel-error
 expect_bad "no such database" status --db "$tmp/missing.db"
 [[ ! -e "$tmp/missing.db" ]] || fail "status created a database"
 expect_bad "--rel-error is required" extend --db "$db" --sweep s
+echo "not a database" >"$tmp/text.db"
+expect_bad "text.db: cannot use as a database: file is not a database" status --db "$tmp/text.db"
+[[ $(cat "$tmp/text.db") == "not a database" ]] || fail "status wrote into a file that is not a database"
 
 [[ $(dump) == "$before" ]] || fail "the database changed after rejected commands"
 echo ok
