@@ -159,8 +159,9 @@ struct StatusReport {
   double now = 0.0;
 };
 
-// A headline observable of a result: its name as a column, mean and error.
-// The list is in results_format.h (headline_observables()).
+// One job for `rheosweep results`: the job, and its result's headline
+// observables (kept as columns; the list is headline_observables() in
+// sqlite_schema.h) when it has a result.
 struct ResultRow {
   std::string job_id, sweep;
   double phi = 0.0, rate = 0.0;
