@@ -79,6 +79,13 @@ TEST_CASE("the same job under a second sweep name is linked, not duplicated", "[
   in_b.sweep = "b";
   CHECK(s.results(in_b).size() == 2);
   CHECK(s.results({}).size() == 3);  // three distinct jobs in the file
+  // Each sweep counts its own jobs and the ones it shares.
+  CHECK(s.status(std::string("a")).counts.at(JobState::queued) == 2);
+  CHECK(s.status(std::string("b")).counts.at(JobState::queued) == 2);
+  CHECK(s.status(std::nullopt).counts.at(JobState::queued) == 3);
+  // Sharing works in either order: a job first submitted by b, then by a.
+  CHECK(s.submit("a", {small_job(0.79, 1e-4)}).existing == 1);
+  CHECK(s.status(std::string("a")).counts.at(JobState::queued) == 3);
 }
 
 TEST_CASE("one bad spec in a submission writes nothing", "[store]") {
