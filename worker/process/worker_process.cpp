@@ -97,6 +97,7 @@ class Session {
   void connect() {
     sock_ = std::make_unique<zmq::socket_t>(ctx_, zmq::socket_type::dealer);
     sock_->set(zmq::sockopt::linger, 0);
+    sock_->set(zmq::sockopt::maxmsgsize, P::kMaxFrameBytes);
     if (!server_key_.empty()) {
       sock_->set(zmq::sockopt::curve_serverkey, server_key_);
       sock_->set(zmq::sockopt::curve_publickey, public_key_);
@@ -179,6 +180,13 @@ class Session {
 
   void on_job(const msg::Job& j, const std::optional<msg::Blob>& blob) {
     waiting_ = false;
+    if (stopping_) {
+      // Crossed our exit on the wire: hand it straight back rather than
+      // leave it leased to a process that is going away.
+      spdlog::info("worker {}: stopping; handing job {} straight back", worker_id_, j.ref.job_id);
+      enqueue(msg::encode(msg::Released{j.ref}), j.ref, P::kReleased);
+      return;
+    }
     if (job_ || current_) {
       // Cannot happen with one ready outstanding; hand it straight back.
       spdlog::warn("worker {}: got job {} while busy; releasing it", worker_id_, j.ref.job_id);
@@ -193,7 +201,6 @@ class Session {
                  j.note.empty() ? "" : ", " + j.note);
     job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s,
                                        wake_fd_);
-    if (stopping_) job_->request_stop();
   }
 
   void on_ack(const msg::Ack& a) {
@@ -341,23 +348,30 @@ class Session {
     const auto now = steady::now();
     const bool idle = !job_ && !current_ && outbox_.empty();
     if (stop_ && !stopping_) {
-      stopping_ = true;
-      stop_deadline_ = now + std::chrono::milliseconds(static_cast<long>(opt_.shutdown_grace_s * 1000));
       spdlog::info("worker {}: stop requested{}", worker_id_, job_ ? "; checkpointing and handing the job back" : "");
-      if (job_) job_->request_stop();
+      begin_stop(now);
     }
-    if (stopping_ && idle) return 0;
+    if (!stopping_ && idle && opt_.max_jobs > 0 && jobs_done_ >= opt_.max_jobs) begin_stop(now);
+    if (!stopping_ && idle && opt_.idle_exit_s &&
+        now - idle_since_ > std::chrono::milliseconds(static_cast<long>(*opt_.idle_exit_s * 1000))) {
+      spdlog::info("worker {}: no job for {} s; exiting", worker_id_, *opt_.idle_exit_s);
+      begin_stop(now);
+    }
+    if (stopping_ && idle && now >= linger_until_) return 0;
     if (stopping_ && now > stop_deadline_) {
       spdlog::warn("worker {}: no ack within {} s; exiting (the lease will expire)", worker_id_, opt_.shutdown_grace_s);
       return 0;
     }
-    if (idle && opt_.max_jobs > 0 && jobs_done_ >= opt_.max_jobs) return 0;
-    if (idle && opt_.idle_exit_s &&
-        now - idle_since_ > std::chrono::milliseconds(static_cast<long>(*opt_.idle_exit_s * 1000))) {
-      spdlog::info("worker {}: no job for {} s; exiting", worker_id_, *opt_.idle_exit_s);
-      return 0;
-    }
     return std::nullopt;
+  }
+
+  void begin_stop(steady::time_point now) {
+    stopping_ = true;
+    stop_deadline_ = now + std::chrono::milliseconds(static_cast<long>(opt_.shutdown_grace_s * 1000));
+    // With a ready outstanding, a job may already be on its way: listen a
+    // moment longer so that it is handed back instead of left leased.
+    linger_until_ = waiting_ && sock_ ? now + std::chrono::milliseconds(200) : now;
+    if (job_) job_->request_stop();
   }
 
   const WorkerOptions opt_;
@@ -367,7 +381,7 @@ class Session {
   std::unique_ptr<zmq::socket_t> sock_;
   int wake_fd_;
   std::string worker_id_, server_key_, public_key_, secret_key_;
-  steady::time_point last_heard_, next_beat_, reconnect_at_, idle_since_, stop_deadline_;
+  steady::time_point last_heard_, next_beat_, reconnect_at_, idle_since_, stop_deadline_, linger_until_;
   std::chrono::milliseconds backoff_ = P::kReconnectInitial;
   bool waiting_ = false, stopping_ = false, discard_ = false;
   std::unique_ptr<JobThread> job_;
