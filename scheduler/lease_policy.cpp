@@ -26,20 +26,13 @@ std::string retry_event_text(std::int64_t unstable_attempt, const std::string& r
 }
 
 std::optional<RetryRecord> retry_record(const Store& store, const std::string& job_id) {
-  std::int64_t after = 0;
-  for (;;) {
-    const auto page = store.events(after, 1000);
-    if (page.empty()) return std::nullopt;
-    for (const auto& e : page) {
-      after = e.seq;
-      if (e.job_id != job_id || e.kind != kRetryEvent) continue;
-      RetryRecord r;
-      r.text = e.text;
-      long long a = 0;
-      if (std::sscanf(e.text.c_str(), "unstable at attempt %lld", &a) == 1) r.unstable_attempt = a;
-      return r;
-    }
-  }
+  const auto events = store.job_events(job_id, kRetryEvent);  // indexed by job
+  if (events.empty()) return std::nullopt;
+  RetryRecord r;
+  r.text = events.front().text;
+  long long a = 0;
+  if (std::sscanf(r.text.c_str(), "unstable at attempt %lld", &a) == 1) r.unstable_attempt = a;
+  return r;
 }
 
 bool retry_may_resume_from(const RetryRecord& retry, std::int64_t checkpoint_attempt) {

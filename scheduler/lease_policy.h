@@ -42,9 +42,9 @@ inline constexpr const char* kRetryEvent = "retry-halve-dt";
 // unstable, the spec asks for it, and it was not retried before.
 bool should_retry_halved_dt(const nlohmann::json& result, bool already_retried);
 
-// A job's earlier retry, from the event log (kind kRetryEvent, text starting
-// "unstable at attempt N"). Scanning the log is only done for jobs whose spec
-// asks for retries.
+// A job's earlier retry, from its event history (Store::job_events, kind
+// kRetryEvent, text starting "unstable at attempt N"). Only looked up for
+// jobs whose spec asks for retries.
 struct RetryRecord {
   std::int64_t unstable_attempt = 0;  // the attempt that blew up
   std::string text;
