@@ -64,3 +64,29 @@ TEST_CASE("a NaN anywhere is reported first, with the quantity", "[engine][healt
   CHECK(sim.health() == Health::nan);
   CHECK_THAT(sim.health_detail(), Catch::Contains("non-finite ux at particle 0"));
 }
+
+TEST_CASE("numerical heating beyond the Verlet limit is caught by the energy audit", "[engine][health]") {
+  // dt = 0.8 at phi = 0.84: dt omega > 2 for the stiffest modes of a packing
+  // (omega up to ~sqrt(z) sqrt(k_n / m_eff) ~ 3), yet with a lenient overlap
+  // threshold no single quantity explodes; the integrator pumps energy in and
+  // the dissipation outgrows the boundary work.
+  JobSpec job = small_job(100, 0.84, 1e-2);
+  job.numerics.dt = 0.8;
+  job.numerics.max_overlap = 1.0;
+  Simulation hot = Simulation::prepare(job);
+  Health h = Health::ok;
+  for (int k = 0; k < 100 && h == Health::ok; ++k) {
+    hot.run(100);
+    h = hot.health();
+  }
+  CHECK(h == Health::energy_balance);
+  CHECK_THAT(hot.health_detail(), Catch::Contains("energy balance open by"));
+
+  // The same system at the default dt keeps its balance over as many audits.
+  job.numerics.dt = 0.05;
+  Simulation sound = Simulation::prepare(job);
+  for (int k = 0; k < 100; ++k) {
+    sound.run(100);
+    REQUIRE(sound.health() == Health::ok);
+  }
+}

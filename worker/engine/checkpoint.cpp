@@ -21,7 +21,7 @@ const char* const kFingerprintNames[] = {"n", "phi", "rate", "model.mu", "model.
 }  // namespace
 
 std::vector<std::uint8_t> write_checkpoint(const JobSpec& job, const State& st, const NeighborList& nl,
-                                           double slide_energy, double dt) {
+                                           double slide_energy, double dt, const std::vector<double>& audit) {
   BlobWriter w;
   w.put(kCheckpointMagic);
   w.put(kCheckpointVersion);
@@ -45,6 +45,7 @@ std::vector<std::uint8_t> write_checkpoint(const JobSpec& job, const State& st, 
   w.put_vector(nl.sliding);
   w.put_vector(nl.disp_x);
   w.put_vector(nl.disp_y);
+  w.put_vector(audit);
   return w.finish();
 }
 
@@ -95,6 +96,7 @@ EngineSnapshot read_checkpoint(const JobSpec& job, const std::vector<std::uint8_
   nl.sliding = r.get_vector<std::uint8_t>();
   nl.disp_x = r.get_vector<double>();
   nl.disp_y = r.get_vector<double>();
+  snap.audit = r.get_vector<double>();
   if (!r.at_end()) throw std::runtime_error("checkpoint: trailing bytes after the state");
   if (nl.start.size() != n + 1 || nl.disp_x.size() != n || nl.disp_y.size() != n ||
       nl.xi.size() != nl.partner.size() || nl.sliding.size() != nl.partner.size() ||

@@ -15,17 +15,18 @@
 namespace rheo::engine {
 
 constexpr std::uint64_t kCheckpointMagic = 0x31544B504F454852ull;  // "RHEOPKT1" little-endian
-constexpr std::uint32_t kCheckpointVersion = 1;
+constexpr std::uint32_t kCheckpointVersion = 2;  // 2: energy audit
 
 struct EngineSnapshot {
   State st;
   NeighborList nl;
   double slide_energy = 0.0;
   double dt = 0.0;
+  std::vector<double> audit;  // Simulation::Impl::EnergyAudit, field by field
 };
 
 std::vector<std::uint8_t> write_checkpoint(const JobSpec& job, const State& st, const NeighborList& nl,
-                                           double slide_energy, double dt);
+                                           double slide_energy, double dt, const std::vector<double>& audit);
 // Throws std::runtime_error naming what is wrong: checksum, magic, version,
 // or a job that does not match (n, phi, rate, model).
 EngineSnapshot read_checkpoint(const JobSpec& job, const std::vector<std::uint8_t>& blob);

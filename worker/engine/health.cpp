@@ -4,7 +4,14 @@
 //  - overlap: an overlap above numerics.max_overlap * R_small;
 //  - kinetic_energy: a particle with 0.5 m u^2 + 0.5 I w^2 above k_n d^2
 //    (d = 1), an energy no sane sheared state gives one particle: at the
-//    paper's rates peculiar velocities are ~ gdot * xi << 1.
+//    paper's rates peculiar velocities are ~ gdot * xi << 1;
+//  - energy_balance: after at least kAuditMin audits, the integrated boundary
+//    work and dissipation plus stored-energy change differ by more than half
+//    the dissipation. A sound run closes this to about 1e-4 - 1e-2 (the
+//    rectangle-rule sampling adds noise of a few % at N = 100); a dt beyond
+//    the Verlet limit heats the packing numerically and opens it by factors
+//    (seen: dissipation 7x the work at dt = 0.8) while no single particle
+//    needs to blow up.
 #include <cmath>
 #include <sstream>
 
@@ -19,11 +26,15 @@ const char* to_string(Health h) {
     case Health::nan: return "nan";
     case Health::overlap: return "overlap";
     case Health::kinetic_energy: return "kinetic_energy";
+    case Health::energy_balance: return "energy_balance";
   }
   return "unknown";
 }
 
 namespace {
+
+constexpr std::int64_t kAuditMin = 20;
+constexpr double kAuditTolerance = 0.5;
 
 struct Finding {
   Health what = Health::ok;
@@ -63,10 +74,32 @@ Finding examine(const Simulation::Impl& m) {
     const double ke = 0.5 * s.mass[i] * (s.ux[i] * s.ux[i] + s.uy[i] * s.uy[i]) + 0.5 * inertia * s.omega[i] * s.omega[i];
     if (ke > ke_limit) return {Health::kinetic_energy, s.id[i], ke, "kinetic energy"};
   }
+  const auto& a = m.audit;
+  if (a.samples >= kAuditMin && a.dissipation > 0.0) {
+    const double imbalance = (a.work - a.dissipation - (a.stored_last - a.stored_first)) / a.dissipation;
+    if (std::fabs(imbalance) > kAuditTolerance) return {Health::energy_balance, -1, imbalance, "energy balance"};
+  }
   return f;
 }
 
 }  // namespace
+
+void Simulation::Impl::audit_energy(const Simulation& sim) {
+  const InstantSample m = sim.measure();
+  const double stored = sim.stored_energy();
+  if (audit.samples > 0) {
+    const double interval = st.time - audit.time_last;
+    const double L2 = st.L * st.L;
+    audit.work += -m.pyx * st.rate * L2 * interval;
+    audit.dissipation += (m.gamma_visc + m.gamma_dashpot) * interval + (slide_energy - audit.slide_last);
+  } else {
+    audit.stored_first = stored;
+  }
+  audit.stored_last = stored;
+  audit.slide_last = slide_energy;
+  audit.time_last = st.time;
+  ++audit.samples;
+}
 
 Health Simulation::health() const { return examine(*impl_).what; }
 
@@ -80,6 +113,10 @@ std::string Simulation::health_detail() const {
                              << " (limit " << impl_->job.numerics.max_overlap << ")"; break;
     case Health::kinetic_energy: os << "kinetic energy " << f.value << " k_n d^2 at particle " << f.particle
                                     << " (limit 1)"; break;
+    case Health::energy_balance: os << "energy balance open by " << f.value
+                                    << " of the dissipation (work - dissipation - stored-energy change; limit "
+                                    << kAuditTolerance << "): the integrator creates kinetic energy (dt beyond its "
+                                    << "stability limit?)"; break;
   }
   os << " at strain " << impl_->st.strain;
   return os.str();

@@ -135,3 +135,28 @@ Configuration Simulation::configuration() const {
 }
 
 }  // namespace rheo::engine
+
+namespace rheo::engine {
+
+double Simulation::stored_energy() const {
+  const Impl& m = *impl_;
+  const State& s = m.st;
+  double kinetic = 0.0;
+  for (int i = 0; i < s.size(); ++i)
+    kinetic += 0.5 * s.mass[i] * (s.ux[i] * s.ux[i] + s.uy[i] * s.uy[i]) +
+               0.5 / s.inv_inertia[i] * s.omega[i] * s.omega[i];
+  double springs = 0.0;
+  const ContactParams& p = m.dyn.contact;
+  const LeesEdwardsBox box(s.L, s.offset());
+  for (int i = 0; i < s.size(); ++i)
+    for (int k = m.nl.start[i]; k < m.nl.start[i + 1]; ++k) {
+      const int j = m.nl.partner[k];
+      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      minimum_image(box, dx, dy);
+      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy);
+      if (delta > 0.0) springs += 0.5 * p.kn * delta * delta + 0.5 * p.kt * m.nl.xi[k] * m.nl.xi[k];
+    }
+  return kinetic + springs;
+}
+
+}  // namespace rheo::engine

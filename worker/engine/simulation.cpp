@@ -101,14 +101,29 @@ Simulation Simulation::restore(const JobSpec& job, const std::vector<std::uint8_
   impl->nl = std::move(snap.nl);
   impl->slide_energy = snap.slide_energy;
   impl->dyn.dt = snap.dt;
+  if (snap.audit.size() != 7) throw std::runtime_error("checkpoint: energy audit of the wrong length");
+  auto& a = impl->audit;
+  a.samples = static_cast<std::int64_t>(snap.audit[0]);
+  a.work = snap.audit[1];
+  a.dissipation = snap.audit[2];
+  a.stored_first = snap.audit[3];
+  a.stored_last = snap.audit[4];
+  a.slide_last = snap.audit[5];
+  a.time_last = snap.audit[6];
   return Simulation(std::move(impl));
 }
 
 std::vector<std::uint8_t> Simulation::save() const {
-  return write_checkpoint(impl_->job, impl_->st, impl_->nl, impl_->slide_energy, impl_->dyn.dt);
+  const auto& a = impl_->audit;
+  return write_checkpoint(impl_->job, impl_->st, impl_->nl, impl_->slide_energy, impl_->dyn.dt,
+                          {static_cast<double>(a.samples), a.work, a.dissipation, a.stored_first, a.stored_last,
+                           a.slide_last, a.time_last});
 }
 
-void Simulation::step() { impl_->slide_energy += verlet_step(impl_->st, impl_->nl, impl_->dyn); }
+void Simulation::step() {
+  impl_->slide_energy += verlet_step(impl_->st, impl_->nl, impl_->dyn);
+  if (impl_->st.step % Impl::kAuditInterval == 0) impl_->audit_energy(*this);
+}
 
 double Simulation::slide_energy() const { return impl_->slide_energy; }
 int Simulation::n() const { return impl_->st.size(); }

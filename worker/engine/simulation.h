@@ -49,7 +49,11 @@ struct InstantSample {
   double var_omega = 0;     // <(omega - <omega>)^2>
 };
 
-enum class Health { ok, nan, overlap, kinetic_energy };
+// energy_balance: the engine's running energy audit (docs/model.md) finds
+// the boundary work and the dissipation plus stored energy apart by more
+// than half the dissipation: the integrator is creating energy (dt beyond
+// its stability limit) without a single quantity exploding.
+enum class Health { ok, nan, overlap, kinetic_energy, energy_balance };
 const char* to_string(Health h);
 
 class Simulation {
@@ -73,6 +77,8 @@ class Simulation {
 
   InstantSample measure() const;
   double slide_energy() const;
+  // Kinetic (peculiar) + rotational + normal and tangential spring energy.
+  double stored_energy() const;
   Health health() const;
   std::string health_detail() const;  // e.g. "max overlap 0.61 R_small at particle 17"
 

@@ -18,6 +18,19 @@ struct Simulation::Impl {
   NeighborList nl;
   double slide_energy = 0.0;  // cumulative, MODEL.md "Coulomb"
 
+  // The running energy audit (health.cpp): every kAuditInterval steps the
+  // boundary work sigma gdot L^2 and the drag and dashpot dissipation are
+  // sampled and integrated over the interval (rectangle rule), the sliding
+  // dissipation is taken from slide_energy, and the stored energy is read.
+  struct EnergyAudit {
+    std::int64_t samples = 0;
+    double work = 0.0, dissipation = 0.0;  // integrals since the first sample
+    double stored_first = 0.0, stored_last = 0.0;
+    double slide_last = 0.0, time_last = 0.0;
+  } audit;
+  static constexpr std::int64_t kAuditInterval = 100;
+  void audit_energy(const Simulation& sim);
+
   Impl(const JobSpec& j, State s);
 };
 
