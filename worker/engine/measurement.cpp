@@ -70,7 +70,8 @@ InstantSample Simulation::measure() const {
   out.var_omega /= n;
   out.gamma_visc = m.dyn.zeta * out.sum_u2;
 
-  std::vector<int> degree(static_cast<std::size_t>(n), 0);
+  std::vector<int>& degree = m.degree_scratch;
+  degree.assign(static_cast<std::size_t>(n), 0);
   double vxx = 0, vxy = 0, vyx = 0, vyy = 0;
   for_each_contact(m, [&](const ContactView& c) {
     // Force on i from j: fn n + ft t with t = (-n_y, n_x).

@@ -104,7 +104,12 @@ void NeighborList::build(State& s, bool sort) {
 
   start.resize(static_cast<std::size_t>(n) + 1);
   partner.clear();
-  if (partner.capacity() < static_cast<std::size_t>(4 * n)) partner.reserve(static_cast<std::size_t>(4 * n));
+  // About 2.4 pairs per particle at skin 0.2; 4 per particle leaves room for
+  // the pair count to fluctuate without reallocating in the step.
+  const std::size_t room = static_cast<std::size_t>(4 * n);
+  for (auto* v : {&partner, &hist_b_}) if (v->capacity() < room) v->reserve(room);
+  for (auto* v : {&xi, &hist_xi_}) if (v->capacity() < room) v->reserve(room);
+  if (sliding.capacity() < room) sliding.reserve(room);
   start[0] = 0;
 
   auto consider = [&](int i, int j) {

@@ -29,6 +29,9 @@ struct Simulation::Impl {
     double slide_last = 0.0, time_last = 0.0;
   } audit;
   static constexpr std::int64_t kAuditInterval = 100;
+  // measure()'s per-particle contact count, kept so that measuring (also by
+  // the audit inside step()) allocates nothing once warmed up.
+  mutable std::vector<int> degree_scratch;
   void audit_energy(const Simulation& sim);
 
   Impl(const JobSpec& j, State s);

@@ -5,6 +5,7 @@
 // "Boundary conditions"). The Lees-Edwards strain is accumulated; the offset
 // s = frac(strain) * L is derived from it on demand and never accumulated.
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -51,8 +52,9 @@ struct State {
     inv_inertia[i] = 1.0 / (0.5 * mass[i] * R * R);
   }
 
-  // All arrays indexed per particle, for reordering.
-  std::vector<std::vector<double>*> double_arrays() {
+  // All arrays indexed per particle, for reordering (a fixed array: no
+  // allocation in the step).
+  std::array<std::vector<double>*, 12> double_arrays() {
     return {&x, &y, &ux, &uy, &omega, &fx, &fy, &torque, &radius, &mass, &inv_mass, &inv_inertia};
   }
 };
