@@ -17,8 +17,12 @@ set style data linespoints
 do for [fmt in "pngcairo svg"] {
   if (fmt eq "svg") { set terminal svg size 1100,620 enhanced font "Sans,12"; set output out.".svg" } \
   else { set terminal pngcairo size 1100,620 enhanced font "Sans,11"; set output out.".png" }
-  plot for [p in points] for [k in knobs] \
-       sprintf("< awk -v p='%s' -v k='%s' '!/^#/ && $1\":\"$2==p && $3==k && $8>0 {print $5, $8, $4}' %s", p, k, dat) \
-       using 1:2 title sprintf("%s, phi:rate %s", k, p) lw 2 pt 7, \
+  # Colour says the knob, the point symbol says the reference point; each
+  # curve is sorted by wall time.
+  plot for [ip=1:words(points)] for [ik=1:words(knobs)] \
+       sprintf("< awk -v p='%s' -v k='%s' '!/^#/ && $1\":\"$2==p && $3==k && $8>0 {print $5, $8, $4}' %s | sort -g", \
+               word(points, ip), word(knobs, ik), dat) \
+       using 1:2 title sprintf("%s  (phi:rate %s)", word(knobs, ik), word(points, ip)) \
+       lw 2 lc ik pt (4 + 2 * ip) ps 1.3, \
        0.02 title "2 % target" dt 2 lc rgb "black" lw 1
 }

@@ -6,7 +6,10 @@
 //    the same steps (preparation cancels in the difference).
 //  - Fast paths mu = 0 (no histories, no rotations) and gamma_n = 0 (no
 //    dashpot): Simulation::run alone, particle-steps per second.
-// Each figure is the best of --repeat runs (the machine is shared).
+// Times are process CPU seconds (CLOCK_PROCESS_CPUTIME_ID), not wall: on the
+// shared machine other people's load shifts wall times by tens of percent,
+// CPU time much less. Each figure is the best of --repeat runs, and the
+// repeats go round all variants in turn so that a load change hits them all.
 //
 //   bench_skip --n 1000 --steps 20000 --repeat 3
 
@@ -14,6 +17,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <iomanip>
 #include <iostream>
 #include <string>
@@ -37,13 +41,30 @@ rheo::JobSpec base(int n, std::int64_t steps) {
   return j;
 }
 
-double best_wall(const rheo::JobSpec& job, int repeat, rheo::Status* status) {
-  double best = 1e300;
-  for (int k = 0; k < repeat; ++k) {
-    const rheo::Result r = rheo::run_job(job);
-    *status = r.status;
-    best = std::min(best, r.wall_s);
-  }
+double cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// CPU seconds of one run_job.
+double cpu_of(const rheo::JobSpec& job, rheo::Status* status) {
+  const double t0 = cpu_seconds();
+  const rheo::Result r = rheo::run_job(job);
+  *status = r.status;
+  return cpu_seconds() - t0;
+}
+
+// Best CPU time of each job over `repeat` rounds, one run of every job per round.
+std::vector<double> best_cpu(const std::vector<rheo::JobSpec>& jobs, int repeat, std::vector<rheo::Status>& st) {
+  std::vector<double> best(jobs.size(), 1e300);
+  st.assign(jobs.size(), rheo::Status::invalid);
+  for (int k = 0; k < repeat; ++k)
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      rheo::Status s;
+      best[i] = std::min(best[i], cpu_of(jobs[i], &s));
+      st[i] = s;
+    }
   return best;
 }
 
@@ -53,9 +74,9 @@ double engine_speed(const rheo::JobSpec& job, std::int64_t steps, int repeat) {
   rheo::engine::Simulation sim = rheo::engine::Simulation::prepare(job);
   sim.run(steps / 10);  // out of the prepared state, lists settled
   for (int k = 0; k < repeat; ++k) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = cpu_seconds();
     sim.run(steps);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double s = cpu_seconds() - t0;
     best = std::max(best, static_cast<double>(steps) * job.n / s);
   }
   return best;
@@ -76,40 +97,47 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::cout << "N = " << n << ", phi 0.80, rate 1e-3, dt 0.05, " << steps << " steps per run, best of " << repeat
-            << "\n\n## Observable groups (default sample_strain 0.01, analysis_strain 0.2)\n\n"
-            << "| observables | wall s | cost over integrate-only | per sample |\n|---|---|---|---|\n";
-  rheo::Status st;
-  rheo::JobSpec none = base(n, steps);
-  none.observables = {};
-  const double w0 = best_wall(none, repeat, &st);
-  const double strain = steps * none.numerics.dt * none.rate;
-  std::cout << "| (none: integrate only) | " << w0 << " | - | - |\n";
-  std::vector<std::vector<std::string>> sets = {{"flow"}, {"contacts"}, {"dissipation"}, {"velocities"},
-                                                {"flow", "contacts", "dissipation", "velocities"}};
+            << " (CPU seconds)\n\n## Observable groups (default sample_strain 0.01, analysis_strain 0.2)\n\n"
+            << "| observables | CPU s | cost over integrate-only | per sample |\n|---|---|---|---|\n";
+  std::vector<std::vector<std::string>> sets = {{},           {"flow"},       {"contacts"},
+                                                {"dissipation"}, {"velocities"}, {"flow", "contacts", "dissipation", "velocities"}};
   if (micro)
     for (const char* g : {"correlations", "connectivity", "loops"}) sets.push_back({g});
+  std::vector<rheo::JobSpec> jobs;
   for (const auto& set : sets) {
     rheo::JobSpec j = base(n, steps);
     j.observables = set;
-    const double w = best_wall(j, repeat, &st);
-    std::string name;
-    for (const auto& g : set) name += (name.empty() ? "" : ",") + g;
-    const bool is_micro = set.size() == 1 && (set[0] == "correlations" || set[0] == "connectivity" || set[0] == "loops");
-    const double samples = strain / (is_micro ? j.run.analysis_strain : j.run.sample_strain);
-    std::cout << "| " << name << " | " << w << " | " << std::showpos << 100 * (w - w0) / w0 << std::noshowpos
-              << " % | " << (samples >= 1 ? (w - w0) / samples * 1e3 : 0.0) << " ms (" << samples << " samples)"
-              << (st == rheo::Status::invalid ? " INVALID" : "") << " |\n";
+    jobs.push_back(j);
   }
-
-  std::cout << "\n## Sampling interval (flow, contacts, dissipation, velocities)\n\n"
-            << "| sample_strain | samples | wall s | cost over integrate-only |\n|---|---|---|---|\n";
-  for (double ss : {0.001, 0.01, 0.1}) {
+  // Sampling intervals of the default set.
+  const std::vector<double> intervals = {0.001, 0.01, 0.1};
+  for (double ss : intervals) {
     rheo::JobSpec j = base(n, steps);
     j.observables = {"flow", "contacts", "dissipation", "velocities"};
     j.run.sample_strain = ss;
-    const double w = best_wall(j, repeat, &st);
-    std::cout << "| " << ss << " | " << strain / ss << " | " << w << " | " << std::showpos << 100 * (w - w0) / w0
-              << std::noshowpos << " % |\n";
+    jobs.push_back(j);
+  }
+  std::vector<rheo::Status> st;
+  const std::vector<double> cpu = best_cpu(jobs, repeat, st);
+  const double w0 = cpu[0];
+  const double strain = steps * jobs[0].numerics.dt * jobs[0].rate;
+  std::cout << "| (none: integrate only) | " << w0 << " | - | - |\n";
+  for (std::size_t k = 1; k < sets.size(); ++k) {
+    const auto& set = sets[k];
+    std::string name;
+    for (const auto& g : set) name += (name.empty() ? "" : ",") + g;
+    const bool is_micro = set.size() == 1 && (set[0] == "correlations" || set[0] == "connectivity" || set[0] == "loops");
+    const double samples = strain / (is_micro ? jobs[k].run.analysis_strain : jobs[k].run.sample_strain);
+    std::cout << "| " << name << " | " << cpu[k] << " | " << std::showpos << 100 * (cpu[k] - w0) / w0 << std::noshowpos
+              << " % | " << (samples >= 1 ? (cpu[k] - w0) / samples * 1e3 : 0.0) << " ms (" << samples << " samples)"
+              << (st[k] == rheo::Status::invalid ? " INVALID" : "") << " |\n";
+  }
+  std::cout << "\n## Sampling interval (flow, contacts, dissipation, velocities)\n\n"
+            << "| sample_strain | samples | CPU s | cost over integrate-only |\n|---|---|---|---|\n";
+  for (std::size_t m = 0; m < intervals.size(); ++m) {
+    const std::size_t k = sets.size() + m;
+    std::cout << "| " << intervals[m] << " | " << strain / intervals[m] << " | " << cpu[k] << " | " << std::showpos
+              << 100 * (cpu[k] - w0) / w0 << std::noshowpos << " % |\n";
   }
 
   std::cout << "\n## Physics fast paths (Simulation::run, particle-steps/s)\n\n"

@@ -102,6 +102,7 @@ int main(int argc, char** argv) {
       const Outcome cold = run(job, 0.0);
 
       Outcome warm;
+      rheo::JobSpec ran = job;  // the spec the warm chain's job ran with (its checkpoint's identity)
       const auto src = rheo::warm_start::pick_source(job, done);
       if (!src) {
         warm = cold;  // the top of the chain starts cold either way
@@ -114,11 +115,12 @@ int main(int argc, char** argv) {
         rheo::JobSpec wj = rheo::warm_start::with_initial_state(job, path);
         if (warm_transient_min >= 0) wj.run.strain_transient_min = warm_transient_min;
         warm = run(wj, c.strain);
+        ran = wj;
         std::remove(path.c_str());
       }
       rheo::warm_start::StoredJob s;
       s.job_id = std::to_string(rate);
-      s.job = job;
+      s.job = ran;
       s.finished = true;
       s.status = warm.r.status;
       s.has_final_state = !warm.final_state.empty();
