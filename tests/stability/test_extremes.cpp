@@ -142,7 +142,8 @@ TEST_CASE("dt up to the stability limit gives sound results, beyond it a fast `u
   // Beyond the limit. With the default overlap threshold the blow-up is
   // caught within a strain of 0.3; with the suite's 1.0 R_small a run at
   // dt 0.8 must still fail or stay sound, not come back with a broken power
-  // balance (seen: budget_exhausted, closure -6.3, sigma 27 % low).
+  // balance (before the engine's energy audit it did: budget_exhausted,
+  // closure -6.3, sigma 27 % low; now: unstable, energy_balance, strain 16).
   rheo::JobSpec beyond = with(job(0.84, 1e-2), 1.0, 0.5, 0.8);
   run_case({"dt 0.8", beyond, Expect::either});
   beyond.numerics.max_overlap = rheo::Numerics{}.max_overlap;
