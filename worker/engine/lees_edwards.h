@@ -2,7 +2,12 @@
 // Lees-Edwards geometry (MODEL.md "Boundary conditions"): the periodic image
 // above the box is shifted in x by the offset s = frac(strain) * L. Branches
 // instead of floor(): pairs and particles that cross a boundary are rare, so
-// the branches are well predicted and cheaper than a libm call.
+// the branches are well predicted and cheaper than a libm call. The general
+// forms at the end take any separation or position (configurations read from
+// other codes); the analysis uses them through worker/analysis/minimum_image.h,
+// so this file is the one place the geometry is written down.
+
+#include <cmath>
 
 namespace rheo::engine {
 
@@ -13,6 +18,11 @@ struct LeesEdwardsBox {
 
   LeesEdwardsBox() = default;
   LeesEdwardsBox(double L_, double offset_) : L(L_), half(0.5 * L_), offset(offset_) {}
+
+  // The strain is accumulated (MODEL.md); it is reduced to the offset only here.
+  static LeesEdwardsBox of_strain(double L_, double strain) {
+    return {L_, (strain - std::floor(strain)) * L_};
+  }
 };
 
 // Turns the raw difference (dx, dy) = r_i - r_j of two particles inside the
@@ -56,6 +66,25 @@ inline void wrap_into_box(const LeesEdwardsBox& b, double& x, double& y) {
     if (x < 0.0) x += b.L;
     if (x >= b.L) x = 0.0;
   }
+}
+
+// General minimum image: (dx, dy) any separation; a y separation that wraps
+// by n boxes shifts x by n * offset before the periodic wrap in x.
+inline void minimum_image_any(const LeesEdwardsBox& b, double& dx, double& dy) {
+  const double ny = std::round(dy / b.L);
+  dy -= ny * b.L;
+  dx -= ny * b.offset;
+  dx -= b.L * std::round(dx / b.L);
+}
+
+// General wrap of any point into [0, L)^2, carrying the x shift when y wraps.
+inline void wrap_any(const LeesEdwardsBox& b, double& x, double& y) {
+  const double ny = std::floor(y / b.L);
+  y -= ny * b.L;
+  x -= ny * b.offset;
+  x -= b.L * std::floor(x / b.L);
+  if (x >= b.L) x = 0.0;  // -1e-17 wraps to L in floating point
+  if (y >= b.L) y = 0.0;
 }
 
 }  // namespace rheo::engine
