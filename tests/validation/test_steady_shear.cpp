@@ -37,14 +37,14 @@ TEST_CASE("in steady shear the power put in equals the power dissipated", "[vali
   // Energy balance (MODEL.md "Observables"): in steady state the boundary
   // work sigma gdot L^2 is dissipated by drag, dashpots and sliding, so the
   // closure (Gamma - Gamma_visc - Gamma_slide - Gamma_dashpot) / Gamma is zero
-  // up to its statistical error and the integrator's error. The velocity-
-  // dependent forces make the latter first order in dt (measured with this
-  // job, closure x 100: -2.4 at dt 0.05, -1.4 at 0.025, -0.62 at 0.01, -0.34
-  // at 0.005, each +- 0.3), so this case runs at dt = 0.005, where it is
-  // smaller than the statistical error. rate 1e-2 makes 40 strain units cheap.
+  // up to its statistical error and the integrator's error. With the
+  // sliding work booked as the engine books it (worker/engine/contact_law.h)
+  // the latter is far below the former at the default dt = 0.05 (measured
+  // with this job, closure x 100: 0.19 +- 0.25 at dt 0.05, 0.10 +- 0.38 at
+  // 0.025), so the case runs at the default. rate 1e-2 makes 40 strain units
+  // cheap.
   const JobSpec job = job_from_json(json::parse(R"({
     "phi": 0.80, "rate": 1e-2, "n": 256, "seed": 42,
-    "numerics": {"dt": 0.005},
     "run": {"strain_max": 40.0, "strain_transient_min": 2.0, "rel_error": 0.001}
   })"));
   const Result r = run_job(job);
