@@ -224,6 +224,12 @@ int run_embedded(const RunOptions& o) {
 }
 
 int run_command(const GridArgs& grid, RunOptions options) {
+  // `rheosweep run --sweep NAME` alone carries on with a sweep already in the
+  // file: nothing to submit, run_embedded re-queues and resumes it.
+  if (grid.sweep && !grid.grid_file && !grid.phi && !grid.rate && grid.set.empty()) {
+    options.sweep = *grid.sweep;
+    return run_embedded(options);
+  }
   try {
     SweepRequest req = build_sweep(grid);
     options.sweep = req.sweep;

@@ -37,4 +37,13 @@ first=$(check_rows) || fail "results after the first run"
 grep -q "^sweep e2e: 0 new jobs, 6 already in" "$base/run2.log" || fail "resubmission added jobs"
 second=$(check_rows) || fail "results after the second run"
 [[ $first == "$second" ]] || fail "results changed on resubmission"
+
+# The sweep's name alone carries on with it (here: nothing left to run, the
+# table is printed); an unknown sweep is refused in one line.
+"$rheosweep" run --db "$db" --sweep e2e --workers 2 >"$base/run3.log" 2>&1 || fail "run --sweep e2e exited $?"
+[[ $(check_rows) == "$first" ]] || fail "results changed on run --sweep"
+rc=0
+"$rheosweep" run --db "$db" --sweep nosuch >"$base/run4.log" 2>&1 || rc=$?
+[[ $rc -eq 2 ]] || fail "run --sweep nosuch exited $rc, expected 2"
+grep -q "^--sweep nosuch: no such sweep" "$base/run4.log" || fail "no one-line reason for an unknown sweep"
 echo "PASS"
