@@ -7,6 +7,7 @@
 #include "common/job_json.h"
 #include "common/protocol.h"
 #include "scheduler/store.h"
+#include "scheduler/warm_start_dispatch.h"
 #include "worker/process/wire.h"
 
 namespace rheo {
@@ -280,6 +281,8 @@ void Broker::dispatch() {
         if (lease->checkpoint && !(cp && retry_may_resume_from(*retry, cp->attempt))) lease->checkpoint.reset();
       }
     }
+    if (!options_.warm_start_dir.empty())
+      spec = warm_start::warm_start_spec(store_, *lease, spec, options_.warm_start_dir);
     try {
       job.spec = job_from_json(spec);
     } catch (const JobError& e) {

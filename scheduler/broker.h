@@ -32,6 +32,9 @@ struct BrokerOptions {
   LeasePolicy policy;
   std::optional<CurveServerConfig> curve;  // required for a non-loopback tcp bind
   std::int64_t max_frame_bytes = protocol::kMaxFrameBytes;  // ZMQ_MAXMSGSIZE (tests lower it)
+  // Non-empty: warm start (scheduler/warm_start_dispatch.h); the hand-over
+  // XYZ files go in this directory.
+  std::string warm_start_dir;
 };
 
 // What the broker has done, for tests, `serve` logs and the benchmark.

@@ -184,6 +184,8 @@ void add_run(CLI::App& app, int& rc) {
   cmd->add_option("--checkpoint-interval", a->run.checkpoint_interval_s, "seconds between checkpoints")
       ->capture_default_str();
   cmd->add_option("--worker-binary", a->run.worker_binary, "rheosweep-worker to spawn (default: next to rheosweep)");
+  cmd->add_flag("--warm-start", a->run.warm_start,
+                "start each job from the final state of the finished job of its phi at the next higher rate");
   cmd->callback([a, &rc, grid, sweep, phi, rate] {
     GridArgs g;
     g.grid_file = given(grid, a->grid);

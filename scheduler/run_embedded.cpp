@@ -182,6 +182,7 @@ int run_embedded(const RunOptions& o) {
   BrokerOptions bo;
   bo.bind = "ipc://" + (dir.path / "broker.ipc").string();
   bo.policy.lease_s = o.lease_s;
+  if (o.warm_start) bo.warm_start_dir = o.db + ".warm";
   Store broker_store(o.db);
   Broker broker(broker_store, ctx, bo);
   std::atomic<bool> broker_stop{false};
