@@ -10,8 +10,11 @@ build=$(cd "${2:?build dir}" && pwd)
 source "$(dirname "$0")/service_lib.bash"
 
 db=$base/run.db
-# Two jobs of about 2 s each (rel_error 1e-6: they run to strain_max).
-cmd=("$rheosweep" run --db "$db" --sweep intr --phi 0.8 --rate 1e-2,2e-2 --set n=64 --set run.strain_max=60
+# Two jobs of a few seconds each (rel_error 1e-6: they run to strain_max;
+# N = 128 to strain 200 at rates 1e-2 and 5e-3 is 0.5e8 and 1e8
+# particle-steps), long enough that neither finishes before the interrupt
+# even on a fast engine.
+cmd=("$rheosweep" run --db "$db" --sweep intr --phi 0.8 --rate 1e-2,5e-3 --set n=128 --set run.strain_max=200
      --set run.strain_transient_min=1 --set run.rel_error=1e-6 --workers 2 --checkpoint-interval 0.2)
 start run1 "${cmd[@]}"
 r1=$last_pid

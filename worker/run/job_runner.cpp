@@ -52,9 +52,17 @@ constexpr std::int64_t kHealthInterval = 50;
 // keeping every sample would double the run time; this bounds it to ~2 %.
 constexpr std::int64_t kGoodStateSpacing = 1000;
 // Convergence also requires this many effectively independent samples of
-// sigma: below it, the stderr estimate itself is uncertain by more than
-// ~1/sqrt(2 * 20) = 16 %.
-constexpr double kMinNEff = 20.0;
+// sigma, and this many samples in the steady part. Checking the rule after
+// every sample is optional stopping: on a short series blocking cannot see
+// correlations longer than a few samples, reports n_eff ~ n, and a run stops
+// on a lucky, too small stderr. With n_eff >= 20 alone, 1 seed in 16 stopped
+// after strain 0.26 of measurement claiming 1.2 % and was 15 % off
+// (tests/validation/test_error_calibration.cpp, docs/accuracy.md); the seeds
+// that came out calibrated all had n_eff >= 115. 256 samples let blocking
+// resolve correlations up to ~32 samples (strain 0.32 at the default
+// sample_strain, the stress correlation strain measured at phi 0.78-0.80).
+constexpr double kMinNEff = 100.0;
+constexpr std::size_t kMinSteadySamples = 256;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -71,6 +79,7 @@ struct SteadyState {
   bool measurable = false;  // enough samples past strain_transient_min
   analysis::MserResult mser;
   analysis::BlockingResult sigma;
+  std::size_t steady_samples = 0;  // samples from the MSER cut on
   double rel_error = -1.0;
 };
 
@@ -200,12 +209,14 @@ class Runner {
     if (sigma.size() < first + 2 * analysis::kMinBlocks) return;
     st_.measurable = true;
     st_.mser = analysis::mser_truncation(sigma.data(), sigma.size(), first);
-    st_.sigma = analysis::blocking(sigma.data() + st_.mser.start, sigma.size() - st_.mser.start);
+    st_.steady_samples = sigma.size() - st_.mser.start;
+    st_.sigma = analysis::blocking(sigma.data() + st_.mser.start, st_.steady_samples);
     st_.rel_error = st_.sigma.mean != 0.0 ? st_.sigma.stderr_ / std::fabs(st_.sigma.mean) : -1.0;
   }
 
   bool converged() const {
     return st_.measurable && !st_.mser.at_limit && st_.sigma.plateau && st_.sigma.n_eff >= kMinNEff &&
+           st_.steady_samples >= kMinSteadySamples &&
            st_.rel_error >= 0.0 && st_.rel_error <= job_.run.rel_error;
   }
 
