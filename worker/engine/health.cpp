@@ -6,12 +6,13 @@
 //    (d = 1), an energy no sane sheared state gives one particle: at the
 //    paper's rates peculiar velocities are ~ gdot * xi << 1;
 //  - energy_balance: after at least kAuditMin audits, the integrated boundary
-//    work and dissipation plus stored-energy change differ by more than half
-//    the dissipation. A sound run closes this to about 1e-4 - 1e-2 (the
-//    rectangle-rule sampling adds noise of a few % at N = 100); a dt beyond
-//    the Verlet limit heats the packing numerically and opens it by factors
-//    (seen: dissipation 7x the work at dt = 0.8) while no single particle
-//    needs to blow up.
+//    work and dissipation plus stored-energy change differ by more than a
+//    fifth of the dissipation. A sound run closes this to about 1e-4 - 1e-2
+//    (the rectangle-rule sampling adds noise of a few % at N = 100; up to
+//    0.03 at dt = 0.6, docs/accuracy.md); a dt beyond the Verlet limit heats
+//    the packing numerically and opens it by factors (seen: dissipation 7x
+//    the work at dt = 0.8), or by 0.47 at dt = 0.7 and phi = 0.90 with sigma
+//    8 % low, while no single particle needs to blow up.
 #include <cmath>
 #include <sstream>
 
@@ -34,7 +35,7 @@ const char* to_string(Health h) {
 namespace {
 
 constexpr std::int64_t kAuditMin = 20;
-constexpr double kAuditTolerance = 0.5;
+constexpr double kAuditTolerance = 0.2;
 
 struct Finding {
   Health what = Health::ok;
