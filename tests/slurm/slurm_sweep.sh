@@ -133,7 +133,9 @@ echo "slurm up: $(sinfo -h -o '%N %T %c cpus')"
 db=$base/sweep.db
 endpoint=ipc://$base/scheduler.ipc
 # Small jobs for part 1 (well under a second each); longer ones for part 2,
-# with a tiny error target so they run their whole strain budget (~5 s each).
+# with a tiny error target so they run their whole strain budget (N = 256 to
+# strain 30 at rate 1e-3 is 1.5e8 particle-steps, several seconds each, so a
+# task is surely mid-job with a checkpoint when it is cancelled).
 "$rheosweep" submit --db "$db" --sweep quick --phi 0.8 --rate 1e-2,2e-2,3e-2,4e-2 \
   --set n=64 --set run.strain_max=1 --set run.strain_transient_min=0.2 >/dev/null
 "$rheosweep" serve --db "$db" --bind "$endpoint" >"$base/serve.log" 2>&1 &
@@ -183,7 +185,7 @@ echo "part 1: sweep quick done by array $jid in $((SECONDS - t0)) s, leases to $
 
 # --- 2. scancel one array task mid-job: its job finishes elsewhere, from its checkpoint
 "$rheosweep" submit --db "$db" --sweep long --phi 0.8 --rate 1e-3,1.1e-3 \
-  --set n=256 --set run.strain_max=5 --set run.strain_transient_min=0.5 --set run.rel_error=1e-6 >/dev/null
+  --set n=256 --set run.strain_max=30 --set run.strain_transient_min=0.5 --set run.rel_error=1e-6 >/dev/null
 t0=$SECONDS
 jid=$(submit_workers 0-1 3 "--checkpoint-interval 0.5")
 array_jobs+=("$jid")
