@@ -20,23 +20,6 @@ using namespace rheo::engine::testing;
 
 namespace {
 
-double total_energy(const Simulation::Impl& m) {
-  const State& s = m.st;
-  const ContactParams& p = m.dyn.contact;
-  double e = 0.0;
-  for (int i = 0; i < s.size(); ++i)
-    e += 0.5 * s.mass[i] * (s.ux[i] * s.ux[i] + s.uy[i] * s.uy[i]) + 0.5 / s.inv_inertia[i] * s.omega[i] * s.omega[i];
-  const LeesEdwardsBox box(s.L, s.offset());
-  for (int i = 0; i < s.size(); ++i)
-    for (int k = m.nl.start[i]; k < m.nl.start[i + 1]; ++k) {
-      const int j = m.nl.partner[k];
-      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      minimum_image(box, dx, dy);
-      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy);
-      if (delta > 0) e += 0.5 * p.kn * delta * delta + 0.5 * p.kt * m.nl.xi[k] * m.nl.xi[k];
-    }
-  return e;
-}
 
 struct Drift {
   double max_error;  // max |E(t) - E(0)| / K(0) over the run (K: kinetic + rotational)
@@ -59,7 +42,7 @@ Drift energy_drift(double dt) {
     st.uy[i] = 1e-4 * (uniform01(rng) - 0.5);
     st.omega[i] = 2e-4 * (uniform01(rng) - 0.5);
   }
-  const double e0 = total_energy(sim.internals());
+  const double e0 = sim.stored_energy();
   double k0 = 0.0;
   for (int i = 0; i < st.size(); ++i)
     k0 += 0.5 * st.mass[i] * (st.ux[i] * st.ux[i] + st.uy[i] * st.uy[i]) + 0.5 / st.inv_inertia[i] * st.omega[i] * st.omega[i];
@@ -67,7 +50,7 @@ Drift energy_drift(double dt) {
   const double t_end = 200.0;
   while (sim.time() < t_end - 1e-9) {
     sim.step();
-    worst = std::max(worst, std::fabs(total_energy(sim.internals()) - e0) / k0);
+    worst = std::max(worst, std::fabs(sim.stored_energy() - e0) / k0);
   }
   int loaded = 0;
   for (double xi : sim.internals().nl.xi) loaded += xi != 0.0;

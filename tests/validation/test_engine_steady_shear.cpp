@@ -46,24 +46,6 @@ BatchMean batch_mean(const std::vector<double>& v) {
   return {mean, std::sqrt(var / (nb - 1) / nb)};
 }
 
-// Kinetic (peculiar) + rotational + normal and tangential spring energy.
-double stored_energy(const Simulation& sim) {
-  const auto& m = sim.internals();
-  const State& s = m.st;
-  double e = 0.0;
-  for (int i = 0; i < s.size(); ++i)
-    e += 0.5 * s.mass[i] * (s.ux[i] * s.ux[i] + s.uy[i] * s.uy[i]) + 0.5 / s.inv_inertia[i] * s.omega[i] * s.omega[i];
-  const LeesEdwardsBox box(s.L, s.offset());
-  for (int i = 0; i < s.size(); ++i)
-    for (int k = m.nl.start[i]; k < m.nl.start[i + 1]; ++k) {
-      const int j = m.nl.partner[k];
-      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      minimum_image(box, dx, dy);
-      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy);
-      if (delta > 0) e += 0.5 * m.dyn.contact.kn * delta * delta + 0.5 * m.dyn.contact.kt * m.nl.xi[k] * m.nl.xi[k];
-    }
-  return e;
-}
 
 }  // namespace
 
@@ -80,7 +62,7 @@ TEST_CASE("steady shear: stress sign, mu_m and the power balance", "[engine][val
 
   std::vector<double> sigma, p, gamma, closure, balance;
   double slide_before = sim.slide_energy();
-  double stored_before = stored_energy(sim);
+  double stored_before = sim.stored_energy();
   InstantSample before = sim.measure();
   while (sim.strain() < 12.0) {
     sim.run(every);
@@ -94,7 +76,7 @@ TEST_CASE("steady shear: stress sign, mu_m and the power balance", "[engine][val
     p.push_back(0.5 * (m.pxx + m.pyy));
     gamma.push_back(g);
     closure.push_back(g - m.gamma_visc - m.gamma_dashpot - slide_rate);
-    const double stored = stored_energy(sim);
+    const double stored = sim.stored_energy();
     const double g_trap = -0.5 * (m.pyx + before.pyx) * job.rate * L2;
     const double visc_trap = 0.5 * (m.gamma_visc + before.gamma_visc);
     const double dash_trap = 0.5 * (m.gamma_dashpot + before.gamma_dashpot);

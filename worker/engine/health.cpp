@@ -71,8 +71,7 @@ Finding examine(const Simulation::Impl& m) {
   if (max_delta > limit) return {Health::overlap, at, max_delta / kRadiusSmall, "overlap"};
   const double ke_limit = m.dyn.contact.kn * 1.0;  // k_n d^2 with d = 1
   for (int i = 0; i < s.size(); ++i) {
-    const double inertia = 1.0 / s.inv_inertia[i];
-    const double ke = 0.5 * s.mass[i] * (s.ux[i] * s.ux[i] + s.uy[i] * s.uy[i]) + 0.5 * inertia * s.omega[i] * s.omega[i];
+    const double ke = s.kinetic_energy(i);
     if (ke > ke_limit) return {Health::kinetic_energy, s.id[i], ke, "kinetic energy"};
   }
   const auto& a = m.audit;

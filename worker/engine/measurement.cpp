@@ -143,9 +143,7 @@ double Simulation::stored_energy() const {
   const Impl& m = *impl_;
   const State& s = m.st;
   double kinetic = 0.0;
-  for (int i = 0; i < s.size(); ++i)
-    kinetic += 0.5 * s.mass[i] * (s.ux[i] * s.ux[i] + s.uy[i] * s.uy[i]) +
-               0.5 / s.inv_inertia[i] * s.omega[i] * s.omega[i];
+  for (int i = 0; i < s.size(); ++i) kinetic += s.kinetic_energy(i);
   double springs = 0.0;
   const ContactParams& p = m.dyn.contact;
   const LeesEdwardsBox box(s.L, s.offset());

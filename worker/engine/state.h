@@ -37,6 +37,11 @@ struct State {
   // Lees-Edwards offset of the image above the box, in [0, L).
   double offset() const { return (strain - std::floor(strain)) * L; }
 
+  // Peculiar translational plus rotational kinetic energy of particle i.
+  double kinetic_energy(int i) const {
+    return 0.5 * mass[i] * (ux[i] * ux[i] + uy[i] * uy[i]) + 0.5 / inv_inertia[i] * omega[i] * omega[i];
+  }
+
   void resize(int n) {
     for (auto* v : {&x, &y, &ux, &uy, &omega, &fx, &fy, &torque, &radius, &mass, &inv_mass, &inv_inertia})
       v->assign(static_cast<std::size_t>(n), 0.0);
