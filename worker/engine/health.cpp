@@ -54,20 +54,15 @@ Finding examine(const Simulation::Impl& m) {
       if (!std::isfinite(vals[q])) return {Health::nan, s.id[i], vals[q], names[q]};
   }
   const double limit = m.job.numerics.max_overlap * kRadiusSmall;
-  const LeesEdwardsBox box(s.L, s.offset());
   double max_delta = 0.0;
   int at = -1;
-  for (int i = 0; i < s.size(); ++i)
-    for (int k = m.nl.start[i]; k < m.nl.start[i + 1]; ++k) {
-      const int j = m.nl.partner[k];
-      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      minimum_image(box, dx, dy);
-      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy);
-      if (delta > max_delta) {
-        max_delta = delta;
-        at = s.id[i];
-      }
+  for_each_overlapping_pair(s, m.nl, [&](int i, int, int, double, double, double r2, double sum_r) {
+    const double delta = sum_r - std::sqrt(r2);
+    if (delta > max_delta) {
+      max_delta = delta;
+      at = s.id[i];
     }
+  });
   if (max_delta > limit) return {Health::overlap, at, max_delta / kRadiusSmall, "overlap"};
   const double ke_limit = m.dyn.contact.kn * 1.0;  // k_n d^2 with d = 1
   for (int i = 0; i < s.size(); ++i) {

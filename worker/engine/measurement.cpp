@@ -26,27 +26,19 @@ void for_each_contact(const Simulation::Impl& m, F&& f) {
   const State& s = m.st;
   const NeighborList& nl = m.nl;
   const ContactParams& p = m.dyn.contact;
-  const LeesEdwardsBox box(s.L, s.offset());
-  for (int i = 0; i < s.size(); ++i)
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const int j = nl.partner[k];
-      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      minimum_image(box, dx, dy);
-      const double sum_r = s.radius[i] + s.radius[j];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= sum_r * sum_r) continue;
-      const double r = std::sqrt(r2);
-      ContactView c{i, j, dx, dy, dx / r, dy / r, 0.0, 0.0, 0.0, false};
-      const double vx = s.ux[i] - s.ux[j] + s.rate * dy;
-      const double vy = s.uy[i] - s.uy[j];
-      c.vn = vx * c.nx + vy * c.ny;
-      c.fn = p.kn * (sum_r - r) - p.gamma_n * c.vn;
-      if (p.friction()) {
-        c.ft = -p.kt * nl.xi[k];
-        c.sliding = nl.sliding[k] != 0;
-      }
-      f(c);
+  for_each_overlapping_pair(s, nl, [&](int i, int j, int k, double dx, double dy, double r2, double sum_r) {
+    const double r = std::sqrt(r2);
+    ContactView c{i, j, dx, dy, dx / r, dy / r, 0.0, 0.0, 0.0, false};
+    const double vx = s.ux[i] - s.ux[j] + s.rate * dy;
+    const double vy = s.uy[i] - s.uy[j];
+    c.vn = vx * c.nx + vy * c.ny;
+    c.fn = p.kn * (sum_r - r) - p.gamma_n * c.vn;
+    if (p.friction()) {
+      c.ft = -p.kt * nl.xi[k];
+      c.sliding = nl.sliding[k] != 0;
     }
+    f(c);
+  });
 }
 
 }  // namespace
@@ -146,15 +138,10 @@ double Simulation::stored_energy() const {
   for (int i = 0; i < s.size(); ++i) kinetic += s.kinetic_energy(i);
   double springs = 0.0;
   const ContactParams& p = m.dyn.contact;
-  const LeesEdwardsBox box(s.L, s.offset());
-  for (int i = 0; i < s.size(); ++i)
-    for (int k = m.nl.start[i]; k < m.nl.start[i + 1]; ++k) {
-      const int j = m.nl.partner[k];
-      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      minimum_image(box, dx, dy);
-      const double delta = s.radius[i] + s.radius[j] - std::sqrt(dx * dx + dy * dy);
-      if (delta > 0.0) springs += 0.5 * p.kn * delta * delta + 0.5 * p.kt * m.nl.xi[k] * m.nl.xi[k];
-    }
+  for_each_overlapping_pair(s, m.nl, [&](int, int, int k, double, double, double r2, double sum_r) {
+    const double delta = sum_r - std::sqrt(r2);
+    springs += 0.5 * p.kn * delta * delta + 0.5 * p.kt * m.nl.xi[k] * m.nl.xi[k];
+  });
   return kinetic + springs;
 }
 

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "worker/engine/lees_edwards.h"
 #include "worker/engine/state.h"
 
 namespace rheo::engine {
@@ -82,5 +83,25 @@ class NeighborList {
   std::vector<double> hist_xi_, scratch_d_;
   std::vector<std::int32_t> scratch_i_;
 };
+
+// Calls f(i, j, k, dx, dy, r2, sum_r) for every listed pair k = (i, j) that
+// overlaps (r2 < sum_r^2), with (dx, dy) the minimum image of r_i - r_j. The
+// cold passes (measurement, stored energy, health, preparation) share this
+// loop; the force loop keeps its own, since it also retires the histories of
+// pairs that separated and is tuned per fast path.
+template <class F>
+void for_each_overlapping_pair(const State& s, const NeighborList& nl, F&& f) {
+  const LeesEdwardsBox box(s.L, s.offset());
+  for (int i = 0; i < s.size(); ++i)
+    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
+      const int j = nl.partner[k];
+      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
+      minimum_image(box, dx, dy);
+      const double sum_r = s.radius[i] + s.radius[j];
+      const double r2 = dx * dx + dy * dy;
+      if (r2 >= sum_r * sum_r) continue;
+      f(i, j, k, dx, dy, r2, sum_r);
+    }
+}
 
 }  // namespace rheo::engine

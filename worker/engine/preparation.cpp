@@ -31,33 +31,25 @@ namespace {
 
 // Normal-spring forces (into s.fx, s.fy) and the energy of the listed pairs.
 double spring_forces(State& s, const NeighborList& nl, double kn, double& max_overlap) {
-  const LeesEdwardsBox box(s.L, s.offset());
   std::fill(s.fx.begin(), s.fx.end(), 0.0);
   std::fill(s.fy.begin(), s.fy.end(), 0.0);
   double energy = 0.0;
   max_overlap = 0.0;
-  for (int i = 0; i < s.size(); ++i)
-    for (int k = nl.start[i]; k < nl.start[i + 1]; ++k) {
-      const int j = nl.partner[k];
-      double dx = s.x[i] - s.x[j], dy = s.y[i] - s.y[j];
-      minimum_image(box, dx, dy);
-      const double sum_r = s.radius[i] + s.radius[j];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= sum_r * sum_r) continue;
-      const double r = std::sqrt(r2);
-      double nx = 1.0, ny = 0.0;  // coincident centres (random start): push apart along x
-      if (r > 0.0) {
-        nx = dx / r;
-        ny = dy / r;
-      }
-      const double delta = sum_r - r;
-      energy += 0.5 * kn * delta * delta;
-      max_overlap = std::max(max_overlap, delta);
-      s.fx[i] += kn * delta * nx;
-      s.fy[i] += kn * delta * ny;
-      s.fx[j] -= kn * delta * nx;
-      s.fy[j] -= kn * delta * ny;
+  for_each_overlapping_pair(s, nl, [&](int i, int j, int, double dx, double dy, double r2, double sum_r) {
+    const double r = std::sqrt(r2);
+    double nx = 1.0, ny = 0.0;  // coincident centres (random start): push apart along x
+    if (r > 0.0) {
+      nx = dx / r;
+      ny = dy / r;
     }
+    const double delta = sum_r - r;
+    energy += 0.5 * kn * delta * delta;
+    max_overlap = std::max(max_overlap, delta);
+    s.fx[i] += kn * delta * nx;
+    s.fy[i] += kn * delta * ny;
+    s.fx[j] -= kn * delta * nx;
+    s.fy[j] -= kn * delta * ny;
+  });
   return energy;
 }
 
