@@ -27,6 +27,33 @@ std::optional<std::string> given(const CLI::Option* opt, const std::string& valu
   return opt->count() ? std::optional<std::string>(value) : std::nullopt;
 }
 
+// The grid flags that submit and run share (scheduler/grid.h); read() gives
+// what was given on the command line.
+struct GridFlags {
+  std::string sweep, phi, rate, grid;
+  std::vector<std::string> set;
+  const CLI::Option *o_sweep = nullptr, *o_phi = nullptr, *o_rate = nullptr, *o_grid = nullptr;
+
+  GridArgs read() const {
+    GridArgs g;
+    g.grid_file = given(o_grid, grid);
+    g.sweep = given(o_sweep, sweep);
+    g.phi = given(o_phi, phi);
+    g.rate = given(o_rate, rate);
+    g.set = set;
+    return g;
+  }
+};
+
+// `grid_name` is "--grid" for submit and the positional "grid" for run.
+void add_grid_flags(CLI::App* cmd, GridFlags& f, const char* grid_name) {
+  f.o_grid = cmd->add_option(grid_name, f.grid, "grid file (JSON: sweep, phi, rate, set)");
+  f.o_sweep = cmd->add_option("--sweep", f.sweep, "sweep name");
+  f.o_phi = cmd->add_option("--phi", f.phi, "packing fractions: 0.78,0.79 or 0.76:0.80:0.01");
+  f.o_rate = cmd->add_option("--rate", f.rate, "shear rates: 1e-5,1e-4 or 1e-6:1e-3:7log");
+  cmd->add_option("--set", f.set, "job override key=value with a dotted key, e.g. run.strain_max=3")->take_all();
+}
+
 CLI::Option* add_db(CLI::App* cmd, std::string& db) {
   return cmd->add_option("--db", db, "SQLite file of the sweep service")->capture_default_str();
 }
@@ -34,27 +61,14 @@ CLI::Option* add_db(CLI::App* cmd, std::string& db) {
 // ---- submit --------------------------------------------------------------
 void add_submit(CLI::App& app, int& rc) {
   struct Args {
-    std::string db = "rheosweep.db", sweep, phi, rate, grid;
-    std::vector<std::string> set;
+    std::string db = "rheosweep.db";
+    GridFlags grid;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("submit", "Queue a phi x rate grid (jobs already in the store are not added again)");
   add_db(cmd, a->db);
-  auto* sweep = cmd->add_option("--sweep", a->sweep, "sweep name");
-  auto* phi = cmd->add_option("--phi", a->phi, "packing fractions: 0.78,0.79 or 0.76:0.80:0.01");
-  auto* rate = cmd->add_option("--rate", a->rate, "shear rates: 1e-5,1e-4 or 1e-6:1e-3:7log");
-  auto* grid = cmd->add_option("--grid", a->grid, "grid file (JSON: sweep, phi, rate, set)");
-  cmd->add_option("--set", a->set, "job override key=value with a dotted key, e.g. run.strain_max=3")
-      ->take_all();
-  cmd->callback([a, &rc, sweep, phi, rate, grid] {
-    GridArgs g;
-    g.grid_file = given(grid, a->grid);
-    g.sweep = given(sweep, a->sweep);
-    g.phi = given(phi, a->phi);
-    g.rate = given(rate, a->rate);
-    g.set = a->set;
-    rc = rheo::submit_command(a->db, g);
-  });
+  add_grid_flags(cmd, a->grid, "--grid");
+  cmd->callback([a, &rc] { rc = rheo::submit_command(a->db, a->grid.read()); });
 }
 
 // ---- status --------------------------------------------------------------
@@ -168,33 +182,20 @@ void add_serve(CLI::App& app, int& rc) {
 // ---- run (scheduler/run_embedded.h) -------------------------------------------
 void add_run(CLI::App& app, int& rc) {
   struct Args {
-    std::string sweep, phi, rate, grid;
-    std::vector<std::string> set;
+    GridFlags grid;
     rheo::RunOptions run;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("run", "Run a sweep here: scheduler, one worker per core, progress, results");
-  auto* grid = cmd->add_option("grid", a->grid, "grid file (JSON: sweep, phi, rate, set)");
+  add_grid_flags(cmd, a->grid, "grid");
   add_db(cmd, a->run.db);
-  auto* sweep = cmd->add_option("--sweep", a->sweep, "sweep name");
-  auto* phi = cmd->add_option("--phi", a->phi, "packing fractions: 0.78,0.79 or 0.76:0.80:0.01");
-  auto* rate = cmd->add_option("--rate", a->rate, "shear rates: 1e-5,1e-4 or 1e-6:1e-3:7log");
-  cmd->add_option("--set", a->set, "job override key=value with a dotted key")->take_all();
   cmd->add_option("--workers", a->run.workers, "worker processes (0: one per core)")->capture_default_str();
   cmd->add_option("--checkpoint-interval", a->run.checkpoint_interval_s, "seconds between checkpoints")
       ->capture_default_str();
   cmd->add_option("--worker-binary", a->run.worker_binary, "rheosweep-worker to spawn (default: next to rheosweep)");
   cmd->add_flag("--warm-start", a->run.warm_start,
                 "start each job from the final state of the finished job of its phi at the next higher rate");
-  cmd->callback([a, &rc, grid, sweep, phi, rate] {
-    GridArgs g;
-    g.grid_file = given(grid, a->grid);
-    g.sweep = given(sweep, a->sweep);
-    g.phi = given(phi, a->phi);
-    g.rate = given(rate, a->rate);
-    g.set = a->set;
-    rc = rheo::run_command(g, a->run);
-  });
+  cmd->callback([a, &rc] { rc = rheo::run_command(a->grid.read(), a->run); });
 }
 
 // ---- keygen (scheduler/keygen.h) ------------------------------------------------
