@@ -30,6 +30,8 @@ Broker::Broker(Store& store, zmq::context_t& ctx, BrokerOptions options)
   router_.set(zmq::sockopt::router_mandatory, 1);
   router_.set(zmq::sockopt::linger, 0);
   router_.bind(options_.bind);
+  warm_start_dir_ = options_.warm_start_dir.empty() ? warm_start::default_state_dir(store_.path())
+                                                    : options_.warm_start_dir;
   const auto now = steady::now();
   next_sweep_ = next_beat_ = next_queue_look_ = now;
   spdlog::info("broker: listening on {} (lease {} s, {})", endpoint(), options_.policy.lease_s,
@@ -259,7 +261,9 @@ void Broker::dispatch() {
     }
     std::optional<Lease> lease;
     try {
-      lease = store_.lease_next(it->second.worker_id, options_.policy.lease_s);
+      // Jobs of warm-start sweeps wait for their chain's higher rates.
+      lease = store_.lease_next(it->second.worker_id, options_.policy.lease_s,
+                                [this](const QueuedJob& q) { return warm_start::held_back(store_, q); });
     } catch (const StoreError& e) {
       spdlog::error("broker: lease_next: {}", e.what());
     }
@@ -281,8 +285,7 @@ void Broker::dispatch() {
         if (lease->checkpoint && !(cp && retry_may_resume_from(*retry, cp->attempt))) lease->checkpoint.reset();
       }
     }
-    if (!options_.warm_start_dir.empty())
-      spec = warm_start::warm_start_spec(store_, *lease, spec, options_.warm_start_dir);
+    if (lease->warm_start) spec = warm_start::warm_start_spec(store_, *lease, spec, warm_start_dir_);
     try {
       job.spec = job_from_json(spec);
     } catch (const JobError& e) {

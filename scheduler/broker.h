@@ -32,8 +32,9 @@ struct BrokerOptions {
   LeasePolicy policy;
   std::optional<CurveServerConfig> curve;  // required for a non-loopback tcp bind
   std::int64_t max_frame_bytes = protocol::kMaxFrameBytes;  // ZMQ_MAXMSGSIZE (tests lower it)
-  // Non-empty: warm start (scheduler/warm_start_dispatch.h); the hand-over
-  // XYZ files go in this directory.
+  // Where the warm-start hand-over XYZ files go (scheduler/warm_start_dispatch.h)
+  // for jobs of sweeps that asked for warm starts; empty: DB.warm/ next to
+  // the store file.
   std::string warm_start_dir;
 };
 
@@ -110,6 +111,7 @@ class Broker {
   std::deque<std::string> waiting_;         // identities, first come first served
   BrokerCounters counters_;
   steady::time_point next_sweep_, next_beat_, next_queue_look_;
+  std::string warm_start_dir_;  // options_.warm_start_dir or its default
 };
 
 }  // namespace rheo

@@ -54,6 +54,14 @@ void add_grid_flags(CLI::App* cmd, GridFlags& f, const char* grid_name) {
   cmd->add_option("--set", f.set, "job override key=value with a dotted key, e.g. run.strain_max=3")->take_all();
 }
 
+// Shared by submit and run: a property of the sweep, kept in the store, so
+// `serve` and a later `run --sweep NAME` warm-start its jobs too.
+void add_warm_start_flag(CLI::App* cmd, bool& flag) {
+  cmd->add_flag("--warm-start", flag,
+                "the sweep runs each phi from high to low rate, a job waiting for the next higher rate and "
+                "starting from its final state (kept with the sweep)");
+}
+
 CLI::Option* add_db(CLI::App* cmd, std::string& db) {
   return cmd->add_option("--db", db, "SQLite file of the sweep service")->capture_default_str();
 }
@@ -63,12 +71,14 @@ void add_submit(CLI::App& app, int& rc) {
   struct Args {
     std::string db = "rheosweep.db";
     GridFlags grid;
+    bool warm_start = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("submit", "Queue a phi x rate grid (jobs already in the store are not added again)");
   add_db(cmd, a->db);
   add_grid_flags(cmd, a->grid, "--grid");
-  cmd->callback([a, &rc] { rc = rheo::submit_command(a->db, a->grid.read()); });
+  add_warm_start_flag(cmd, a->warm_start);
+  cmd->callback([a, &rc] { rc = rheo::submit_command(a->db, a->grid.read(), a->warm_start); });
 }
 
 // ---- status --------------------------------------------------------------
@@ -193,8 +203,7 @@ void add_run(CLI::App& app, int& rc) {
   cmd->add_option("--checkpoint-interval", a->run.checkpoint_interval_s, "seconds between checkpoints")
       ->capture_default_str();
   cmd->add_option("--worker-binary", a->run.worker_binary, "rheosweep-worker to spawn (default: next to rheosweep)");
-  cmd->add_flag("--warm-start", a->run.warm_start,
-                "start each job from the final state of the finished job of its phi at the next higher rate");
+  add_warm_start_flag(cmd, a->run.warm_start);
   cmd->callback([a, &rc] { rc = rheo::run_command(a->grid.read(), a->run); });
 }
 

@@ -158,13 +158,16 @@ int run_embedded(const RunOptions& o) {
   try {
     store.emplace(o.db);
     if (!o.specs.empty()) {
-      const auto c = store->submit(o.sweep, o.specs);
+      const auto c = store->submit(o.sweep, o.specs, o.warm_start);
       std::cout << "sweep " << o.sweep << ": " << c.added << " new jobs, " << c.existing << " already in " << o.db
                 << "\n";
     } else if (!store->has_sweep(o.sweep)) {
       std::cerr << "--sweep " << o.sweep << ": no such sweep in " << o.db << " and no grid given\n";
       return 2;
+    } else if (o.warm_start) {
+      store->set_warm_start(o.sweep, true);
     }
+    if (store->warm_start(o.sweep)) std::cout << "warm start: each phi chain runs from high to low rate\n";
     // Nobody else works on this file in embedded mode: jobs left running by
     // an earlier, interrupted run are re-queued with their checkpoints.
     const auto requeued = store->resume(o.sweep, /*include_live_leases=*/true);
@@ -182,7 +185,6 @@ int run_embedded(const RunOptions& o) {
   BrokerOptions bo;
   bo.bind = "ipc://" + (dir.path / "broker.ipc").string();
   bo.policy.lease_s = o.lease_s;
-  if (o.warm_start) bo.warm_start_dir = o.db + ".warm";
   Store broker_store(o.db);
   Broker broker(broker_store, ctx, bo);
   std::atomic<bool> broker_stop{false};

@@ -30,7 +30,9 @@ struct RunOptions {
   double lease_s = 30.0;
   std::string worker_binary;           // empty: next to this executable, or ../worker/
   std::optional<bool> tty;             // progress style; unset: isatty(stdout)
-  bool warm_start = false;             // chain each phi from high to low rate (docs/performance.md)
+  // Record warm start on the sweep (docs/store.md); a sweep stored with it
+  // keeps it without the flag.
+  bool warm_start = false;
 };
 
 // The rheosweep-worker to spawn: RunOptions::worker_binary, else the one next

@@ -112,6 +112,15 @@ UPDATE results SET
 -- A job's history (Store::job_events) without scanning the whole log.
 CREATE INDEX events_by_job ON events (job_id, seq);
 )SQL"},
+      {4, "warm start as a property of the sweep; index of jobs by phi and rate", R"SQL(
+-- 1: the sweep's jobs are warm-started (scheduler/warm_start.h): a job waits
+-- while a higher-rate job of its chain is queued or running, then starts from
+-- that chain's nearest finished state. Any command that runs the broker
+-- (serve, run) reads it here, so the sweep behaves the same under each.
+ALTER TABLE sweeps ADD COLUMN warm_start INTEGER NOT NULL DEFAULT 0 CHECK (warm_start IN (0, 1));
+-- A job's chain (same phi, higher rate) without scanning the table.
+CREATE INDEX jobs_by_phi ON jobs (phi, rate);
+)SQL"},
   };
   return steps;
 }

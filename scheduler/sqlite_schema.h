@@ -11,7 +11,7 @@ namespace rheo {
 
 class Db;
 
-constexpr int kSchemaVersion = 3;
+constexpr int kSchemaVersion = 4;
 
 struct Migration {
   int to_version;

@@ -149,7 +149,7 @@ Store::~Store() = default;
 
 double Store::now() const { return clock_->now(); }
 
-SubmitCounts Store::submit(const std::string& sweep, const std::vector<json>& specs) {
+SubmitCounts Store::submit(const std::string& sweep, const std::vector<json>& specs, bool warm_start) {
   check_sweep_name(sweep);
   // Validate and canonicalise everything before the first write. Only what
   // the rows need is kept: a JSON tree per job would cost ~3 kB each.
@@ -174,6 +174,7 @@ SubmitCounts Store::submit(const std::string& sweep, const std::vector<json>& sp
   Transaction tx(*db_);
   db_->prepare("INSERT OR IGNORE INTO sweeps (name, created) VALUES (?, ?)").bind(1, sweep).bind(2, t).run();
   const std::int64_t sid = *sweep_id(*db_, sweep);
+  if (warm_start) db_->prepare("UPDATE sweeps SET warm_start = 1 WHERE id = ?").bind(1, sid).run();
   auto insert = db_->prepare(
       "INSERT OR IGNORE INTO jobs (id, sweep_id, phi, rate, spec, state, strain_target, created, updated) "
       "VALUES (?, ?, ?, ?, ?, 'queued', ?, ?, ?)");
@@ -194,29 +195,50 @@ SubmitCounts Store::submit(const std::string& sweep, const std::vector<json>& sp
   }
   add_event(*db_, t, "", "submit",
             "sweep " + sweep + ": " + std::to_string(counts.added) + " added, " + std::to_string(counts.existing) +
-                " existing");
+                " existing" + (warm_start ? ", warm start" : ""));
   tx.commit();
   return counts;
 }
 
-std::optional<Lease> Store::lease_next(const std::string& worker_id, double lease_seconds) {
+void Store::set_warm_start(const std::string& sweep, bool on) {
+  check_sweep_name(sweep);
+  const double t = now();
+  Transaction tx(*db_);
+  const std::int64_t sid = require_sweep(*db_, sweep);
+  db_->prepare("UPDATE sweeps SET warm_start = ? WHERE id = ?").bind(1, on ? 1 : 0).bind(2, sid).run();
+  add_event(*db_, t, "", "warm-start", "sweep " + sweep + ": warm start " + (on ? "on" : "off"));
+  tx.commit();
+}
+
+std::optional<Lease> Store::lease_next(const std::string& worker_id, double lease_seconds, const HoldBack& hold) {
   if (worker_id.empty()) throw StoreError("worker_id: must not be empty");
   check_lease_seconds(lease_seconds);
   const double t = now();
   Transaction tx(*db_);
   std::string id;
+  bool warm = false;
   {
-    // Walks the partial index jobs_queue: the queue order of docs/store.md.
+    // Walks the index jobs_queue: the queue order of docs/store.md. The
+    // cursor stops at the first job not held back, so without holds this is
+    // the first row, as before.
     auto q = db_->prepare(
-        "SELECT id FROM jobs WHERE state = 'queued' ORDER BY sweep_id, rate DESC, phi, id LIMIT 1");
-    if (!q.step()) {
-      tx.commit();
-      return std::nullopt;
+        "SELECT j.id, j.spec, EXISTS (SELECT 1 FROM sweep_jobs sj JOIN sweeps s ON s.id = sj.sweep_id "
+        "WHERE sj.job_id = j.id AND s.warm_start = 1), EXISTS (SELECT 1 FROM checkpoints c WHERE c.job_id = j.id) "
+        "FROM jobs j WHERE j.state = 'queued' ORDER BY j.sweep_id, j.rate DESC, j.phi, j.id");
+    while (q.step()) {
+      if (hold && hold(QueuedJob{q.text(0), json::parse(q.text(1)), q.int64(2) != 0, q.int64(3) != 0})) continue;
+      id = q.text(0);
+      warm = q.int64(2) != 0;
+      break;
     }
-    id = q.text(0);
+  }
+  if (id.empty()) {
+    tx.commit();
+    return std::nullopt;
   }
   Lease lease;
   lease.job_id = id;
+  lease.warm_start = warm;
   lease.deadline = t + lease_seconds;
   db_->prepare(
          "UPDATE jobs SET state = 'running', attempt = attempt + 1, worker = ?, lease_deadline = ?, "
@@ -677,6 +699,21 @@ std::vector<std::string> Store::sweeps() const {
 }
 
 bool Store::has_sweep(const std::string& name) const { return sweep_id(*db_, name).has_value(); }
+
+bool Store::warm_start(const std::string& sweep) const {
+  auto q = db_->prepare("SELECT warm_start FROM sweeps WHERE id = ?");
+  q.bind(1, require_sweep(*db_, sweep));
+  q.step();
+  return q.int64(0) != 0;
+}
+
+std::vector<PhiJob> Store::jobs_above(double phi, double rate) const {
+  auto q = db_->prepare("SELECT id, rate, state, spec FROM jobs WHERE phi = ? AND rate > ? ORDER BY rate, id");
+  q.bind(1, phi).bind(2, rate);
+  std::vector<PhiJob> out;
+  while (q.step()) out.push_back({q.text(0), q.real(1), job_state_from_string(q.text(2)), json::parse(q.text(3))});
+  return out;
+}
 
 std::vector<Event> Store::events(std::int64_t after_seq, std::size_t limit) const {
   auto q = db_->prepare(

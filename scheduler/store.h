@@ -22,6 +22,7 @@
 // the same file (WAL mode, busy timeout 5 s).
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -108,6 +109,28 @@ struct Lease {
   double deadline = 0.0;      // lease expires at this clock time unless renewed
   std::optional<Blob> checkpoint;  // latest checkpoint, from any earlier attempt
   double checkpoint_strain = 0.0;
+  bool warm_start = false;    // a sweep the job belongs to asked for warm starts
+};
+
+// A queued job as lease_next offers it to the caller's hold-back test.
+struct QueuedJob {
+  std::string job_id;
+  nlohmann::json spec;        // canonical full job, as stored
+  bool warm_start = false;    // a sweep the job belongs to asked for warm starts
+  bool has_checkpoint = false;
+};
+
+// Whether lease_next should pass over a queued job for now (it stays queued).
+// Called inside lease_next's transaction: it may use the store's read-only
+// queries (they see the same snapshot), except status().
+using HoldBack = std::function<bool(const QueuedJob&)>;
+
+// A job of one packing fraction, for chain look-ups (jobs_above).
+struct PhiJob {
+  std::string job_id;
+  double rate = 0.0;
+  JobState state = JobState::queued;
+  nlohmann::json spec;
 };
 
 // One job as the queries see it.
@@ -206,12 +229,22 @@ class Store {
   // throws JobError with its reason and writes nothing. A job already in the
   // store, under any sweep, is not added again: it counts as existing and is
   // linked to this sweep as well. Duplicates within `specs` are one job.
-  SubmitCounts submit(const std::string& sweep, const std::vector<nlohmann::json>& specs);
+  // warm_start: the sweep's jobs are warm-started (docs/store.md); recorded
+  // on the sweep in the same transaction, so no job of it is ever leased
+  // without it. A later submit without it does not clear it.
+  SubmitCounts submit(const std::string& sweep, const std::vector<nlohmann::json>& specs,
+                      bool warm_start = false);
 
-  // Takes the first queued job in queue order (see top), marks it running for
-  // `worker_id` until now + lease_seconds, increments its attempt, and returns
-  // it with its latest checkpoint. None when nothing is queued.
-  std::optional<Lease> lease_next(const std::string& worker_id, double lease_seconds);
+  // Switches warm start on or off for an existing sweep (throws StoreError
+  // for an unknown one). Jobs already started keep the start they had.
+  void set_warm_start(const std::string& sweep, bool on);
+
+  // Takes the first queued job in queue order (see top) that `hold` does not
+  // hold back (none held without `hold`), marks it running for `worker_id`
+  // until now + lease_seconds, increments its attempt, and returns it with
+  // its latest checkpoint. None when nothing is queued or every queued job is
+  // held.
+  std::optional<Lease> lease_next(const std::string& worker_id, double lease_seconds, const HoldBack& hold = {});
 
   // Extends a running lease to now + lease_seconds and records progress.
   Verdict renew(const std::string& job_id, std::int64_t attempt, const JobProgress& progress,
@@ -282,6 +315,11 @@ class Store {
   std::vector<ResultRow> results(const ResultFilter& filter) const;
   std::vector<std::string> sweeps() const;  // in creation order
   bool has_sweep(const std::string& name) const;
+  // Whether the sweep asked for warm starts (throws StoreError for an unknown one).
+  bool warm_start(const std::string& sweep) const;
+  // Jobs at exactly this phi with a rate strictly above `rate`, any state, by
+  // rate then id (index jobs_by_phi): the candidates of a warm-start chain.
+  std::vector<PhiJob> jobs_above(double phi, double rate) const;
   std::vector<Event> events(std::int64_t after_seq = 0, std::size_t limit = 1000) const;
   // One job's events in order, optionally of one kind only (index events_by_job).
   std::vector<Event> job_events(const std::string& job_id, const std::string& kind = {}) const;

@@ -74,16 +74,17 @@ int guarded(F&& body) {
 
 }  // namespace
 
-int submit_command(const std::string& db, const GridArgs& grid) {
+int submit_command(const std::string& db, const GridArgs& grid, bool warm_start) {
   return guarded([&] {
     const SweepRequest req = build_sweep(grid);
     // Validate every job before the file is even opened, so a bad grid
     // leaves no trace (not even a new empty database).
     for (const auto& spec : req.specs) job_from_json(spec);
     Store store(db);
-    const SubmitCounts c = store.submit(req.sweep, req.specs);
+    const SubmitCounts c = store.submit(req.sweep, req.specs, warm_start);
     std::cout << "sweep " << req.sweep << ": " << c.added << " added, " << c.existing << " existing ("
-              << req.phi.size() << " phi x " << req.rate.size() << " rates)\n";
+              << req.phi.size() << " phi x " << req.rate.size() << " rates"
+              << (store.warm_start(req.sweep) ? ", warm start" : "") << ")\n";
     return 0;
   });
 }

@@ -14,7 +14,8 @@
 
 namespace rheo {
 
-int submit_command(const std::string& db, const GridArgs& grid);
+// warm_start: record on the sweep that its jobs are warm-started (docs/store.md).
+int submit_command(const std::string& db, const GridArgs& grid, bool warm_start = false);
 
 struct StatusOptions {
   std::optional<std::string> sweep;

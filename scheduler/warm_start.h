@@ -24,7 +24,9 @@ namespace rheo::warm_start {
 struct StoredJob {
   std::string job_id;
   JobSpec job;
-  bool finished = false;         // has a final result (any status)
+  // Will not run again as things stand: done or failed (a final result, any
+  // status), or cancelled. Only queued and running jobs are unfinished.
+  bool finished = false;
   Status status = Status::invalid;  // meaningful when finished
   bool has_final_state = false;  // the store holds its final configuration
 };

@@ -26,6 +26,34 @@ std::string recorded_path(const Store& store, const std::string& job_id) {
 
 }  // namespace
 
+bool held_back(const Store& store, const QueuedJob& q) {
+  if (!q.warm_start || q.has_checkpoint) return false;
+  JobSpec job;
+  try {
+    job = job_from_json(q.spec);
+  } catch (const JobError&) {
+    return false;
+  }
+  if (!job.init.from_file.empty() || !recorded_path(store, q.job_id).empty()) return false;
+  std::vector<StoredJob> chain;
+  for (const PhiJob& p : store.jobs_above(job.phi, job.rate)) {
+    StoredJob s;
+    s.job_id = p.job_id;
+    try {
+      s.job = job_from_json(p.spec);
+    } catch (const JobError&) {
+      continue;  // never dispatched either: nothing to wait for
+    }
+    s.finished = p.state != JobState::queued && p.state != JobState::running;
+    chain.push_back(std::move(s));
+  }
+  return waits_for_source(job, chain);
+}
+
+std::string default_state_dir(const std::string& db_path) {
+  return std::filesystem::absolute(db_path + ".warm").lexically_normal().string();
+}
+
 nlohmann::json warm_start_spec(Store& store, const Lease& lease, nlohmann::json spec, const std::string& state_dir) {
   JobSpec job;
   try {

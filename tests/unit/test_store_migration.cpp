@@ -1,7 +1,8 @@
 // Schema versions (scheduler/sqlite_schema.h): a new file is at the current
 // version in WAL mode; a file written at version 1 opens, migrates to the
 // current version with its data intact and the new columns backfilled from
-// the stored result JSON; a file from a newer binary is refused.
+// the stored result JSON; a version-3 file gains the sweep's warm-start flag
+// (off for its sweeps); a file from a newer binary is refused.
 #include <catch2/catch.hpp>
 
 #include "scheduler/job_identity.h"
@@ -86,6 +87,52 @@ TEST_CASE("a version-1 file migrates with its jobs and results intact", "[store]
   CHECK(l->spec.at("phi") == 0.79);
 }
 
+TEST_CASE("a version-3 file migrates to 4: its sweeps are cold, and warm start is then kept per sweep",
+          "[store][schema]") {
+  TempDir dir;
+  const std::string path = dir.file("v3.db");
+  const json spec = small_job(0.78, 1e-4);
+  const JobIdentity id = job_identity(spec);
+  {
+    Db db(path);
+    migrate(db, 3);
+    REQUIRE(db.user_version() == 3);
+    db.exec("INSERT INTO sweeps (name, created) VALUES ('old', 1.0)");
+    db.prepare("INSERT INTO jobs (id, sweep_id, phi, rate, spec, state, created, updated) "
+               "VALUES (?, 1, 0.78, 1e-4, ?, 'queued', 1.0, 1.0)")
+        .bind(1, id.id)
+        .bind(2, id.full.dump())
+        .run();
+    db.prepare("INSERT INTO sweep_jobs (sweep_id, job_id) VALUES (1, ?)").bind(1, id.id).run();
+    // Version 3 has no warm-start column.
+    CHECK_THROWS_AS(db.prepare("SELECT warm_start FROM sweeps"), StoreError);
+  }
+  ManualClock clock(10.0);
+  Store s(path, &clock);
+  {
+    Db db(path);
+    CHECK(db.user_version() == kSchemaVersion);
+    // The chain look-up has its index.
+    auto q = db.prepare("SELECT count(*) FROM sqlite_master WHERE type = 'index' AND name = 'jobs_by_phi'");
+    REQUIRE(q.step());
+    CHECK(q.int64(0) == 1);
+  }
+  // A sweep from before warm start existed runs cold, as it did.
+  CHECK_FALSE(s.warm_start("old"));
+  const auto l = s.lease_next("w", 30.0);
+  REQUIRE(l);
+  CHECK(l->job_id == id.id);
+  CHECK_FALSE(l->warm_start);
+  // The new column is written by submit and kept by a later submit without it.
+  s.submit("new", {small_job(0.79, 1e-4)}, /*warm_start=*/true);
+  CHECK(s.warm_start("new"));
+  s.submit("new", {small_job(0.80, 1e-4)});
+  CHECK(s.warm_start("new"));
+  s.set_warm_start("new", false);
+  CHECK_FALSE(s.warm_start("new"));
+  CHECK_THROWS_WITH(s.warm_start("none"), Catch::Contains("no sweep named \"none\""));
+}
+
 TEST_CASE("migrating twice is a no-op, and a newer file is refused", "[store][schema]") {
   TempDir dir;
   const std::string path = dir.file("s.db");
@@ -106,6 +153,7 @@ TEST_CASE("released migration steps are never edited", "[store][schema]") {
       "6778d3693b9a6952557594359ed81c89f47f03adac534ca8d825251dd4966ba0",  // v1
       "90c68919147fd2f0e6b5fce1541483fa6c1caba0706076338c0e185adee0c372",  // v2
       "79c47254f222bc0a5d59f631b8f911765709483b6762867643b8c8c8f1bf7aad",  // v3
+      "5a721db0fc7f441ab48ffb84bf401fcf3380b627b591b4141e01e04dbd14273c",  // v4
   };
   REQUIRE(migrations().size() >= released.size());
   for (std::size_t k = 0; k < released.size(); ++k) {
