@@ -1,24 +1,33 @@
 // The run loop (docs/result.md "How a run ends"):
 //   prepare or restore -> shear, checking health every kHealthInterval steps
 //   -> every sample_strain: measure, append to the series, keep the state as
-//      "last good" (at most every kGoodStateSpacing steps) -> past strain_transient_min: MSER on sigma for the end of
-//      the transient, blocking for the stderr of its mean -> stop when the
-//      target is met, the budget is spent, the state blows up, or the caller
-//      asks.
+//      "last good" (at most every kGoodStateSpacing steps) -> past
+//      strain_transient_min: MSER on sigma for the end of the transient,
+//      blocking for the stderr of its mean -> stop when the target is met,
+//      the budget is spent, the state blows up, or the caller asks.
 // Every decision to stop depends only on the sampled series and the step
 // count, never on wall time, so a job gives the same bits however often it is
 // interrupted and resumed. Wall time only paces the progress and checkpoint
 // hooks.
+//
+// Bookkeeping (runner_checkpoint.h, RunnerCounters): budgets and the
+// transient are held in strain and turned into step counts for the dt being
+// integrated; the series is counted in samples, equally spaced in strain. A
+// resume at another dt (the dt rule) starts a new segment of the strain clock
+// and changes nothing else but the steps per sample.
 #include "worker/run/job_runner.h"
 
+#include <algorithm>
 #include <chrono>
-#include <limits>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 
 #include "worker/analysis/steady_state.h"
 #include "worker/engine/simulation.h"
+#include "worker/engine/simulation_impl.h"  // restart_energy_audit only, see there
 #include "worker/io/xyz.h"
 #include "worker/run/microstructure.h"
 #include "worker/run/runner_checkpoint.h"
@@ -64,6 +73,25 @@ constexpr std::int64_t kGoodStateSpacing = 1000;
 constexpr double kMinNEff = 100.0;
 constexpr std::size_t kMinSteadySamples = 256;
 
+std::string number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", x);
+  return buf;
+}
+
+// The engine's energy audit integrates work and dissipation since the start
+// of the run and judges their balance once kAuditMin audits exist
+// (worker/engine/health.cpp). After a change of dt its integrals belong to
+// the dt that was left: a run at dt 0.8 (phi 0.80, N = 100) is already
+// 0.67 of the dissipation out of balance at strain 4, before the audit
+// judges, and a continuation at the stable dt 0.4 that inherits this is
+// stopped as unstable at its 20th audit although its own steps balance to
+// 0.07. So the audit starts afresh with the new dt.
+// Stopgap: the engine has no public call for this yet (Simulation::internals
+// is meant for the engine's own tests); Simulation::set_dt restarting the
+// audit itself is the fix asked for (docs/result.md "A change of dt").
+void restart_energy_audit(Simulation& sim) { sim.internals().audit = {}; }
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Whole steps for a strain interval, at least one; saturates instead of
@@ -90,12 +118,8 @@ class Runner {
     result_.provenance = current_provenance();
     // At gdot = 0 the shear clock gdot t would stand still: strains in the job
     // are then read as times (docs/job.md).
-    strain_per_step_ = (job.rate > 0.0 ? job.rate : 1.0) * job.numerics.dt;
-    steps_per_sample_ = steps_for(job.run.sample_strain, strain_per_step_);
-    steps_per_analysis_ = steps_for(job.run.analysis_strain, strain_per_step_);
-    transient_steps_ = job.run.strain_transient_min > 0.0 ? steps_for(job.run.strain_transient_min, strain_per_step_) : 0;
-    budget_steps_ = steps_for(job.run.strain_max, strain_per_step_);
-    if (job.run.steps_max > 0) budget_steps_ = std::min(budget_steps_, job.run.steps_max);
+    gdot_ = job.rate > 0.0 ? job.rate : 1.0;
+    strain_per_step_ = gdot_ * job.numerics.dt;
     sampling_ = !job.observables.empty();
   }
 
@@ -103,6 +127,7 @@ class Runner {
     start_ = Clock::now();
     progress(Phase::preparing, true);
     if (!start_state(resume)) return finish_invalid();
+    schedule();
     remember_good_state();
     loop_start_ = last_progress_ = last_checkpoint_ = Clock::now();
     loop_steps0_ = counters_.steps;
@@ -113,14 +138,14 @@ class Runner {
       if (counters_.steps >= budget_steps_) break;
       sim_->step();
       ++counters_.steps;
-      const bool sample_now = counters_.steps % steps_per_sample_ == 0;
+      const bool sample_now = counters_.steps == counters_.next_sample_step;
       if (sample_now || counters_.steps % kHealthInterval == 0) {
         const Health h = sim_->health();
         if (h != Health::ok) {
           status = Status::unstable;
           // e.g. "overlap: max overlap 0.61 R_small at particle 17 (limit 0.5) at strain 3.214"
           reason = std::string(engine::to_string(h)) + ": " + sim_->health_detail();
-          if (hooks_.on_checkpoint) hooks_.on_checkpoint(good_checkpoint(), current_progress());
+          if (hooks_.on_checkpoint) hooks_.on_checkpoint(good_checkpoint(), good_progress_);
           break;
         }
       }
@@ -158,14 +183,19 @@ class Runner {
         BlobReader mr(c.micro);
         micro_.load(mr);
         micro_bytes_ = std::move(c.micro);
-        if (series_.size() > 0) evaluate();
+        if (counters_.dt != job_.numerics.dt) continue_at_job_dt();
       } else {
         if (!job_.init.from_file.empty())
           sim_.emplace(Simulation::from_configuration(job_, io::read_xyz_file(job_.init.from_file)));
         else
           sim_.emplace(Simulation::prepare(job_));
+        counters_.dt = job_.numerics.dt;
+        counters_.sample_spacing =
+            static_cast<double>(steps_for(job_.run.sample_strain, strain_per_step_)) * strain_per_step_;
+        counters_.next_sample_step = steps_for(counters_.sample_spacing, strain_per_step_);
+        counters_.next_analysis_sample = static_cast<std::int64_t>(samples_before(job_.run.strain_transient_min));
         counters_.slide_energy_at_sample = sim_->slide_energy();
-        counters_.next_analysis_step = transient_steps_;
+        counters_.time_at_sample = sim_->time();
         micro_bytes_ = save_micro();
       }
     } catch (const std::exception& e) {
@@ -175,18 +205,82 @@ class Runner {
     return true;
   }
 
+  // The dt rule (runner_checkpoint.h): the checkpoint was taken at another
+  // dt. The strain clock starts a new segment here; the sample due next stays
+  // at the strain it was due at (to one new step), so the series keeps its
+  // spacing. Samples and microstructure taken at the earlier dt stay in the
+  // series but not in the estimates: a mixture would carry the systematic
+  // error of the dt that was left (for the retry, the one that blew up).
+  void continue_at_job_dt() {
+    const double old_strain_per_step = gdot_ * counters_.dt;
+    const std::int64_t s = counters_.steps;
+    counters_.segment_strain += static_cast<double>(s - counters_.segment_step) * old_strain_per_step;
+    counters_.segment_step = s;
+    const double to_next_sample = static_cast<double>(counters_.next_sample_step - s) * old_strain_per_step;
+    counters_.next_sample_step = s + steps_for(to_next_sample, strain_per_step_);
+    counters_.samples_at_dt = static_cast<std::int64_t>(series_.size());
+    counters_.next_analysis_sample = std::max(counters_.next_analysis_sample, counters_.samples_at_dt);
+    counters_.dt = job_.numerics.dt;
+    ++counters_.dt_changes;
+    micro_ = MicrostructureAccumulator(job_);
+    micro_bytes_ = save_micro();
+    sim_->set_dt(job_.numerics.dt);
+    restart_energy_audit(*sim_);
+  }
+
+  // Strain done by the run's clock (RunnerCounters).
+  double strain_done() const {
+    return counters_.segment_strain + static_cast<double>(counters_.steps - counters_.segment_step) * strain_per_step_;
+  }
+
+  // The step count at which strain done reaches `strain` at the current dt.
+  std::int64_t step_at_strain(double strain) const {
+    const double left = strain - counters_.segment_strain;
+    if (!(left > 0.0)) return counters_.segment_step;
+    const std::int64_t n = steps_for(left, strain_per_step_);
+    const std::int64_t room = std::numeric_limits<std::int64_t>::max() - counters_.segment_step;
+    return n > room ? std::numeric_limits<std::int64_t>::max() : counters_.segment_step + n;
+  }
+
+  // How many samples (at strains k * sample_spacing, k >= 1) fall before
+  // `strain`; a sample within 1e-9 relative of it counts as at it, so that
+  // rounding in the spacing does not move a boundary by one sample.
+  std::size_t samples_before(double strain) const {
+    const double k = std::ceil(strain / counters_.sample_spacing * (1.0 - 1e-9)) - 1.0;
+    if (!(k > 0.0)) return 0;
+    return k < 1e15 ? static_cast<std::size_t>(k) : static_cast<std::size_t>(1e15);
+  }
+
+  // Steps per sample, the budget and the transient for the job and the dt
+  // being integrated. run.steps_max counts steps integrated at every dt.
+  void schedule() {
+    steps_per_sample_ = steps_for(counters_.sample_spacing, strain_per_step_);
+    budget_steps_ = step_at_strain(job_.run.strain_max);
+    if (job_.run.steps_max > 0) budget_steps_ = std::min(budget_steps_, job_.run.steps_max);
+    transient_samples_ = samples_before(job_.run.strain_transient_min);
+    samples_per_analysis_ =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(job_.run.analysis_strain / counters_.sample_spacing *
+                                                                    (1.0 - 1e-9))));
+    if (series_.size() > 0) evaluate();
+  }
+
   void take_sample() {
+    counters_.next_sample_step = counters_.steps + steps_per_sample_;
     const double e_slide = sim_->slide_energy();
-    const double dt_interval = static_cast<double>(steps_per_sample_) * sim_->dt();
-    const double gamma_slide = (e_slide - counters_.slide_energy_at_sample) / dt_interval;
+    const double t = sim_->time();
+    // Mean rate over the interval; its length from the engine's clock, which
+    // is right also for the first interval after a change of dt.
+    const double gamma_slide = (e_slide - counters_.slide_energy_at_sample) / (t - counters_.time_at_sample);
     counters_.slide_energy_at_sample = e_slide;
+    counters_.time_at_sample = t;
     if (!sampling_) return;
     series_.append(sim_->measure(), counters_.steps, sim_->strain(), gamma_slide, sim_->n());
     // Microstructure: at the first scalar sample at or after each
     // analysis_strain, once past the minimum transient.
-    if (micro_.active() && counters_.steps >= counters_.next_analysis_step) {
+    const auto index = static_cast<std::int64_t>(series_.size()) - 1;
+    if (micro_.active() && index >= counters_.next_analysis_sample) {
       micro_.sample(sim_->configuration());
-      counters_.next_analysis_step = counters_.steps + steps_per_analysis_;
+      counters_.next_analysis_sample = index + static_cast<std::int64_t>(samples_per_analysis_);
       micro_bytes_ = save_micro();
     }
   }
@@ -220,10 +314,11 @@ class Runner {
            st_.rel_error >= 0.0 && st_.rel_error <= job_.run.rel_error;
   }
 
+  // The steady part is sought from here on: past strain_transient_min, and
+  // among the samples at the dt being integrated.
   std::size_t first_sample_after_transient() const {
-    std::size_t i = 0;
-    while (i < series_.size() && series_.step[i] < transient_steps_) ++i;
-    return i;
+    return std::min(series_.size(),
+                    std::max(transient_samples_, static_cast<std::size_t>(counters_.samples_at_dt)));
   }
 
   Blob save_micro() const {
@@ -251,6 +346,7 @@ class Runner {
     good_counters_ = counters_;
     good_samples_ = series_.size();
     good_micro_ = micro_bytes_;
+    good_progress_ = current_progress();
   }
 
   Blob good_checkpoint() const {
@@ -265,7 +361,7 @@ class Runner {
   }
 
   Phase phase() const {
-    return counters_.steps < transient_steps_ ? Phase::transient : Phase::measuring;
+    return strain_done() < job_.run.strain_transient_min ? Phase::transient : Phase::measuring;
   }
 
   Progress current_progress() const {
@@ -316,6 +412,12 @@ class Runner {
     result_.particle_steps_per_s =
         loop_s > 0.0 ? static_cast<double>(job_.n) * static_cast<double>(session_steps_) / loop_s : 0.0;
     result_.target_met = status == Status::converged;
+    if (counters_.dt_changes > 0)
+      result_.notes["dt_change"] = "continued at numerics.dt " + number(counters_.dt) +
+                                   " from a checkpoint at strain done " + number(counters_.segment_strain) +
+                                   " (" + std::to_string(counters_.segment_step) + " steps, " +
+                                   std::to_string(counters_.samples_at_dt) +
+                                   " samples taken before it; the steady state is sought after them)";
 
     if (!sampling_) {
       result_.notes["integrate_only"] = "true";
@@ -351,14 +453,16 @@ class Runner {
   RunnerCounters counters_;
   SteadyState st_;
 
-  double strain_per_step_ = 0.0;
-  std::int64_t steps_per_sample_ = 1, steps_per_analysis_ = 1, transient_steps_ = 0, budget_steps_ = 1;
+  double gdot_ = 1.0, strain_per_step_ = 0.0;
+  std::int64_t steps_per_sample_ = 1, budget_steps_ = 1;
+  std::size_t transient_samples_ = 0, samples_per_analysis_ = 1;
   bool sampling_ = true;
 
   Blob micro_bytes_;  // the accumulator's state as of its last sample
   Blob good_engine_, good_micro_;
   RunnerCounters good_counters_;
   std::size_t good_samples_ = 0;
+  Progress good_progress_;
 
   Clock::time_point start_, loop_start_, last_progress_, last_checkpoint_;
   std::int64_t loop_steps0_ = 0, session_steps_ = 0;

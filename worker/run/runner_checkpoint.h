@@ -6,10 +6,21 @@
 // (common/binary_io.h).
 //
 // A checkpoint belongs to one physical job: phi, rate, n, seed, model,
-// numerics, init and run.sample_strain must match the job it is resumed
-// with. The rest of `run` and `observables` may differ, so that a finished
-// job can be extended to a tighter error target or a longer budget from its
-// final state.
+// numerics except dt, init and run.sample_strain must match the job it is
+// resumed with. The rest of `run` and `observables` may differ, so that a
+// finished job can be extended to a tighter error target or a longer budget
+// from its final state.
+//
+// The dt rule: a checkpoint may be continued with a different numerics.dt
+// (the scheduler's retry with dt halved, docs/protocol.md); everything else
+// in the identity must match. The runner then goes on from the checkpointed
+// state with the job's dt, and its bookkeeping stays right in strain
+// (RunnerCounters below, docs/result.md "A change of dt on resume"). With the
+// same dt a resumed run gives the bits of one never stopped.
+//
+// Version 2 (this one) holds the counters in strain and sample numbers;
+// version 1 checkpoints (counters in steps of one dt) are refused with the
+// version in the reason.
 
 #include <cstdint>
 #include <string>
@@ -21,10 +32,24 @@
 
 namespace rheo {
 
+// The run's clock. Strain done = segment_strain + (steps - segment_step) *
+// gdot * dt, with gdot read as 1 at rate 0 (strains are then times,
+// docs/job.md). A "segment" is the stretch integrated at one dt; a resume
+// with another dt starts a new one. Everything the stopping rule and the
+// microstructure cadence use is counted in samples, which stay equally
+// spaced in strain (sample_spacing) across a change of dt.
 struct RunnerCounters {
-  std::int64_t steps = 0;               // shear steps done
+  std::int64_t steps = 0;               // steps integrated, at every dt (what run.steps_max bounds)
+  double dt = 0.0;                      // the dt of the steps since segment_step
+  std::int64_t segment_step = 0;        // steps done when this dt began
+  double segment_strain = 0.0;          // strain done when this dt began
+  double sample_spacing = 0.0;          // strain between samples, fixed by the first dt
+  std::int64_t next_sample_step = 0;    // the next sample is taken after this many steps
+  std::int64_t samples_at_dt = 0;       // samples taken before this dt began (not in the steady part)
+  std::int64_t dt_changes = 0;          // resumes at another dt so far
+  std::int64_t next_analysis_sample = 0;  // microstructure at the first sample with index >= this
   double slide_energy_at_sample = 0.0;  // engine.slide_energy() at the last sample
-  std::int64_t next_analysis_step = 0;  // next microstructure sample at or after this step
+  double time_at_sample = 0.0;          // engine.time() at the last sample
   double wall_s = 0.0;                  // wall time of earlier sessions (not part of the physics)
 };
 
@@ -35,12 +60,14 @@ struct RunnerCheckpoint {
   Blob micro;   // MicrostructureAccumulator::save() in its own blob
 };
 
-// The identity of a job's physics, as compared on resume.
+// The identity of a job's physics, as compared on resume (numerics.dt left
+// out: the dt rule above).
 std::string physics_identity(const JobSpec& job);
 
 Blob encode_checkpoint(const JobSpec& job, const RunnerCheckpoint& c);
 // Throws std::runtime_error with a one-line reason on a corrupt blob, a
-// version it does not know, or a blob from another job.
+// version it does not know, or a blob from another job (naming the first
+// field that differs).
 RunnerCheckpoint decode_checkpoint(const JobSpec& job, const Blob& blob);
 
 }  // namespace rheo
