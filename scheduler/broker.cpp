@@ -193,12 +193,16 @@ void Broker::on_result(const std::string& identity, const json& body) {
   const bool retry_job = m.result.contains("job") && wants_retry(m.result["job"]);
   std::optional<RetryRecord> retried;
   if (retry_job) retried = retry_record(store_, m.ref.job_id);
-  // A live attempt's blow-up, retried once with dt halved (lease_policy.h).
-  // The event is written first: if we crash before the release, the lease
-  // expires and the job still runs with dt halved.
+  // A live attempt's blow-up, retried once with dt halved (lease_policy.h)
+  // from the job's latest checkpoint: the last good state the runner handed
+  // over just before this result. The event is written first: if we crash
+  // before the release, the lease expires and the job still runs with dt
+  // halved.
   if (job->state == JobState::running && job->attempt == m.ref.attempt &&
       should_retry_halved_dt(m.result, retried.has_value())) {
-    const std::string why = retry_event_text(m.ref.attempt, m.result.value("reason", std::string("no reason")));
+    const auto cp = store_.checkpoint(m.ref.job_id);
+    const std::string why = retry_event_text(m.ref.attempt, m.result.value("reason", std::string("no reason")),
+                                             cp ? std::optional<double>(cp->strain) : std::nullopt);
     store_.log_event(m.ref.job_id, kRetryEvent, why);
     const Verdict v = store_.release(m.ref.job_id, m.ref.attempt, why);
     if (!v) return refuse(identity, m.ref, P::kResult, v.reason);
@@ -277,13 +281,11 @@ void Broker::dispatch() {
     job.ref = {lease->job_id, lease->attempt};
     job.lease_s = options_.policy.lease_s;
     json spec = lease->spec;
-    if (wants_retry(spec)) {
-      if (const auto retry = retry_record(store_, lease->job_id)) {
-        spec = halved_dt_spec(spec);
-        job.note = "retry with dt halved after an unstable run";
-        const auto cp = store_.checkpoint(lease->job_id);
-        if (lease->checkpoint && !(cp && retry_may_resume_from(*retry, cp->attempt))) lease->checkpoint.reset();
-      }
+    // A retried job keeps its checkpoint (lease_policy.h): the runner
+    // continues it at the halved dt.
+    if (wants_retry(spec) && retry_record(store_, lease->job_id)) {
+      spec = halved_dt_spec(spec);
+      job.note = "retry with dt halved after an unstable run";
     }
     if (lease->warm_start) spec = warm_start::warm_start_spec(store_, *lease, spec, warm_start_dir_);
     try {

@@ -20,9 +20,16 @@ bool should_retry_halved_dt(const nlohmann::json& result, bool already_retried) 
   return job != result.end() && wants_retry(*job);
 }
 
-std::string retry_event_text(std::int64_t unstable_attempt, const std::string& reason) {
+std::string retry_event_text(std::int64_t unstable_attempt, const std::string& reason,
+                             std::optional<double> checkpoint_strain) {
+  std::string from = "the preparation";
+  if (checkpoint_strain) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.12g", *checkpoint_strain);  // as the store logs strains
+    from = std::string("the checkpoint at strain ") + buf;
+  }
   return "unstable at attempt " + std::to_string(unstable_attempt) + " (" + reason +
-         "); retried once with dt halved, from the preparation";
+         "); retried once with dt halved from " + from;
 }
 
 std::optional<RetryRecord> retry_record(const Store& store, const std::string& job_id) {
@@ -33,10 +40,6 @@ std::optional<RetryRecord> retry_record(const Store& store, const std::string& j
   long long a = 0;
   if (std::sscanf(r.text.c_str(), "unstable at attempt %lld", &a) == 1) r.unstable_attempt = a;
   return r;
-}
-
-bool retry_may_resume_from(const RetryRecord& retry, std::int64_t checkpoint_attempt) {
-  return checkpoint_attempt > retry.unstable_attempt;
 }
 
 nlohmann::json halved_dt_spec(const nlohmann::json& spec) {

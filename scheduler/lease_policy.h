@@ -12,8 +12,11 @@
 // spec says numerics.retry_halve_dt: then it is retried once with dt halved.
 // The retry is recorded in the event log (kind kRetryEvent) before the job is
 // re-queued, and the final result carries notes.retry saying so. It starts
-// from the preparation, not from the unstable run's last good state: see
-// retry_may_resume_from().
+// from the job's latest checkpoint, the one stored before the unstable
+// result: the runner hands over its last good state just before reporting a
+// blow-up, and a checkpoint may be continued with another dt
+// (worker/run/runner_checkpoint.h, the dt rule). Without a checkpoint it
+// starts from the preparation.
 
 #include <chrono>
 #include <cstdint>
@@ -50,14 +53,11 @@ struct RetryRecord {
   std::string text;
 };
 std::optional<RetryRecord> retry_record(const Store& store, const std::string& job_id);
-std::string retry_event_text(std::int64_t unstable_attempt, const std::string& reason);
-
-// Whether a retried job may resume from a checkpoint written by `attempt`.
-// Only checkpoints of the retry itself (dt halved) qualify: the runner's
-// checkpoint identity includes dt (worker/run/runner_checkpoint.h), so the
-// last good state of the unstable run cannot be resumed with dt / 2 and the
-// retry starts again from the preparation.
-bool retry_may_resume_from(const RetryRecord& retry, std::int64_t checkpoint_attempt);
+// "unstable at attempt N (REASON); retried once with dt halved from the
+// checkpoint at strain X" (the strain of the job's latest checkpoint), or
+// "... from the preparation" when it has none.
+std::string retry_event_text(std::int64_t unstable_attempt, const std::string& reason,
+                             std::optional<double> checkpoint_strain);
 
 // The spec a retried job runs with: numerics.dt halved. retry_halve_dt stays
 // set (it marks the job for retry_record); the event record keeps a second

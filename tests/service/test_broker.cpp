@@ -236,9 +236,9 @@ TEST_CASE("an unstable job with numerics.retry_halve_dt is retried once with dt 
   CHECK(retry.ref.attempt == job.ref.attempt + 1);
   CHECK(retry.spec.numerics.dt == 0.02);  // halved, exactly
   CHECK(retry.note.find("dt halved") != std::string::npos);
-  // A checkpoint's identity includes dt, so the retry starts from the
-  // preparation (lease_policy.h, retry_may_resume_from).
-  CHECK_FALSE(retry.has_checkpoint);
+  // It resumes from that last good state, which the runner continues at the
+  // halved dt (lease_policy.h).
+  CHECK(retry.has_checkpoint);
   CHECK(count_events(store, job.ref.job_id, kRetryEvent) == 1);
 
   // Unstable again: no second retry; the job fails, and the result records the retry.
@@ -248,5 +248,6 @@ TEST_CASE("an unstable job with numerics.retry_halve_dt is retried once with dt 
   REQUIRE(w.expect(protocol::kAck));
   CHECK(store.job(job.ref.job_id)->state == JobState::failed);
   const json stored = json::parse(*store.result_json(job.ref.job_id));
-  CHECK(stored["notes"]["retry"].get<std::string>().find("dt halved") != std::string::npos);
+  CHECK(stored["notes"]["retry"].get<std::string>().find("dt halved from the checkpoint at strain 0.01") !=
+        std::string::npos);
 }
