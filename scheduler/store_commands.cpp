@@ -99,6 +99,8 @@ int status_command(const std::string& db, const StatusOptions& o) {
     std::cout << (o.sweep ? "sweep " + *o.sweep : db) << ": " << total << " jobs";
     for (const auto& [s, n] : r.counts) std::cout << "  " << to_string(s) << ' ' << n;
     std::cout << '\n';
+    if (o.sweep && store.warm_start(*o.sweep))
+      std::cout << "warm start: each phi chain runs from high to low rate (a queued job may wait for its source)\n";
     const std::int64_t remaining = r.counts.at(JobState::queued) + r.counts.at(JobState::running);
     if (r.jobs_per_hour > 0.0) {
       std::cout << "throughput: " << fmt("%.3g", r.jobs_per_hour) << " jobs/h from " << r.completed_in_window

@@ -4,7 +4,9 @@
 # order), and the lower-rate job starts from the higher-rate job's final
 # state: one `warm-start` event naming the source, its result's job echo
 # carries init.from_file, and its strain continues from the source's. The
-# same grid without --warm-start starts every job cold.
+# same grid without --warm-start starts every job cold. The flag is kept on
+# the sweep (sweeps.warm_start; `status --sweep` says so), so `serve` treats
+# the sweep the same way (tests/service/warm_start_serve.sh).
 set -euo pipefail
 build=$(cd "$2" && pwd)
 rs="$build/scheduler/rheosweep"
@@ -19,6 +21,8 @@ grid=(--phi 0.80 --rate 1e-3,1e-2 --set n=64 --set run.strain_max=1 --set run.st
 timeout 120 "$rs" run --db warm.db --sweep warm "${grid[@]}" --warm-start >warm.log 2>&1 ||
   fail "rheosweep run --warm-start: $(tail -3 warm.log)"
 [[ $(sqlite3 warm.db "select count(*) from jobs where state = 'done'") == 2 ]] || fail "both jobs should be done"
+[[ $(sqlite3 warm.db "select warm_start from sweeps where name = 'warm'") == 1 ]] || fail "the sweep should record warm start"
+"$rs" status --db warm.db --sweep warm | grep -q "^warm start: " || fail "status should say the sweep is warm-started"
 high=$(sqlite3 warm.db "select id from jobs where rate > 5e-3")
 low=$(sqlite3 warm.db "select id from jobs where rate < 5e-3")
 events=$(sqlite3 warm.db "select text from events where kind = 'warm-start' and job_id = '$low'")
@@ -37,4 +41,5 @@ PY
 
 timeout 120 "$rs" run --db cold.db --sweep cold "${grid[@]}" >cold.log 2>&1 || fail "rheosweep run: $(tail -3 cold.log)"
 [[ $(sqlite3 cold.db "select count(*) from events where kind = 'warm-start'") == 0 ]] || fail "warm start without --warm-start"
+[[ $(sqlite3 cold.db "select warm_start from sweeps where name = 'cold'") == 0 ]] || fail "a sweep is cold unless asked"
 echo ok
