@@ -51,10 +51,13 @@ struct RunHooks {
 // runner_checkpoint.h).
 
 // Runs one job to its end. `resume` is a checkpoint blob from an earlier run
-// of the same job (or nullptr for a fresh start); a blob that does not match
-// the job or fails its checksum gives status invalid with the reason.
-// Never throws for physics trouble: blow-up gives status unstable with the
-// quantity, the strain, and the last good state passed to on_checkpoint.
+// of the same job (or nullptr for a fresh start); it may have been taken at
+// another numerics.dt, and is then continued at the job's dt (the dt rule,
+// runner_checkpoint.h; note dt_change in the result). A blob that does not
+// match the job otherwise or fails its checksum gives status invalid with the
+// reason. Never throws for physics trouble: blow-up gives status unstable
+// with the quantity, the strain, and the last good state passed to
+// on_checkpoint (with that state's progress: its strain and steps).
 Result run_job(const JobSpec& job, const RunHooks& hooks = {}, const Blob* resume = nullptr);
 
 }  // namespace rheo
