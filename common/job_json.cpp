@@ -53,6 +53,22 @@ class ObjectReader {
     out = x;
   }
 
+  // The string "auto" (out left empty) or a real number in the range.
+  void real_or_auto(const char* key, std::optional<double>& out, double lo, bool lo_open, double hi, bool hi_open) {
+    const json* v = take(key, false);
+    if (!v) return;
+    const std::string what = "must be \"auto\" or a number" + range_text(lo, lo_open, hi, hi_open);
+    if (v->is_string() && v->get<std::string>() == "auto") {
+      out.reset();
+      return;
+    }
+    if (!v->is_number()) fail(sub(key), what, *v);
+    const double x = v->get<double>();
+    const bool ok = std::isfinite(x) && (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
+    if (!ok) fail(sub(key), what, *v);
+    out = x;
+  }
+
   void integer(const char* key, std::int64_t& out, std::int64_t lo, std::int64_t hi) {
     const json* v = take(key, false);
     if (!v) return;
@@ -158,7 +174,7 @@ JobSpec job_from_json(const json& j) {
   if (const json* nu = r.object("numerics")) {
     ObjectReader nr(*nu, "job.numerics");
     nr.real("dt", job.numerics.dt, 0.0, true, 1.0, false);
-    nr.real("skin", job.numerics.skin, 0.0, true, 5.0, false);
+    nr.real_or_auto("skin", job.numerics.skin, 0.0, true, 5.0, false);
     std::int64_t si = job.numerics.sort_interval;
     nr.integer("sort_interval", si, 0, 1'000'000);
     job.numerics.sort_interval = static_cast<int>(si);
@@ -221,7 +237,7 @@ json job_to_json(const JobSpec& job) {
   j["model"] = {{"mu", job.model.mu}, {"kn", job.model.kn}, {"kt", job.model.kt},
                 {"gamma_n", job.model.gamma_n}, {"zeta", job.model.zeta}};
   j["numerics"] = {{"dt", job.numerics.dt},
-                   {"skin", job.numerics.skin},
+                   {"skin", job.numerics.skin ? json(*job.numerics.skin) : json("auto")},
                    {"sort_interval", job.numerics.sort_interval},
                    {"max_overlap", job.numerics.max_overlap},
                    {"fire_ftol", job.numerics.fire_ftol},

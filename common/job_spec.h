@@ -6,6 +6,7 @@
 // Units (MODEL.md): k_n = 1, small diameter d = 1, areal mass density 1.
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,7 +24,10 @@ struct ModelParams {
 
 struct Numerics {
   double dt = 0.05;             // timestep (time unit sqrt(rho d^2 / k_n)), > 0
-  double skin = 0.2;            // Verlet skin in units of d, > 0
+  // Verlet skin in units of d, in (0, 5]; empty is "auto": chosen from the
+  // rate and dt for speed (worker/engine/skin_rule.h). The skin changes only
+  // how often the list is rebuilt, not which contacts exist.
+  std::optional<double> skin;
   int sort_interval = 100;      // spatial sort every this many list rebuilds, >= 0 (0: never)
   double max_overlap = 0.5;     // blow-up: overlap above this fraction of the small radius
   double fire_ftol = 1e-9;      // preparation: FIRE stops when max |F| < fire_ftol

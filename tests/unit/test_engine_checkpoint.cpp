@@ -9,6 +9,7 @@
 #include "tests/unit/test_engine_support.h"
 #include "worker/engine/simulation.h"
 #include "worker/engine/simulation_impl.h"
+#include "worker/engine/skin_rule.h"
 
 using namespace rheo;
 using namespace rheo::engine;
@@ -56,6 +57,21 @@ TEST_CASE("the same job run twice gives identical bits", "[engine][determinism]"
   b.run(1500);
   require_identical(a, b);
   CHECK(a.slide_energy() > 0.0);  // friction was at work
+}
+
+TEST_CASE("run(k) gives the bits of k single steps", "[engine][determinism]") {
+  // run() shares a sweep between consecutive steps (integrator.h, StepEnds);
+  // 1537 steps cross energy-audit points (every 100 steps), list rebuilds and
+  // sorts, and end off an audit point.
+  const JobSpec job = sheared_job();
+  Simulation a = Simulation::prepare(job);
+  Simulation b = Simulation::prepare(job);
+  for (int k = 0; k < 1537; ++k) a.step();
+  b.run(1000);
+  b.run(37);
+  b.run(500);
+  require_identical(a, b);
+  CHECK(a.internals().nl.builds() > 5);
 }
 
 TEST_CASE("restore and continue gives the bits of a run that never stopped", "[engine][checkpoint]") {
@@ -110,6 +126,25 @@ TEST_CASE("halving dt after a restore changes the trajectory but stays determini
   CHECK(b.save() == c.save());
   a.run(200);
   CHECK(a.strain() == Approx(b.strain()).epsilon(1e-12));
+}
+
+TEST_CASE("an auto skin travels with the list: a restore under another dt keeps it", "[engine][checkpoint]") {
+  JobSpec job = sheared_job();
+  REQUIRE_FALSE(job.numerics.skin.has_value());  // "auto", the default
+  Simulation a = Simulation::prepare(job);
+  CHECK(a.internals().nl.skin() == auto_skin(job.rate, job.numerics.dt));
+  a.run(300);
+  // Under dt / 2 the rule would pick a thinner skin (1/sqrt(2)), but the saved
+  // list was built with the old one and is complete only for it.
+  JobSpec halved = job;
+  halved.numerics.dt /= 2;
+  REQUIRE(auto_skin(halved.rate, halved.numerics.dt) < a.internals().nl.skin());
+  Simulation b = Simulation::restore(halved, a.save());
+  CHECK(b.internals().nl.skin() == a.internals().nl.skin());
+  // An explicit skin is part of the trajectory's identity: it must match.
+  JobSpec fixed = job;
+  fixed.numerics.skin = 0.2;
+  CHECK_THROWS_WITH(Simulation::restore(fixed, a.save()), Catch::Contains("numerics.skin"));
 }
 
 TEST_CASE("corrupt or mismatched blobs are refused with the reason", "[engine][checkpoint]") {

@@ -14,9 +14,12 @@ TEST_CASE("sha256_hex matches the FIPS 180-2 test vector", "[identity]") {
   CHECK(sha256_hex("abc") == "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
 }
 
-TEST_CASE("a job of phi and rate alone has the canonical form {phi, rate}", "[identity]") {
+TEST_CASE("a job of phi and rate alone has the canonical form {numerics.skin, phi, rate}", "[identity]") {
   const JobIdentity id = job_identity(json{{"phi", 0.8}, {"rate", 1e-4}});
-  CHECK(id.canonical == R"({"phi":0.8,"rate":0.0001})");
+  // The default skin changed from 0.2 (frozen as the introduction default) to
+  // "auto", so a job that states nothing differs from the jobs stored before
+  // that change, and its canonical form says so.
+  CHECK(id.canonical == R"({"numerics":{"skin":"auto"},"phi":0.8,"rate":0.0001})");
   CHECK(id.id == sha256_hex(id.canonical));
   CHECK(id.id.size() == 64);
   // The full form is what the worker runs: every default filled in.

@@ -47,6 +47,23 @@ TEST_CASE("bad jobs are rejected with the field and its allowed range", "[job]")
             .rfind("job.observables[1]: must be one of flow,", 0) == 0);
   CHECK(reason({{"phi", 0.8}, {"rate", 1e-3}, {"model", {{"muu", 1}}}}).rfind("job.model.muu: unknown key", 0) == 0);
   CHECK(reason({{"rate", 1e-3}}) == "job.phi: required");
+  CHECK(reason({{"phi", 0.8}, {"rate", 1e-3}, {"numerics", {{"skin", "fast"}}}}) ==
+        "job.numerics.skin: must be \"auto\" or a number in (0, 5] (got \"fast\")");
+  CHECK(reason({{"phi", 0.8}, {"rate", 1e-3}, {"numerics", {{"skin", 0}}}}) ==
+        "job.numerics.skin: must be \"auto\" or a number in (0, 5] (got 0)");
+}
+
+TEST_CASE("the Verlet skin is \"auto\" by default, or a number, and round-trips either way", "[job]") {
+  const JobSpec dflt = job_from_json(json{{"phi", 0.8}, {"rate", 1e-4}});
+  CHECK_FALSE(dflt.numerics.skin.has_value());
+  CHECK(job_to_json(dflt).at("numerics").at("skin") == "auto");
+  const JobSpec fixed = job_from_json(json{{"phi", 0.8}, {"rate", 1e-4}, {"numerics", {{"skin", 0.2}}}});
+  REQUIRE(fixed.numerics.skin.has_value());
+  CHECK(*fixed.numerics.skin == 0.2);
+  CHECK(job_to_json(job_from_json(job_to_json(fixed))) == job_to_json(fixed));
+  json j{{"phi", 0.8}, {"rate", 1e-3}, {"numerics", {{"skin", 0.3}}}};
+  apply_overrides(j, {"numerics.skin=auto"});
+  CHECK_FALSE(job_from_json(j).numerics.skin.has_value());
 }
 
 TEST_CASE("set overrides dotted keys, numbers and observable lists", "[job]") {

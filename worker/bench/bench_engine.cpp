@@ -20,6 +20,7 @@
 #include "common/job_spec.h"
 #include "worker/engine/simulation.h"
 #include "worker/engine/simulation_impl.h"
+#include "worker/engine/skin_rule.h"
 
 using namespace rheo;
 using namespace rheo::engine;
@@ -62,7 +63,8 @@ int main(int argc, char** argv) {
   CLI::App app{"rheosweep engine benchmark: particle-steps per second"};
   std::vector<int> sizes = {2500, 10000};
   int repeats = 5, steps = 4000, warmup = 4000;
-  double phi = 0.80, rate = 1e-4, dt = 0.05, mu = 1.0, sample_strain = 0.01, skin = 0.2;
+  double phi = 0.80, rate = 1e-4, dt = 0.05, mu = 1.0, sample_strain = 0.01, skin = 0.0;
+  bool step_by_step = false;
   int sort_interval = Numerics{}.sort_interval;
   app.add_option("--n", sizes, "particle counts")->capture_default_str();
   app.add_option("--repeats", repeats, "timed repeats per case (median reported)")->capture_default_str();
@@ -72,7 +74,8 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate)->capture_default_str();
   app.add_option("--dt", dt)->capture_default_str();
   app.add_option("--mu", mu)->capture_default_str();
-  app.add_option("--skin", skin)->capture_default_str();
+  app.add_flag("--step-by-step", step_by_step, "call step() per step (no sweep shared between steps)");
+  app.add_option("--skin", skin, "Verlet skin (0: the job default, \"auto\")")->capture_default_str();
   app.add_option("--sort-interval", sort_interval, "spatial sort every this many list builds")->capture_default_str();
   std::string lammps_prefix;
   app.add_option("--write-lammps-data", lammps_prefix,
@@ -88,7 +91,7 @@ int main(int argc, char** argv) {
     job.rate = rate;
     job.model.mu = mu;
     job.numerics.dt = dt;
-    job.numerics.skin = skin;
+    if (skin > 0.0) job.numerics.skin = skin;
     job.numerics.sort_interval = sort_interval;
     const auto t_prep = std::chrono::steady_clock::now();
     Simulation sim = Simulation::prepare(job);
@@ -103,9 +106,19 @@ int main(int argc, char** argv) {
       for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         const double c0 = thread_cpu_s();
-        for (int s = 0; s < steps; ++s) {
-          sim.step();
-          if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
+        if (step_by_step) {
+          for (int s = 0; s < steps; ++s) {
+            sim.step();
+            if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
+          }
+        } else {  // as the runner does: run() up to the next measurement
+          for (std::int64_t left = steps; left > 0;) {
+            const std::int64_t to_next = with_measure ? measure_every - sim.steps() % measure_every : left;
+            const std::int64_t k = std::min(left, to_next);
+            sim.run(k);
+            left -= k;
+            if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
+          }
         }
         rates.push_back(static_cast<double>(n) * steps / seconds_since(t0));
         cpu_rates.push_back(static_cast<double>(n) * steps / (thread_cpu_s() - c0));
@@ -117,7 +130,7 @@ int main(int argc, char** argv) {
                   static_cast<double>(sim.internals().nl.pairs()) / n, 2.0 * m.n_contacts / n,
                   static_cast<long long>(sim.internals().nl.builds() - builds0), sink == 12345.0 ? "!" : "");
     }
-    std::printf("# N=%d: preparation (FIRE) %.2f s\n", n, prep_s);
+    std::printf("# N=%d: preparation (FIRE) %.2f s, Verlet skin %.4g\n", n, prep_s, verlet_skin(job));
   }
   return 0;
 }

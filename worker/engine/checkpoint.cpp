@@ -8,11 +8,14 @@
 namespace rheo::engine {
 namespace {
 
-// The job fields the saved trajectory depends on, in a fixed order.
+// The job fields the saved trajectory depends on, in a fixed order. The skin
+// enters as the job states it (0 for "auto", not a valid explicit skin); the
+// list's own skin travels with the list below, so a resume with another dt
+// (whose auto skin differs) keeps the list it was built with.
 std::vector<double> fingerprint(const JobSpec& job) {
   return {static_cast<double>(job.n), job.phi,        job.rate,           job.model.mu,
           job.model.kn,               job.model.kt,   job.model.gamma_n,  job.model.zeta,
-          job.numerics.skin,          static_cast<double>(job.numerics.sort_interval)};
+          job.numerics.skin.value_or(0.0), static_cast<double>(job.numerics.sort_interval)};
 }
 const char* const kFingerprintNames[] = {"n", "phi", "rate", "model.mu", "model.kn", "model.kt",
                                          "model.gamma_n", "model.zeta", "numerics.skin",
@@ -37,6 +40,7 @@ std::vector<std::uint8_t> write_checkpoint(const JobSpec& job, const State& st, 
     w.put_vector(*v);
   w.put_vector(st.id);
   w.put(nl.r_max());  // from the radii (from_configuration may bring larger ones)
+  w.put(nl.skin());
   w.put(nl.strain_at_build());
   w.put(nl.builds());
   w.put_vector(nl.start);
@@ -86,7 +90,9 @@ EngineSnapshot read_checkpoint(const JobSpec& job, const std::vector<std::uint8_
 
   NeighborList& nl = snap.nl;
   const double r_max = r.get<double>();
-  nl = NeighborList(job.numerics.skin, r_max);
+  const double skin = r.get<double>();
+  if (!(skin > 0.0)) throw std::runtime_error("checkpoint: neighbour-list skin must be > 0");
+  nl = NeighborList(skin, r_max);
   const double strain_at_build = r.get<double>();
   const auto builds = r.get<std::int64_t>();
   nl.set_bookkeeping(strain_at_build, builds);

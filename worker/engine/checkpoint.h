@@ -15,7 +15,7 @@
 namespace rheo::engine {
 
 constexpr std::uint64_t kCheckpointMagic = 0x31544B504F454852ull;  // "RHEOPKT1" little-endian
-constexpr std::uint32_t kCheckpointVersion = 2;  // 2: energy audit
+constexpr std::uint32_t kCheckpointVersion = 3;  // 2: energy audit; 3: the list's skin
 
 struct EngineSnapshot {
   State st;

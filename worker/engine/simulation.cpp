@@ -12,6 +12,7 @@
 #include "worker/engine/lees_edwards.h"
 #include "worker/engine/preparation.h"
 #include "worker/engine/simulation_impl.h"
+#include "worker/engine/skin_rule.h"
 
 namespace rheo::engine {
 
@@ -28,7 +29,7 @@ Dynamics dynamics_from_job(const JobSpec& job) {
 }
 
 Simulation::Impl::Impl(const JobSpec& j, State s)
-    : job(j), dyn(dynamics_from_job(j)), st(std::move(s)), nl(j.numerics.skin, kRadiusLarge) {}
+    : job(j), dyn(dynamics_from_job(j)), st(std::move(s)), nl(verlet_skin(j), kRadiusLarge) {}
 
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::Simulation(Simulation&&) noexcept = default;
@@ -89,7 +90,7 @@ Simulation Simulation::from_configuration(const JobSpec& job, const Configuratio
   auto impl = std::make_unique<Impl>(job, std::move(s));
   double r_max = 0.0;
   for (double R : c.radius) r_max = std::max(r_max, R);
-  impl->nl = NeighborList(job.numerics.skin, std::max(r_max, kRadiusLarge));
+  impl->nl = NeighborList(verlet_skin(job), std::max(r_max, kRadiusLarge));
   impl->nl.build(impl->st, job.numerics.sort_interval > 0);
   compute_forces(impl->st, impl->nl, impl->dyn);
   return Simulation(std::move(impl));
@@ -123,6 +124,19 @@ std::vector<std::uint8_t> Simulation::save() const {
 void Simulation::step() {
   impl_->slide_energy += verlet_step(impl_->st, impl_->nl, impl_->dyn);
   if (impl_->st.step % Impl::kAuditInterval == 0) impl_->audit_energy(*this);
+}
+
+void Simulation::run(std::int64_t steps) {
+  Impl& m = *impl_;
+  bool open = false;
+  for (std::int64_t k = 0; k < steps; ++k) {
+    // The audit looks at the state after every kAuditInterval-th step, the
+    // caller after the last one: those steps close, the others stay open.
+    const bool close = k + 1 == steps || (m.st.step + 1) % Impl::kAuditInterval == 0;
+    m.slide_energy += verlet_step(m.st, m.nl, m.dyn, {open, !close});
+    open = !close;
+    if (m.st.step % Impl::kAuditInterval == 0) m.audit_energy(*this);
+  }
 }
 
 double Simulation::slide_energy() const { return impl_->slide_energy; }

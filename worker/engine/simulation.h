@@ -71,9 +71,9 @@ class Simulation {
   ~Simulation();
 
   void step();
-  void run(std::int64_t steps) {
-    for (std::int64_t s = 0; s < steps; ++s) step();
-  }
+  // `steps` steps, the same bits as calling step() that often; faster, since
+  // consecutive steps share a sweep (integrator.h, StepEnds).
+  void run(std::int64_t steps);
 
   InstantSample measure() const;
   double slide_energy() const;
