@@ -139,10 +139,14 @@ void NeighborList::build(State& s, bool sort) {
         }
         const int lo = static_cast<int>(std::floor((s.x[i] - rl + shift) / cell_w_));
         const int hi = static_cast<int>(std::floor((s.x[i] + rl + shift) / cell_w_));
+        // One modulo per row, then a wrapped increment (a division per cell
+        // was a tenth of the build).
+        int col = lo % nc_;
+        if (col < 0) col += nc_;
         for (int c = lo; c <= hi; ++c) {
-          const int col = ((c % nc_) + nc_) % nc_;
           const int cell = row * nc_ + col;
           for (int q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) consider(i, cell_items_[q]);
+          if (++col == nc_) col = 0;
         }
       }
       // Within particle i's row the stencil visits cells in x order, which

@@ -146,6 +146,9 @@ double Simulation::strain() const { return impl_->st.strain; }
 double Simulation::time() const { return impl_->st.time; }
 std::int64_t Simulation::steps() const { return impl_->st.step; }
 double Simulation::dt() const { return impl_->dyn.dt; }
-void Simulation::set_dt(double dt) { impl_->dyn.dt = dt; }
+void Simulation::set_dt(double dt) {
+  impl_->dyn.dt = dt;
+  impl_->audit = {};
+}
 
 }  // namespace rheo::engine

@@ -91,7 +91,10 @@ class Simulation {
   double time() const;
   std::int64_t steps() const;
   double dt() const;
-  void set_dt(double dt);               // for the halve-dt retry
+  // For the halve-dt retry. Restarts the energy audit: its integrals so far
+  // belong to the old dt (a run at dt 0.8 is out of balance before the audit
+  // judges, and a stable continuation would inherit that).
+  void set_dt(double dt);
 
   // The engine's inside (worker/engine/simulation_impl.h), for the engine's
   // own tests and benchmark only; everyone else uses the methods above.

@@ -27,7 +27,6 @@
 
 #include "worker/analysis/steady_state.h"
 #include "worker/engine/simulation.h"
-#include "worker/engine/simulation_impl.h"  // restart_energy_audit only, see there
 #include "worker/io/xyz.h"
 #include "worker/run/microstructure.h"
 #include "worker/run/runner_checkpoint.h"
@@ -79,19 +78,6 @@ std::string number(double x) {
   return buf;
 }
 
-// The engine's energy audit integrates work and dissipation since the start
-// of the run and judges their balance once kAuditMin audits exist
-// (worker/engine/health.cpp). After a change of dt its integrals belong to
-// the dt that was left: a run at dt 0.8 (phi 0.80, N = 100) is already
-// 0.67 of the dissipation out of balance at strain 4, before the audit
-// judges, and a continuation at the stable dt 0.4 that inherits this is
-// stopped as unstable at its 20th audit although its own steps balance to
-// 0.07. So the audit starts afresh with the new dt.
-// Stopgap: the engine has no public call for this yet (Simulation::internals
-// is meant for the engine's own tests); Simulation::set_dt restarting the
-// audit itself is the fix asked for (docs/result.md "A change of dt").
-void restart_energy_audit(Simulation& sim) { sim.internals().audit = {}; }
-
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 // Whole steps for a strain interval, at least one; saturates instead of
@@ -136,8 +122,12 @@ class Runner {
     std::string reason;
     while (true) {
       if (counters_.steps >= budget_steps_) break;
-      sim_->step();
-      ++counters_.steps;
+      // Up to the next event (sample, health check, end of budget) in one
+      // run(): the same bits as single steps, one sweep per step fewer.
+      std::int64_t until = std::min(budget_steps_, (counters_.steps / kHealthInterval + 1) * kHealthInterval);
+      if (counters_.next_sample_step > counters_.steps) until = std::min(until, counters_.next_sample_step);
+      sim_->run(until - counters_.steps);
+      counters_.steps = until;
       const bool sample_now = counters_.steps == counters_.next_sample_step;
       if (sample_now || counters_.steps % kHealthInterval == 0) {
         const Health h = sim_->health();
@@ -224,8 +214,7 @@ class Runner {
     ++counters_.dt_changes;
     micro_ = MicrostructureAccumulator(job_);
     micro_bytes_ = save_micro();
-    sim_->set_dt(job_.numerics.dt);
-    restart_energy_audit(*sim_);
+    sim_->set_dt(job_.numerics.dt);  // also restarts the engine's energy audit
   }
 
   // Strain done by the run's clock (RunnerCounters).
