@@ -19,12 +19,9 @@ function(rheo_folder_library name folder)
 endfunction()
 
 rheo_folder_library(rheo_engine engine Eigen3::Eigen)
-# The integrator's sweeps are vectorised through `#pragma omp simd` (no
-# OpenMP runtime: -fopenmp-simd only reads the pragmas). -fno-trapping-math
-# lets the compiler evaluate both sides of the Lees-Edwards wrap's selects
-# (lees_edwards.h); it changes no value, only whether FP exceptions could
-# trap, and the engine installs no trap handlers.
-target_compile_options(rheo_engine PRIVATE -fopenmp-simd -fno-trapping-math)
+# The integrator's closing kick is vectorised through `#pragma omp simd` (no
+# OpenMP runtime: -fopenmp-simd only reads the pragmas).
+target_compile_options(rheo_engine PRIVATE -fopenmp-simd)
 rheo_folder_library(rheo_analysis analysis Eigen3::Eigen)
 rheo_folder_library(rheo_io io rheo_analysis rheo_common PkgConfig::CAIRO)
 rheo_folder_library(rheo_run run rheo_engine rheo_analysis rheo_io rheo_common)

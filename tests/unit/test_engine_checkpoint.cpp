@@ -129,16 +129,16 @@ TEST_CASE("halving dt after a restore changes the trajectory but stays determini
 }
 
 TEST_CASE("an auto skin travels with the list: a restore under another dt keeps it", "[engine][checkpoint]") {
-  JobSpec job = sheared_job();
+  JobSpec job = small_job(200, 0.82, 1e-4);  // auto skin 0.10, inside the clamp
   REQUIRE_FALSE(job.numerics.skin.has_value());  // "auto", the default
   Simulation a = Simulation::prepare(job);
-  CHECK(a.internals().nl.skin() == auto_skin(job.rate, job.numerics.dt));
+  CHECK(a.internals().nl.skin() == auto_skin(job.rate, job.numerics.dt, job.n));
   a.run(300);
   // Under dt / 2 the rule would pick a thinner skin (1/sqrt(2)), but the saved
   // list was built with the old one and is complete only for it.
   JobSpec halved = job;
   halved.numerics.dt /= 2;
-  REQUIRE(auto_skin(halved.rate, halved.numerics.dt) < a.internals().nl.skin());
+  REQUIRE(auto_skin(halved.rate, halved.numerics.dt, halved.n) < a.internals().nl.skin());
   Simulation b = Simulation::restore(halved, a.save());
   CHECK(b.internals().nl.skin() == a.internals().nl.skin());
   // An explicit skin is part of the trajectory's identity: it must match.

@@ -37,16 +37,14 @@ void add_body_forces_and_kick(State& s, const Dynamics& d, double h) {
   }
 }
 
-// The opening half kick with the stored force, drift, wrap, displacement
-// bookkeeping; zeroes the force accumulators for the next evaluation. Returns
-// max |D|^2. With Close, the previous step's closing half kick (body forces,
-// then u += h F / m) is done first in the same sweep: per particle the same
-// operations in the same order as the two separate sweeps, so the same bits,
-// with one pass over the particle arrays instead of two.
-template <bool Spin, bool Close>
+// Half kick with the stored force, drift, wrap, displacement bookkeeping;
+// zeroes the force accumulators for the next evaluation. Returns max |D|^2.
+// (Doing the previous step's closing kick in this same sweep gives the same
+// bits but measured 4-6 % slower, docs/performance.md.)
+template <bool Spin>
 double kick_drift(State& s, NeighborList& nl, const Dynamics& d, double h) {
   const int n = s.size();
-  const double dt = d.dt, gdot = s.rate, zeta = d.zeta;
+  const double dt = d.dt, gdot = s.rate;
   s.strain += gdot * dt;
   s.time += dt;
   const LeesEdwardsBox box(s.L, s.offset());
@@ -60,21 +58,12 @@ double kick_drift(State& s, NeighborList& nl, const Dynamics& d, double h) {
   double* __restrict w = s.omega.data();
   double* __restrict Dx = nl.disp_x.data();
   double* __restrict Dy = nl.disp_y.data();
-  const double* __restrict m = s.mass.data();
   const double* __restrict im = s.inv_mass.data();
   const double* __restrict iI = s.inv_inertia.data();
+  // Scalar on purpose: vectorised (the wrap as SSE2 selects) it measured 6 %
+  // slower than these well-predicted branches (docs/performance.md).
   double max_d2 = 0.0;
-  // Each particle's update is independent of the others' and max is exact in
-  // any order, so the vectorised sweep has the bits of the scalar one.
-#pragma omp simd reduction(max : max_d2)
   for (int i = 0; i < n; ++i) {
-    if constexpr (Close) {
-      fx[i] += -zeta * ux[i] - m[i] * gdot * uy[i];
-      fy[i] += -zeta * uy[i];
-      ux[i] += h * fx[i] * im[i];
-      uy[i] += h * fy[i] * im[i];
-      if constexpr (Spin) w[i] += h * tq[i] * iI[i];
-    }
     ux[i] += h * fx[i] * im[i];
     uy[i] += h * fy[i] * im[i];
     if constexpr (Spin) {
@@ -108,29 +97,18 @@ void compute_forces(State& s, NeighborList& nl, const Dynamics& d) {
   }
 }
 
-double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepEnds ends) {
+double verlet_step(State& s, NeighborList& nl, const Dynamics& d) {
   const double h = 0.5 * d.dt;
   const bool spin = d.contact.friction();
-  // The closing kick of the previous step uses the previous step's rate; the
-  // rate is fixed during a run, so s.rate serves both.
-  double max_d2;
-  if (ends.close_previous)
-    max_d2 = spin ? kick_drift<true, true>(s, nl, d, h) : kick_drift<false, true>(s, nl, d, h);
-  else
-    max_d2 = spin ? kick_drift<true, false>(s, nl, d, h) : kick_drift<false, false>(s, nl, d, h);
+  const double max_d2 = spin ? kick_drift<true>(s, nl, d, h) : kick_drift<false>(s, nl, d, h);
   if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d));
   const double slide = add_contact_forces(s, nl, d.contact, d.dt);
-  if (!ends.leave_open) close_step(s, d);
-  ++s.step;
-  return slide;
-}
-
-void close_step(State& s, const Dynamics& d) {
-  const double h = 0.5 * d.dt;
-  if (d.contact.friction())
+  if (spin)
     add_body_forces_and_kick<true>(s, d, h);
   else
     add_body_forces_and_kick<false>(s, d, h);
+  ++s.step;
+  return slide;
 }
 
 }  // namespace rheo::engine

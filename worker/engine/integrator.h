@@ -30,19 +30,7 @@ struct Dynamics {
 // without advancing the histories (used at the start of a run).
 void compute_forces(State& s, NeighborList& nl, const Dynamics& d);
 
-// A run of steps may leave each step's closing half kick (step 5 with the
-// body forces) open and do it in the next step's first sweep (steps 1-2):
-// the same arithmetic in the same order, so the same bits, with one sweep
-// over the particle arrays per step fewer. Velocities and forces of an open
-// step are half-updated; only a closed step's state may be looked at.
-struct StepEnds {
-  bool close_previous = false;  // the previous step was left open: close it first
-  bool leave_open = false;      // leave this step's closing half kick for later
-};
-
 // One step; returns the sliding energy dissipated during it.
-double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepEnds ends = {});
-// The closing half kick of a step left open.
-void close_step(State& s, const Dynamics& d);
+double verlet_step(State& s, NeighborList& nl, const Dynamics& d);
 
 }  // namespace rheo::engine

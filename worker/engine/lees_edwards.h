@@ -49,19 +49,23 @@ inline void minimum_image(const LeesEdwardsBox& b, double& dx, double& dy) {
 // Puts a particle that left the box back in. Crossing the top (bottom) edge
 // re-enters at the bottom (top) with x shifted by -s (+s); the peculiar
 // velocity needs no change, which is why the state stores peculiar velocities.
-// Written as selects, not branches, so that the integrator's sweep (one call
-// per particle and step) can be vectorised; each select picks what the
-// corresponding branch computed, so the bits are those of the branches.
 inline void wrap_into_box(const LeesEdwardsBox& b, double& x, double& y) {
-  const bool top = y >= b.L, bottom = y < 0.0;
-  y = top ? y - b.L : bottom ? y + b.L : y;
-  x = top ? x - b.offset : bottom ? x + b.offset : x;
-  y = bottom & (y >= b.L) ? 0.0 : y;  // y was -tiny and rounded to L: keep it at the bottom
-  const bool right = x >= b.L, left = x < 0.0;
-  x = right ? x - b.L : left ? x + b.L : x;  // x is in (-2L, 2L) after the offset
-  x = right & (x >= b.L) ? x - b.L : x;
-  x = left & (x < 0.0) ? x + b.L : x;
-  x = left & (x >= b.L) ? 0.0 : x;  // -tiny + L rounded to L
+  if (y >= b.L) {
+    y -= b.L;
+    x -= b.offset;
+  } else if (y < 0.0) {
+    y += b.L;
+    x += b.offset;
+    if (y >= b.L) y = 0.0;  // y was -tiny and rounded to L: keep it at the bottom
+  }
+  if (x >= b.L) {
+    x -= b.L;
+    if (x >= b.L) x -= b.L;
+  } else if (x < 0.0) {
+    x += b.L;
+    if (x < 0.0) x += b.L;
+    if (x >= b.L) x = 0.0;
+  }
 }
 
 // General minimum image: (dx, dy) any separation; a y separation that wraps

@@ -127,16 +127,7 @@ void Simulation::step() {
 }
 
 void Simulation::run(std::int64_t steps) {
-  Impl& m = *impl_;
-  bool open = false;
-  for (std::int64_t k = 0; k < steps; ++k) {
-    // The audit looks at the state after every kAuditInterval-th step, the
-    // caller after the last one: those steps close, the others stay open.
-    const bool close = k + 1 == steps || (m.st.step + 1) % Impl::kAuditInterval == 0;
-    m.slide_energy += verlet_step(m.st, m.nl, m.dyn, {open, !close});
-    open = !close;
-    if (m.st.step % Impl::kAuditInterval == 0) m.audit_energy(*this);
-  }
+  for (std::int64_t k = 0; k < steps; ++k) step();
 }
 
 double Simulation::slide_energy() const { return impl_->slide_energy; }

@@ -71,9 +71,7 @@ class Simulation {
   ~Simulation();
 
   void step();
-  // `steps` steps, the same bits as calling step() that often; faster, since
-  // consecutive steps share a sweep (integrator.h, StepEnds).
-  void run(std::int64_t steps);
+  void run(std::int64_t steps);  // step() that many times
 
   InstantSample measure() const;
   double slide_energy() const;
