@@ -122,8 +122,7 @@ class Runner {
     std::string reason;
     while (true) {
       if (counters_.steps >= budget_steps_) break;
-      // Up to the next event (sample, health check, end of budget) in one
-      // run(): the same bits as single steps, one sweep per step fewer.
+      // Up to the next event: a sample, a health check, the end of the budget.
       std::int64_t until = std::min(budget_steps_, (counters_.steps / kHealthInterval + 1) * kHealthInterval);
       if (counters_.next_sample_step > counters_.steps) until = std::min(until, counters_.next_sample_step);
       sim_->run(until - counters_.steps);
