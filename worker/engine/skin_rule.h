@@ -10,7 +10,7 @@
 // core's cache: at N = 10000 the optimum sits near skin 0.02, 0.03 - 0.045,
 // 0.1 - 0.15 and 0.3 - 0.5 for gdot = 1e-5, 1e-4, 1e-3, 1e-2, i.e.
 // s* = 20 sqrt(gdot dt); at N = 1000 and 2500 (about 115 bytes per particle:
-// inside a 512 KiB L2) listed pairs are cheaper and the optimum at 1e-4 is
+// inside the 1 MiB L2 of the benchmark machine) listed pairs are cheaper and the optimum at 1e-4 is
 // 0.1 (45 sqrt(gdot dt)); at N = 5000 both constants run equally fast. The
 // clamp keeps the skin above the non-affine jiggle of slow shear (and of
 // gdot = 0) and below the range where pairs grow faster than linearly.
