@@ -130,7 +130,14 @@ TEST_CASE("friction from mu = 0 to 10 and kt/kn from 0 to 1 give sound results",
   // The stiffest and densest corner: no sliding, tangential springs as stiff
   // as the normal ones, phi = 0.90, the highest rate.
   run_case({"corner: phi 0.90 rate 0.1 mu 10 kt 1", with(job(0.90, 1e-1), 10.0, 1.0, 0.05), Expect::either});
-  run_case({"corner: phi 0.90 rate 0.01 mu 10 kt 1", with(job(0.90, 1e-2), 10.0, 1.0, 0.05), Expect::pass});
+  // At rate 1e-2 the same corner lives on the edge of the 1.0 R_small
+  // threshold: one trajectory ran its 100 strain units sound, another (the
+  // same job with the auto skin, whose rebuild times reorder the force sums)
+  // met a single overlap of 1.05 R_small (a normal force of 0.53 k_n d) at
+  // strain 84, the energy audit silent up to there, after which the job
+  // ends cleanly `unstable` with the reason. Either outcome is correct;
+  // garbage is not.
+  run_case({"corner: phi 0.90 rate 0.01 mu 10 kt 1", with(job(0.90, 1e-2), 10.0, 1.0, 0.05), Expect::either});
 }
 
 TEST_CASE("dt up to the stability limit gives sound results, beyond it a fast `unstable`", "[stability]") {
