@@ -32,7 +32,7 @@ struct Numerics {
   double max_overlap = 0.5;     // blow-up: overlap above this fraction of the small radius
   double fire_ftol = 1e-9;      // preparation: FIRE stops when max |F| < fire_ftol
   int fire_steps_max = 200000;  // preparation: FIRE iteration cap
-  bool retry_halve_dt = false;  // scheduler may retry an unstable job once with dt / 2
+  bool retry_halve_dt = false;  // scheduler may retry an unstable job once with dt / 2, from its last good checkpoint
 };
 
 struct RunParams {
