@@ -4,7 +4,12 @@
 #     workers started with deploy/slurm/workers.sbatch;
 #  2. one array task cancelled with scancel while it runs a job: that job is
 #     handed back (or its lease expires) and finishes on another worker, from
-#     its checkpoint (attempt > 1, resumed at a strain > 0).
+#     its checkpoint (attempt > 1, resumed at a strain > 0);
+#  3. the time limit: one array task submitted with `--time=1 --signal=TERM@45`
+#     gets SIGTERM from slurmctld's time-limit check while it runs a job; its
+#     worker checkpoints, hands the job back and exits (the task COMPLETED,
+#     well inside its minute), and a second task, without the short limit,
+#     finishes the job from that very checkpoint.
 # Every daemon started here is stopped by its pid in the EXIT trap.
 # Args: $1 source dir, $2 build dir.
 set -euo pipefail
@@ -48,7 +53,10 @@ cleanup() {
   done
   if [[ $rc -ne 0 ]]; then
     echo "--- logs ($base) ---" >&2
-    tail -n 30 "$base"/serve.log "$base"/out/*.out "$base"/slurmctld.log 2>/dev/null >&2 || true
+    tail -n 30 "$base"/serve.log "$base"/out/*.out >&2 2>/dev/null || true
+    grep -v 'debug' "$base"/slurmctld.log | tail -n 30 >&2 2>/dev/null || true
+    # RHEO_SLURM_KEEP=DIR keeps a failed run's scratch directory (logs, DB).
+    [[ -n ${RHEO_SLURM_KEEP:-} ]] && cp -r "$base" "$RHEO_SLURM_KEEP" 2>/dev/null || true
   fi
   rm -rf "$base"
   exit $rc
@@ -108,6 +116,10 @@ MpiDefault=none
 ReturnToService=2
 MailProg=/bin/true
 KillWait=10
+# debug2 logs "Testing job time limits and checkpoints" at each of the
+# controller's time-limit checks (every 30 s, fixed in slurmctld): part 3
+# times its submission by them, and reads the warning signal it sends.
+SlurmctldDebug=debug2
 $node State=UNKNOWN
 PartitionName=debug Nodes=$host Default=YES MaxTime=INFINITE State=UP
 EOF
@@ -161,9 +173,9 @@ rows, n = json.load(sys.stdin), int(sys.argv[1])
 bad = [r["job_id"][:12] for r in rows if r["state"] != "done" or r["sigma"] is None or r["sigma_err"] is None]
 sys.exit(f"{len(rows)} rows, expected {n}; not done or no sigma: {bad}" if len(rows) != n or bad else 0)' "$2"
 }
-submit_workers() {  # submit_workers ARRAY IDLE_EXIT [EXTRA WORKER ARGS]
+submit_workers() {  # submit_workers ARRAY IDLE_EXIT [EXTRA WORKER ARGS [SBATCH OPTIONS...]]
   RHEO_ENDPOINT=$endpoint RHEO_WORKER=$worker RHEO_IDLE_EXIT=$2 RHEO_WORKER_ARGS=${3:-} \
-    timeout 10 sbatch --parsable --array="$1" --output="$base/out/w-%A_%a.out" \
+    timeout 10 sbatch --parsable --array="$1" --output="$base/out/w-%A_%a.out" "${@:4}" \
     "$src/deploy/slurm/workers.sbatch"
 }
 
@@ -219,5 +231,102 @@ wait_for 30 "the remaining array task to exit when idle" array_finished "$jid" 2
 [[ $(task_line "$jid" 1) == *JobState=CANCELLED* ]] ||
   fail "array task ${jid}_1 is not recorded as cancelled: $(task_line "$jid" 1)"
 echo "part 2: done in $((SECONDS - t0)) s"
+
+# --- 3. the time limit: slurmctld's warning signal reaches a worker mid-job -------
+# `--time=1 --signal=TERM@45` on the sbatch command line overrides the
+# script's --signal=TERM@120 (and gives a 1-minute limit, Slurm's least).
+# slurmctld sends the warning signal from its periodic time-limit check, every
+# 30 s, at the first check that finds the job within 45 + 30 s of its end
+# (it sends up to one period early: "up to 60 seconds earlier", man sbatch);
+# a 60 s limit is inside that from the start, so the first check after the
+# task starts signals it. That check must come once the worker holds the job
+# and has stored a checkpoint (~1.5 s after sbatch here), and long before the
+# job can end: so the task is submitted when the next check is 7-11 s away
+# (read from the checks slurmctld logs), and the job is N = 256 to strain 250
+# at rate 1e-3 with an error target it cannot meet (7 strain/s on one core of
+# this machine under load, so ~35 s; > 18 s even at twice that speed).
+t0=$SECONDS
+# next_check_in: seconds until slurmctld's next time-limit check (the last
+# logged one + 30 s); empty until it has logged one.
+next_check_in() {
+  local last
+  last=$(grep -h 'Testing job time limits' "$base/slurmctld.log" | tail -n 1 | sed -E 's/^\[([^]]+)\].*/\1/')
+  [[ -n $last ]] || return 0
+  awk -v l="$(date -d "$last" +%s.%N)" -v n="$(date +%s.%N)" 'BEGIN { printf "%.1f\n", l + 30 - n }'
+}
+check_due_soon() {  # the next check is 7-11 s away
+  local lead; lead=$(next_check_in)
+  [[ -n $lead ]] && awk -v x="$lead" 'BEGIN { exit !(x >= 7 && x <= 11) }'
+}
+wait_for 45 "slurmctld's next time-limit check to be 7-11 s away" check_due_soon
+"$rheosweep" submit --db "$db" --sweep limit --phi 0.8 --rate 1e-3 \
+  --set n=256 --set run.strain_max=250 --set run.strain_transient_min=0.5 --set run.rel_error=1e-6 >/dev/null
+limit_job=$(sql "SELECT j.id FROM jobs j JOIN sweep_jobs s ON s.job_id = j.id
+                 JOIN sweeps w ON w.id = s.sweep_id WHERE w.name = 'limit'")
+echo "part 3: after $((SECONDS - t0)) s waiting, the next time-limit check is in $(next_check_in) s;" \
+     "submitting a 1-minute task for job ${limit_job:0:12}"
+jid_limit=$(submit_workers 0 60 "--checkpoint-interval 0.5" --time=1 --signal=TERM@45)
+array_jobs+=("$jid_limit")
+limit_worker="slurm-${jid_limit}_0."
+# events_of KIND TEXT: the job's events of KIND whose text holds TEXT, oldest
+# first, as "seq|text". (A worker of part 2 that exited on idle may still be
+# offered the job first: "worker unreachable at dispatch", an attempt spent.)
+events_of() {
+  sql "SELECT seq, text FROM events WHERE job_id = '$limit_job' AND kind = '$1'
+       AND instr(text, '$2') > 0 ORDER BY seq"
+}
+released_by_limit() { [[ -n $(events_of release "released by worker $limit_worker") ]]; }
+wait_for 40 "array task ${jid_limit}_0 to hand its job back on the time-limit signal" released_by_limit
+# The job resumes on a second task, submitted now, without the short limit.
+jid_rest=$(submit_workers 0 3 "--checkpoint-interval 0.5")
+array_jobs+=("$jid_rest")
+wait_for 30 "the time-limited task ${jid_limit}_0 to end" array_finished "$jid_limit" 1
+limit_line=$(task_line "$jid_limit" 0)
+echo "  task ${jid_limit}_0: $(grep -o 'JobState=[A-Z]* Partition=[^ ]* TimeLimit=[^ ]* StartTime=[^ ]* EndTime=[^ ]*' <<<"$limit_line")"
+# It ended by its worker exiting (COMPLETED), inside its minute: not TIMEOUT.
+[[ $limit_line == *JobState=COMPLETED* && $limit_line == *TimeLimit=1\ * ]] ||
+  fail "array task ${jid_limit}_0 did not complete by itself under a 1-minute limit: $limit_line"
+[[ $limit_line =~ StartTime=([^ ]+)\ EndTime=([^ ]+) ]] || fail "no start/end time: $limit_line"
+task_start=$(date -d "${BASH_REMATCH[1]}" +%s)
+task_end=$(date -d "${BASH_REMATCH[2]}" +%s)
+(( task_end - task_start < 60 )) || fail "array task ${jid_limit}_0 ran $((task_end - task_start)) s, not less than its limit"
+# The signal came from the controller's time-limit check (--signal), no one else.
+grep -q "warning signal 15 to JobId=${jid_limit}_0" "$base/slurmctld.log" ||
+  fail "slurmctld logged no warning signal to ${jid_limit}_0"
+grep -h "warning signal 15 to JobId=${jid_limit}_0" "$base/slurmctld.log" | sed 's/^/  slurmctld: /'
+out_limit=$base/out/w-${jid_limit}_0.out
+grep -q 'stop requested; checkpointing and handing the job back' "$out_limit" ||
+  fail "the worker of ${jid_limit}_0 did not say it checkpointed and handed its job back: $(tail -n 5 "$out_limit")"
+# From the store: the time-limited task's attempt checkpointed at a strain
+# > 0 and was released by its worker, before the task's limit.
+IFS='|' read -r rel_seq rel_text < <(events_of release "released by worker $limit_worker" | head -n 1)
+[[ $rel_text =~ ^attempt\ ([0-9]+): ]] || fail "unreadable release event: $rel_text"
+limit_attempt=${BASH_REMATCH[1]}
+rel_time=$(sql "SELECT time FROM events WHERE seq = $rel_seq")
+awk -v r="$rel_time" -v s="$task_start" 'BEGIN { exit !(r < s + 60) }' ||
+  fail "released at $rel_time, not before the task's limit ($((task_start + 60)))"
+ckpt=$(sql "SELECT text FROM events WHERE job_id = '$limit_job' AND kind = 'checkpoint' AND seq < $rel_seq
+            ORDER BY seq DESC LIMIT 1")
+[[ $ckpt =~ ^attempt\ $limit_attempt\ at\ strain\ ([0-9.e+-]+), ]] ||
+  fail "no checkpoint of attempt $limit_attempt just before its release: $ckpt"
+ckpt_strain=${BASH_REMATCH[1]}
+awk -v s="$ckpt_strain" 'BEGIN { exit !(s > 0) }' || fail "the handed-back checkpoint is at strain $ckpt_strain"
+echo "  released $(awk -v r="$rel_time" -v s="$task_start" 'BEGIN { printf "%.0f", r - s }') s after the task started: $rel_text"
+echo "  last checkpoint before it: $ckpt"
+# The job then finishes on the second task, at a later attempt, from that
+# checkpoint, and its result is stored.
+limit_done() { [[ $(count_done limit) -eq 1 ]]; }
+wait_for 90 "job ${limit_job:0:12} to finish on task ${jid_rest}_0" limit_done
+results_done limit 1 || fail "rheosweep results: sweep limit is not complete"
+done_attempt=$(sql "SELECT attempt FROM results WHERE job_id = '$limit_job'")
+resumed=$(events_of lease "attempt $done_attempt to " | cut -d'|' -f2-)
+echo "  finished on attempt $done_attempt at $((SECONDS - t0)) s: $resumed"
+(( done_attempt > limit_attempt )) || fail "finished on attempt $done_attempt, not after the time-limited attempt $limit_attempt"
+[[ $resumed == "attempt $done_attempt to slurm-${jid_rest}_0."*" from checkpoint at strain $ckpt_strain" ]] ||
+  fail "the finishing attempt was not task ${jid_rest}_0 resuming from the checkpoint at strain $ckpt_strain: $resumed"
+wait_for 30 "task ${jid_rest}_0 to exit when idle" array_finished "$jid_rest" 1
+[[ $(task_line "$jid_rest" 0) == *JobState=COMPLETED* ]] ||
+  fail "array task ${jid_rest}_0 did not complete cleanly: $(task_line "$jid_rest" 0)"
+echo "part 3: done in $((SECONDS - t0)) s"
 kill -0 "$serve_pid" 2>/dev/null || fail "the scheduler died"
-echo "PASS: Slurm array finished a sweep; a cancelled task's job resumed elsewhere from its checkpoint"
+echo "PASS: Slurm array finished a sweep; a cancelled task's job, and a time-limited task's job, resumed elsewhere from their checkpoints"
