@@ -11,7 +11,8 @@
 #     well inside its minute), and a second task, without the short limit,
 #     finishes the job from that very checkpoint.
 # Every daemon started here is stopped by its pid in the EXIT trap.
-# Args: $1 source dir, $2 build dir.
+# Args: $1 source dir, $2 build dir. RHEO_SLURM_KEEP=DIR copies a failed
+# run's scratch directory (daemon and worker logs, the sweep DB) to DIR.
 set -euo pipefail
 src=$(cd "${1:?source dir}" && pwd)
 build=$(cd "${2:?build dir}" && pwd)
@@ -55,7 +56,6 @@ cleanup() {
     echo "--- logs ($base) ---" >&2
     tail -n 30 "$base"/serve.log "$base"/out/*.out >&2 2>/dev/null || true
     grep -v 'debug' "$base"/slurmctld.log | tail -n 30 >&2 2>/dev/null || true
-    # RHEO_SLURM_KEEP=DIR keeps a failed run's scratch directory (logs, DB).
     [[ -n ${RHEO_SLURM_KEEP:-} ]] && cp -r "$base" "$RHEO_SLURM_KEEP" 2>/dev/null || true
   fi
   rm -rf "$base"
@@ -246,11 +246,14 @@ echo "part 2: done in $((SECONDS - t0)) s"
 # at rate 1e-3 with an error target it cannot meet (7 strain/s on one core of
 # this machine under load, so ~35 s; > 18 s even at twice that speed).
 t0=$SECONDS
-# next_check_in: seconds until slurmctld's next time-limit check (the last
-# logged one + 30 s); empty until it has logged one.
+# next_check_in: seconds until slurmctld's next time-limit check: the last
+# logged one + 30 s, or before the first, slurmctld's start (its log's first
+# line) + 30 s, as its background loop starts the period when it starts.
 next_check_in() {
   local last
-  last=$(grep -h 'Testing job time limits' "$base/slurmctld.log" | tail -n 1 | sed -E 's/^\[([^]]+)\].*/\1/')
+  last=$(grep -h 'Testing job time limits' "$base/slurmctld.log" | tail -n 1)
+  [[ -n $last ]] || last=$(head -n 1 "$base/slurmctld.log")
+  last=$(sed -nE 's/^\[([^]]+)\].*/\1/p' <<<"$last")
   [[ -n $last ]] || return 0
   awk -v l="$(date -d "$last" +%s.%N)" -v n="$(date +%s.%N)" 'BEGIN { printf "%.1f\n", l + 30 - n }'
 }
@@ -305,13 +308,19 @@ limit_attempt=${BASH_REMATCH[1]}
 rel_time=$(sql "SELECT time FROM events WHERE seq = $rel_seq")
 awk -v r="$rel_time" -v s="$task_start" 'BEGIN { exit !(r < s + 60) }' ||
   fail "released at $rel_time, not before the task's limit ($((task_start + 60)))"
+# ... and on the signal: within KillWait (10 s) after slurmctld sent it.
+sig_time=$(date -d "$(grep -h "warning signal 15 to JobId=${jid_limit}_0" "$base/slurmctld.log" |
+                      head -n 1 | sed -nE 's/^\[([^]]+)\].*/\1/p')" +%s.%N)
+awk -v r="$rel_time" -v g="$sig_time" 'BEGIN { exit !(r >= g && r < g + 10) }' ||
+  fail "released at $rel_time, not within 10 s after the warning signal at $sig_time"
 ckpt=$(sql "SELECT text FROM events WHERE job_id = '$limit_job' AND kind = 'checkpoint' AND seq < $rel_seq
             ORDER BY seq DESC LIMIT 1")
 [[ $ckpt =~ ^attempt\ $limit_attempt\ at\ strain\ ([0-9.e+-]+), ]] ||
   fail "no checkpoint of attempt $limit_attempt just before its release: $ckpt"
 ckpt_strain=${BASH_REMATCH[1]}
 awk -v s="$ckpt_strain" 'BEGIN { exit !(s > 0) }' || fail "the handed-back checkpoint is at strain $ckpt_strain"
-echo "  released $(awk -v r="$rel_time" -v s="$task_start" 'BEGIN { printf "%.0f", r - s }') s after the task started: $rel_text"
+echo "  released $(awk -v r="$rel_time" -v s="$task_start" -v g="$sig_time" \
+  'BEGIN { printf "%.0f s after the task started, %.2f s after the signal", r - s, r - g }'): $rel_text"
 echo "  last checkpoint before it: $ckpt"
 # The job then finishes on the second task, at a later attempt, from that
 # checkpoint, and its result is stored.
