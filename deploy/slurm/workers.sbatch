@@ -20,6 +20,12 @@
 # before the limit; a worker then checkpoints, hands its job back to the
 # scheduler and exits, and another worker resumes the job from that
 # checkpoint. scancel sends SIGTERM too (SIGKILL only KillWait seconds later).
+# slurmctld looks at limits every 30 s and signals at the first look within
+# 120 + 30 s of the limit: 120-150 s before it (Slurm 22.05; man sbatch: "up
+# to 60 seconds earlier").
+# tests/slurm/slurm_sweep.sh (part 3) runs this: a task under `--time=1
+# --signal=TERM@45` handed its job back mid-job, 0.03 s after the signal, and
+# a second task finished the job from that checkpoint.
 #SBATCH --job-name=rheosweep-workers
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=1
