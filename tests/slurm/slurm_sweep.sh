@@ -244,7 +244,7 @@ echo "part 2: done in $((SECONDS - t0)) s"
 # job can end: so the task is submitted when the next check is 7-11 s away
 # (read from the checks slurmctld logs), and the job is N = 256 to strain 250
 # at rate 1e-3 with an error target it cannot meet (7 strain/s on one core of
-# this machine under load, so ~35 s; > 18 s even at twice that speed).
+# this machine, idle or beside a busy core: ~35 s; > 18 s even at twice that).
 t0=$SECONDS
 # next_check_in: seconds until slurmctld's next time-limit check: the last
 # logged one + 30 s, or before the first, slurmctld's start (its log's first
