@@ -10,43 +10,21 @@
 
 #include "common/job_json.h"
 #include "common/result_json.h"
+#include "tests/unit/runner_fixture.h"
 #include "worker/run/job_runner.h"
 #include "worker/run/runner_checkpoint.h"
 
 using nlohmann::json;
 using namespace rheo;
+using rheo::test::comparable;
+using rheo::test::interrupted_at;
+using rheo::test::small_job;
 
 namespace {
-
-JobSpec small_job() {
-  return job_from_json(json::parse(R"({
-    "phi": 0.80, "rate": 1e-2, "n": 64, "seed": 5,
-    "run": {"strain_max": 2.0, "strain_transient_min": 0.5, "rel_error": 1e-4, "sample_strain": 0.01}
-  })"));
-}
 
 JobSpec at_dt(JobSpec job, double dt) {
   job.numerics.dt = dt;
   return job;
-}
-
-json comparable(const Result& r) {
-  json j = result_to_json(r);
-  j.erase("wall_s");
-  j.erase("particle_steps_per_s");
-  return j;
-}
-
-// Runs `job` from `resume`, asking it to stop at the k-th poll of should_stop
-// (every 50 steps); returns the checkpoint it hands over.
-Blob interrupted_at(const JobSpec& job, int k, const Blob* resume = nullptr) {
-  Blob blob;
-  int polls = 0;
-  RunHooks hooks;
-  hooks.should_stop = [&] { return ++polls >= k; };
-  hooks.on_checkpoint = [&](const Blob& b, const Progress&) { blob = b; };
-  run_job(job, hooks, resume);
-  return blob;
 }
 
 // Runs `job` to its end and returns its result and final checkpoint.

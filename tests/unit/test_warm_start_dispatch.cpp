@@ -4,42 +4,22 @@
 // finished neighbour goes out cold.
 #include <catch2/catch.hpp>
 
-#include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
 
 #include "common/job_json.h"
 #include "common/result_json.h"
 #include "scheduler/store.h"
 #include "scheduler/warm_start_dispatch.h"
+#include "tests/unit/test_store_fixture.h"
+#include "tests/unit/warm_start_fixture.h"
 #include "worker/run/job_runner.h"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-nlohmann::json small_job(double rate) {
-  rheo::JobSpec j;
-  j.phi = 0.80;
-  j.rate = rate;
-  j.n = 36;
-  j.seed = 3;
-  j.run.strain_max = 0.3;
-  j.run.strain_transient_min = 0.1;
-  j.run.rel_error = 1e-9;
-  j.observables = {"flow"};
-  return rheo::job_to_json(j);
-}
-
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    path = fs::temp_directory_path() / ("rheo_ws_" + std::to_string(::getpid()) + "_" + std::to_string(rand()));
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+nlohmann::json small_job(double rate) { return rheo::job_to_json(rheo::test::chain_job(rate)); }
 
 // Runs a leased job like a worker would and stores its result with the final state.
 void run_and_complete(rheo::Store& store, const rheo::Lease& lease, const nlohmann::json& spec) {
@@ -53,7 +33,7 @@ void run_and_complete(rheo::Store& store, const rheo::Lease& lease, const nlohma
 }  // namespace
 
 TEST_CASE("the next job of a phi chain starts from the previous job's final state") {
-  TempDir dir;
+  rheo::test::TempDir dir;
   rheo::Store store((dir.path / "s.db").string());
   store.submit("ws", {small_job(1e-2), small_job(1e-3)});
   const std::string states = (dir.path / "warm").string();
@@ -85,7 +65,7 @@ TEST_CASE("the next job of a phi chain starts from the previous job's final stat
 }
 
 TEST_CASE("a job whose spec names its own initial state, or that has no neighbour above it, goes out unchanged") {
-  TempDir dir;
+  rheo::test::TempDir dir;
   rheo::Store store((dir.path / "s.db").string());
   nlohmann::json own = small_job(1e-3);
   own["init"]["from_file"] = "/data/my_start.xyz";

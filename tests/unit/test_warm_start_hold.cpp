@@ -12,6 +12,7 @@
 #include "common/job_json.h"
 #include "scheduler/warm_start_dispatch.h"
 #include "test_store_fixture.h"
+#include "warm_start_fixture.h"
 #include "worker/run/job_runner.h"
 
 using nlohmann::json;
@@ -193,18 +194,7 @@ TEST_CASE("a job whose start is already fixed does not wait again", "[warm_start
 TEST_CASE("after waiting, a job starts from its source's final state (real runs)", "[warm_start]") {
   TempDir dir;
   Store s(dir.file("s.db"));
-  auto job = [](double rate) {
-    JobSpec j;
-    j.phi = 0.80;
-    j.rate = rate;
-    j.n = 36;
-    j.seed = 3;
-    j.run.strain_max = 0.3;
-    j.run.strain_transient_min = 0.1;
-    j.run.rel_error = 1e-9;
-    j.observables = {"flow"};
-    return job_to_json(j);
-  };
+  auto job = [](double rate) { return job_to_json(rheo::test::chain_job(rate)); };
   s.submit("ws", {job(1e-3), job(1e-2)}, true);
   const auto top = lease(s);
   REQUIRE(top);

@@ -8,27 +8,13 @@
 
 #include "scheduler/warm_start.h"
 #include "scheduler/warm_start_state.h"
+#include "tests/unit/warm_start_fixture.h"
 #include "worker/run/job_runner.h"
 
-namespace {
-
-rheo::JobSpec small_job(double rate) {
-  rheo::JobSpec j;
-  j.phi = 0.80;
-  j.rate = rate;
-  j.n = 36;
-  j.seed = 3;
-  j.run.strain_max = 0.3;
-  j.run.strain_transient_min = 0.1;
-  j.run.rel_error = 1e-9;
-  j.observables = {"flow"};
-  return j;
-}
-
-}  // namespace
+using rheo::test::chain_job;
 
 TEST_CASE("a finished job's final checkpoint is the next job's initial state, bit for bit") {
-  const rheo::JobSpec source = small_job(1e-2);
+  const rheo::JobSpec source = chain_job(1e-2);
   rheo::Blob final_state;
   rheo::RunHooks hooks;
   hooks.on_checkpoint = [&](const rheo::Blob& b, const rheo::Progress&) { final_state = b; };
@@ -51,7 +37,7 @@ TEST_CASE("a finished job's final checkpoint is the next job's initial state, bi
   }
 
   // The next job of the chain (lower rate) runs from it.
-  const rheo::JobSpec next = rheo::warm_start::with_initial_state(small_job(1e-3), path);
+  const rheo::JobSpec next = rheo::warm_start::with_initial_state(chain_job(1e-3), path);
   const rheo::Result w = rheo::run_job(next);
   std::remove(path.c_str());
   INFO(w.reason);
@@ -60,7 +46,7 @@ TEST_CASE("a finished job's final checkpoint is the next job's initial state, bi
 }
 
 TEST_CASE("a checkpoint of another job is refused, not silently used") {
-  const rheo::JobSpec source = small_job(1e-2);
+  const rheo::JobSpec source = chain_job(1e-2);
   rheo::Blob final_state;
   rheo::RunHooks hooks;
   hooks.on_checkpoint = [&](const rheo::Blob& b, const rheo::Progress&) { final_state = b; };
