@@ -33,9 +33,12 @@
 
 #include "common/job_spec.h"
 #include "common/result.h"
+#include "worker/bench/bench_args.h"
 #include "worker/run/job_runner.h"
 
 namespace {
+
+using rheo::bench::parse_list;
 
 const std::vector<std::string> kObservables = {"sigma", "p", "z", "mu_m", "closure"};
 
@@ -58,15 +61,6 @@ double contact_time(const rheo::ModelParams& m) {
   const double meff = M_PI / 8.0;
   const double g = m.gamma_n / (2.0 * meff);
   return M_PI / std::sqrt(m.kn / meff - g * g);
-}
-
-std::vector<double> parse_list(const std::string& s) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) v.push_back(std::stod(item));
-  return v;
 }
 
 std::vector<Point> parse_points(const std::string& s) {

@@ -23,18 +23,12 @@
 
 #include "scheduler/warm_start.h"
 #include "scheduler/warm_start_state.h"
+#include "worker/bench/bench_args.h"
 #include "worker/run/job_runner.h"
 
 namespace {
 
-std::vector<double> parse_list(const std::string& s) {
-  std::vector<double> v;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) v.push_back(std::stod(item));
-  return v;
-}
+using rheo::bench::parse_list;
 
 struct Outcome {
   rheo::Result r;
