@@ -64,7 +64,6 @@ int main(int argc, char** argv) {
   std::vector<int> sizes = {2500, 10000};
   int repeats = 5, steps = 4000, warmup = 4000;
   double phi = 0.80, rate = 1e-4, dt = 0.05, mu = 1.0, sample_strain = 0.01, skin = 0.0;
-  bool step_by_step = false;
   int sort_interval = Numerics{}.sort_interval;
   app.add_option("--n", sizes, "particle counts")->capture_default_str();
   app.add_option("--repeats", repeats, "timed repeats per case (median reported)")->capture_default_str();
@@ -74,7 +73,6 @@ int main(int argc, char** argv) {
   app.add_option("--rate", rate)->capture_default_str();
   app.add_option("--dt", dt)->capture_default_str();
   app.add_option("--mu", mu)->capture_default_str();
-  app.add_flag("--step-by-step", step_by_step, "call step() per step (no sweep shared between steps)");
   app.add_option("--skin", skin, "Verlet skin (0: the job default, \"auto\")")->capture_default_str();
   app.add_option("--sort-interval", sort_interval, "spatial sort every this many list builds")->capture_default_str();
   std::string lammps_prefix;
@@ -106,19 +104,13 @@ int main(int argc, char** argv) {
       for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
         const double c0 = thread_cpu_s();
-        if (step_by_step) {
-          for (int s = 0; s < steps; ++s) {
-            sim.step();
-            if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
-          }
-        } else {  // as the runner does: run() up to the next measurement
-          for (std::int64_t left = steps; left > 0;) {
-            const std::int64_t to_next = with_measure ? measure_every - sim.steps() % measure_every : left;
-            const std::int64_t k = std::min(left, to_next);
-            sim.run(k);
-            left -= k;
-            if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
-          }
+        // As the runner does: run() up to the next measurement.
+        for (std::int64_t left = steps; left > 0;) {
+          const std::int64_t to_next = with_measure ? measure_every - sim.steps() % measure_every : left;
+          const std::int64_t k = std::min(left, to_next);
+          sim.run(k);
+          left -= k;
+          if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
         }
         rates.push_back(static_cast<double>(n) * steps / seconds_since(t0));
         cpu_rates.push_back(static_cast<double>(n) * steps / (thread_cpu_s() - c0));
