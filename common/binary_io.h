@@ -1,9 +1,9 @@
 #pragma once
 // Little binary writer/reader for checkpoint blobs: trivially-copyable values
 // and vectors of them, appended in order, with a trailing FNV-1a 64 checksum.
-// Blobs are read on the same machine kind that wrote them (PRODUCT.md:
-// bit-identical resume is promised for the same binary and machine kind), so
-// the byte order is the host's.
+// Blobs are read on the same machine kind that wrote them (README.md
+// "Promises": bit-identical resume holds for the same binary and machine
+// kind), so the byte order is the host's.
 
 #include <cstdint>
 #include <cstring>

@@ -3,7 +3,7 @@
 // (docs/job.md, schemas/job.schema.json). No JSON here: the engine takes these
 // structs directly; conversion and validation live in job_json.{h,cpp}.
 //
-// Units (MODEL.md): k_n = 1, small diameter d = 1, areal mass density 1.
+// Units (docs/model.md): k_n = 1, small diameter d = 1, areal mass density 1.
 
 #include <cstdint>
 #include <optional>
@@ -12,7 +12,7 @@
 
 namespace rheo {
 
-// Contact and drag parameters (MODEL.md "Contact forces"). Defaults are the
+// Contact and drag parameters (docs/model.md "Contact forces"). Defaults are the
 // paper's; k_t is not stated there, k_t = k_n / 2 is ours.
 struct ModelParams {
   double mu = 1.0;       // Coulomb friction coefficient, >= 0 (0: frictionless)
@@ -44,7 +44,7 @@ struct RunParams {
   double analysis_strain = 0.2;       // microstructure sampling interval in strain, > 0
 };
 
-// Where the initial configuration comes from (MODEL.md "Preparation").
+// Where the initial configuration comes from (docs/model.md "Preparation").
 struct InitSpec {
   std::string from_file;  // extended XYZ; empty: random preparation from the seed
 };

@@ -1,4 +1,4 @@
-// `rheosweep`: the command researchers use (PRODUCT.md). One short block per
+// `rheosweep`: the command researchers use (README.md). One short block per
 // subcommand: it declares the options and calls one function that does the
 // work (store_commands.h, serve.h, run_embedded.h, ...). Exit codes: 0 done,
 // 2 bad input (a one-line reason on stderr, nothing written), 1 failure.

@@ -22,7 +22,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Result names (issue 2: flow, contacts, dissipation, velocities; issue 4:
+// Result names (groups flow, contacts, dissipation, velocities, and
 // correlations, connectivity, loops).
 constexpr const char* kSigma = "sigma";
 constexpr const char* kEta = "eta";
@@ -35,7 +35,7 @@ constexpr const char* kNLoops = "n_loops";
 constexpr const char* kDeltaV = "delta_v";
 constexpr const char* kXiV = "xi_v";
 constexpr const char* kPq = "P_q";
-// Paper: delta_v ~ 1.7 xi_v gdot (MODEL.md "What the paper reports").
+// Paper: delta_v ~ 1.7 xi_v gdot (docs/model.md "What the paper reports").
 constexpr double kPaperDvXiSlope = 1.7;
 
 std::optional<Estimate> get(const Point& p, const char* name) {

@@ -1,5 +1,5 @@
 #pragma once
-// The query and bookkeeping commands of `rheosweep` (PRODUCT.md): submit,
+// The query and bookkeeping commands of `rheosweep` (docs/store.md "Commands"): submit,
 // status, results, resume, cancel, extend. Each takes plain options, prints
 // to stdout, reports bad input as one line on stderr, and returns the exit
 // code: 0 done, 2 bad input (nothing written), 1 the store failed.

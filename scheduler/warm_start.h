@@ -1,5 +1,5 @@
 #pragma once
-// Warm start (issue 6, PRODUCT.md "Skip what a scene doesn't need"): a sweep
+// Warm start (docs/store.md "Warm start"): a sweep
 // may start a job from the final state of a finished job of the same chain
 // (same phi, N, seed and model) at the next higher shear rate, so the job
 // skips most of the transient that a random preparation at low rate needs.

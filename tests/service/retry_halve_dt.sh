@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Retry on `unstable` with dt halved (issue 6), end to end with real
+# Retry on `unstable` with dt halved, end to end with real
 # processes: `rheosweep run` with one real worker.
 #  1. A job whose dt is far beyond the stability limit (dt = 1.0 blows up
 #     within a strain of ~0.1 at phi 0.80, N = 100:

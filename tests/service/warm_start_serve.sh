@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Warm start under `serve` (issue 6): warm start is a property of the sweep,
+# Warm start under `serve`: warm start is a property of the sweep,
 # recorded by `submit --warm-start`, and the daemon applies it like `run`.
 # Two workers are connected and idle before a 1 phi x 3 rate grid arrives, so
 # without the hold the second worker would take the 1e-3 job at once, while

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Warm start through the real service (issue 6): `rheosweep run --warm-start`
+# Warm start through the real service: `rheosweep run --warm-start`
 # with one worker runs the phi chain from high to low rate (the store's queue
 # order), and the lower-rate job starts from the higher-rate job's final
 # state: one `warm-start` event naming the source, its result's job echo

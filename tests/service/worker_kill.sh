@@ -2,7 +2,7 @@
 # A worker killed with SIGKILL mid-job loses only the work since its last
 # checkpoint: its lease (2 s) expires, the job is re-leased to another worker
 # that resumes from the checkpoint, and the result equals, bit for bit, the
-# one an uninterrupted run of the same job gives (PRODUCT.md: same binary,
+# one an uninterrupted run of the same job gives (README.md "Promises": same binary,
 # same machine). Compared: status, strain, steps, every observable and
 # function, from the full result JSON.
 # Args: $1 source dir, $2 build dir.

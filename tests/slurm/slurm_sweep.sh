@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Slurm scale-out, end to end on a single-node Slurm (ENVIRONMENT.md §2):
+# Slurm scale-out, end to end on a single-node Slurm (deploy/slurm/README.md):
 #  1. a sweep served by `rheosweep serve` is finished by a job array of
 #     workers started with deploy/slurm/workers.sbatch;
 #  2. one array task cancelled with scancel while it runs a job: that job is

@@ -1,5 +1,5 @@
 #pragma once
-// Mechanical energy of a configuration (MODEL.md units: density 1, so
+// Mechanical energy of a configuration (docs/model.md units: density 1, so
 // m = pi R^2, I = m R^2 / 2): kinetic (translation in peculiar velocities,
 // rotation) plus the elastic energy of the contact springs, k_n delta^2 / 2 and
 // k_t xi^2 / 2 = F_t^2 / (2 k_t). Valid without a dashpot (gamma_n = 0), when

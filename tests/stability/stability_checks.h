@@ -1,5 +1,5 @@
 #pragma once
-// What "stable" means for the stability suite (issue 6): a job either returns
+// What "stable" means for the stability suite: a job either returns
 // a steady-state result that passes the physics checks below, or fails fast
 // with status `unstable` and a reason that names the quantity that blew up
 // and the strain where it did. Anything else (NaN in a result, a converged
@@ -71,7 +71,7 @@ inline std::string unstable_problems(const rheo::Result& r) {
 
 // Largest |closure| a correct integrator may show on top of its statistical
 // error: the energy bookkeeping of velocity Verlet at dt <= t_c / 10 is
-// good to well under a percent (issue 2 asks below 2 % at the default dt); a
+// good to well under a percent (docs/accuracy.md: below 2 % at the default dt); a
 // few percent here is the suite's "a few %" for dt up to the stability limit.
 constexpr double kClosureTolerance = 0.03;
 

@@ -1,8 +1,8 @@
-// Energy conservation with all dissipation off (issue 6): no drag (zeta = 0),
+// Energy conservation with all dissipation off: no drag (zeta = 0),
 // no dashpot (gamma_n = 0), no shear (rate 0) and friction so large that no
 // contact ever slides (mu = 1e3). The only energy that may leave the
 // mechanical energy E = kinetic + k_n delta^2/2 + k_t xi^2/2 is the tangential
-// spring energy of contacts that open, which MODEL.md books as frictional
+// spring energy of contacts that open, which docs/model.md books as frictional
 // dissipation in slide_energy(). So E(t) + W_slide(t) = E(0) up to the
 // integrator's error. Velocity Verlet has no secular drift for smooth forces
 // and an O(dt^2) energy error; contacts that open and close make the forces

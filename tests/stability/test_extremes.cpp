@@ -1,4 +1,4 @@
-// The stability suite over extreme parameters (issue 6): rates up to 1e-1,
+// The stability suite over extreme parameters: rates up to 1e-1,
 // phi up to 0.90 (deep in the jammed solid: jamming of this bidisperse 2D
 // mixture is near phi = 0.84), mu from 0 to 10, kt/kn from 0 to 1, and dt
 // from well below the stability limit to well beyond it.

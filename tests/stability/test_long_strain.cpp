@@ -1,4 +1,4 @@
-// Strains of 1000 (issue 6; MODEL.md "Lees-Edwards": accumulate the strain,
+// Strains of 1000 (docs/model.md "Boundary conditions": accumulate the strain,
 // not the offset, so a long run loses no precision).
 //
 // 1. The geometry repeats every unit of strain: the offset s = strain * L mod

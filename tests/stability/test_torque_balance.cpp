@@ -2,7 +2,7 @@
 // the suite's pxy ~ pyx check uses). For a contact, r_ij = |r| n and the force
 // on i is F_n n + F_t t with n x t = 1, so the contact's share of
 // L^2 (P_xy - P_yx) is |r| F_t = (R_i + R_j) F_t - delta F_t. The torques it
-// exerts sum to -(R_i + R_j) F_t (MODEL.md: tau_i = -R_i F_t, tau_j = -R_j F_t).
+// exerts sum to -(R_i + R_j) F_t (docs/model.md: tau_i = -R_i F_t, tau_j = -R_j F_t).
 // Hence, with the kinetic part symmetric,
 //     L^2 (P_xy - P_yx) = -T_total - sum_contacts delta F_t ,
 // and in steady state <T_total> = d<sum I omega>/dt = 0: the mean antisymmetric

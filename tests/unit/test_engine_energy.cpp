@@ -1,6 +1,6 @@
 // With drag, dashpot and sliding off (zeta = gamma_n = 0, mu large) and no
 // shear, the equations conserve E = kinetic + rotational + normal spring +
-// tangential spring energy (MODEL.md "Contact forces": the tangential spring
+// tangential spring energy (docs/model.md "Contact forces": the tangential spring
 // does work -k_t xi v_t, exactly its energy change). Velocity Verlet keeps the
 // error bounded and O(dt^2): halving dt quarters the energy drift. The
 // packing is jammed (phi = 0.88) and moves only slightly, so contacts neither

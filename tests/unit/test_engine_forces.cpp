@@ -1,6 +1,6 @@
 // The fast contact-force loop (Verlet half list, branchy Lees-Edwards minimum
 // image, templated fast paths) equals the all-pairs reference written straight
-// from MODEL.md, to rounding: forces, torques, updated histories and the
+// from docs/model.md, to rounding: forces, torques, updated histories and the
 // dissipated sliding energy, on random sheared configurations that straddle
 // the Lees-Edwards boundary, at strains whose offset is beyond one box length.
 #include <catch2/catch.hpp>

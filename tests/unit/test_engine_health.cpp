@@ -1,4 +1,4 @@
-// The blow-up detector names what went wrong (MODEL.md "Numerical
+// The blow-up detector names what went wrong (docs/model.md "Numerical
 // stability"): a non-finite number, an overlap above numerics.max_overlap *
 // R_small, or a particle whose kinetic energy exceeds k_n d^2.
 #include <catch2/catch.hpp>

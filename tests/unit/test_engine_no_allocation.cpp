@@ -1,4 +1,4 @@
-// "No allocation in the step once warmed up" (issue 2): this test binary
+// "No allocation in the step once warmed up" (docs/model.md "Neighbour list"): this test binary
 // replaces the global operator new with a counting one and shears a packing
 // for strain 1.5 (list rebuilds, spatial sorts every other rebuild, energy
 // audits, Coulomb sliding) after a warm-up; the step must not allocate.

@@ -1,4 +1,4 @@
-// Preparation (MODEL.md "Preparation"): random positions from the seed, FIRE
+// Preparation (docs/model.md "Preparation"): random positions from the seed, FIRE
 // on the frictionless springs. Below jamming (phi = 0.80 < phi_J ~ 0.84 for
 // this 2D bidisperse mixture) the packing relaxes to zero overlap; the same
 // seed gives the same bits.

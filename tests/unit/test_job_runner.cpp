@@ -1,6 +1,6 @@
 // The job runner (worker/run/job_runner.h): how a run ends, and the promise
-// that a job gives the same bits however it is interrupted (PRODUCT.md
-// "Reliability promises"). Small, fast jobs: N = 64, rate 1e-2, a few strain
+// that a job gives the same bits however it is interrupted (README.md
+// "Promises"). Small, fast jobs: N = 64, rate 1e-2, a few strain
 // units, each well under a second.
 #include <catch2/catch.hpp>
 

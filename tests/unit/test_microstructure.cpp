@@ -1,5 +1,5 @@
 // The microstructure accumulator (worker/run/microstructure.h): only the
-// requested groups, the names of issue 4, and a checkpoint that resumes to
+// requested groups, the names of docs/analysis.md, and a checkpoint that resumes to
 // the same bits.
 #include <catch2/catch.hpp>
 
@@ -31,7 +31,7 @@ TEST_CASE("no microstructure group: inactive, nothing in the result") {
   CHECK(r.functions.empty());
 }
 
-TEST_CASE("loops on a square lattice: the names of issue 4 with their values") {
+TEST_CASE("loops on a square lattice: the names of docs/analysis.md with their values") {
   MicrostructureAccumulator m(job_with({"loops"}));
   REQUIRE(m.active());
   const auto c = test::square_lattice(8);

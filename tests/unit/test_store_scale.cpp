@@ -1,4 +1,4 @@
-// The store at the scale PRODUCT.md promises: 100 000 jobs in one file. The
+// The store at the scale README.md "Promises" names: 100 000 jobs in one file. The
 // counts must be right; how long submit, lease and status take is printed (a
 // figure for docs/store.md), never asserted.
 #include <catch2/catch.hpp>

@@ -3,7 +3,7 @@
 //  - the macroscopic friction mu_m = sigma / p lies between 0.2 and 0.5 (the
 //    paper reports 0.29-0.31 for N = 10000);
 //  - the power balance closes: the work the boundaries do, sigma gdot L^2,
-//    equals drag + dashpot + sliding dissipation (MODEL.md "Observables"),
+//    equals drag + dashpot + sliding dissipation (docs/model.md "Observables"),
 //    |closure| below 2 % and within three of its standard errors (batch
 //    means over the steady state);
 //  - and, sample by sample, the exact energy balance of the discrete model:

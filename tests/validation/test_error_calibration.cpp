@@ -1,4 +1,4 @@
-// Error-targeted stopping is calibrated (issue 6): with a 2 % target on the
+// Error-targeted stopping is calibrated: with a 2 % target on the
 // relative stderr of sigma, the runner stops when its estimate says 2 %; over
 // independent seeds the actual error of the mean must then be as small as
 // claimed, not smaller only on paper.

@@ -1,6 +1,6 @@
 // Microstructure of a real sheared packing (engine + runner + analysis), the
 // paper's qualitative facts at reduced size (Maiti, Zippelius, Heussinger;
-// MODEL.md "Observables" and "What the paper reports"):
+// docs/model.md "Observables" and "What the paper reports"):
 //  - contacting particles counter-rotate: C_omega(r) is strongly negative in
 //    the contact shell r just below 1.0 (small-small contacts, Fig. 12);
 //  - rotations correlate over a longer range than velocities

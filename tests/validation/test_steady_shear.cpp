@@ -22,7 +22,7 @@ TEST_CASE("sheared forward, the packing carries a positive shear stress and mu_m
   const Estimate& sigma = r.observables.at("sigma");
   const Estimate& mu_m = r.observables.at("mu_m");
   INFO("sigma = " << sigma.mean << " +- " << sigma.stderr_ << ", mu_m = " << mu_m.mean << " +- " << mu_m.stderr_);
-  // sigma = -P_yx > 0 for gdot > 0 (MODEL.md), and significantly so.
+  // sigma = -P_yx > 0 for gdot > 0 (docs/model.md), and significantly so.
   CHECK(sigma.mean > 5.0 * sigma.stderr_);
   // The paper reports mu_m = sigma / p = 0.29-0.31 over its flow curves; a
   // 256-disk system at this rate must land in the same range within 0.2-0.5.
@@ -34,7 +34,7 @@ TEST_CASE("sheared forward, the packing carries a positive shear stress and mu_m
 }
 
 TEST_CASE("in steady shear the power put in equals the power dissipated", "[validation]") {
-  // Energy balance (MODEL.md "Observables"): in steady state the boundary
+  // Energy balance (docs/model.md "Observables"): in steady state the boundary
   // work sigma gdot L^2 is dissipated by drag, dashpots and sliding, so the
   // closure (Gamma - Gamma_visc - Gamma_slide - Gamma_dashpot) / Gamma is zero
   // up to its statistical error and the integrator's error. With the

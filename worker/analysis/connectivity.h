@@ -1,5 +1,5 @@
 #pragma once
-// Coarse-grained connectivity (MODEL.md "Observables"): q_i is the mean of the
+// Coarse-grained connectivity (docs/model.md "Observables"): q_i is the mean of the
 // contact numbers z_j over the particles j with |r_ij| < radius (3 small
 // diameters), i itself included; P(q) is its histogram, normalised as a
 // probability density (sum P dq = 1). Errors of one configuration from

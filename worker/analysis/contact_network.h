@@ -2,7 +2,7 @@
 // The contact network of one configuration as an undirected graph with bond
 // vectors (minimum image, Lees-Edwards). Taken from Configuration::contacts
 // when the engine supplied them; otherwise found from overlaps
-// (R_i + R_j - |r_ij| > 0, MODEL.md "Contact forces") with a cell grid.
+// (R_i + R_j - |r_ij| > 0, docs/model.md "Contact forces") with a cell grid.
 
 #include <vector>
 

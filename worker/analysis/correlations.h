@@ -1,5 +1,5 @@
 #pragma once
-// Velocity and spin correlations (MODEL.md "Observables"; docs/analysis.md).
+// Velocity and spin correlations (docs/model.md "Observables"; docs/analysis.md).
 //  - C_v(x) = <u_y,i u_y,j> over pairs in the same layer (|dy| < 1 small
 //    diameter), binned by |dx| up to L/2, divided by C_v(0) = <u_y^2>.
 //  - C_|omega|(x): the same with delta|omega|_i = |omega_i| - <|omega|>.

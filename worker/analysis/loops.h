@@ -1,5 +1,5 @@
 #pragma once
-// Contact loops by face tracing (MODEL.md "Contact loops"; docs/analysis.md).
+// Contact loops by face tracing (docs/model.md "Contact loops"; docs/analysis.md).
 //  1. Prune: remove particles with fewer than 2 contacts, repeatedly (rattlers
 //     and dangling chains cannot bound a loop).
 //  2. Order each remaining particle's contacts by bond angle (counter-

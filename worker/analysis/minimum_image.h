@@ -1,5 +1,5 @@
 #pragma once
-// Lees-Edwards minimum image for analysis (MODEL.md "Boundary conditions"),
+// Lees-Edwards minimum image for analysis (docs/model.md "Boundary conditions"),
 // from a Configuration. The geometry itself is written once, in
 // worker/engine/lees_edwards.h; this is the analysis' view of it.
 

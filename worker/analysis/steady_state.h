@@ -1,5 +1,5 @@
 #pragma once
-// Steady-state statistics of a sampled scalar series (MODEL.md "Steady state
+// Steady-state statistics of a sampled scalar series (docs/model.md "Steady state
 // and error"): where the transient ends, and the standard error of the mean
 // of what follows when successive samples are correlated. Pure functions of
 // the series: no I/O, no engine, no wall time, so a stopping rule built on

@@ -1,4 +1,4 @@
-// Run time against error (issue 6, docs/accuracy.md): for reference points
+// Run time against error (docs/accuracy.md): for reference points
 // (phi, rate), the error of the steady-state sigma, p, z and mu_m against the
 // wall time spent, over three knobs, each against a long small-dt reference
 // this program computes itself:

@@ -1,4 +1,4 @@
-// What the microstructure analysis costs (issue 4, docs/performance.md
+// What the microstructure analysis costs (docs/performance.md
 // "Analysis cost"): each group's time per sample on one N-particle sheared
 // configuration, in units of one integration step of the same system.
 // The configuration: a disordered packing (disordered_packing.h) handed to

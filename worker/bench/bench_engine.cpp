@@ -1,4 +1,4 @@
-// Engine speed in particle-steps per second (issue 2 "Speed";
+// Engine speed in particle-steps per second (docs/performance.md;
 // docs/performance.md "Engine speed"). For each N: prepare a packing at
 // phi = 0.80 (FIRE), shear it at rate 1e-4 with dt = 0.05, mu = 1 (the
 // paper's model, drag and all) for a warm-up, then time `--steps` steps

@@ -1,4 +1,4 @@
-// Skip what a job does not need (issue 6, docs/performance.md): what each
+// Skip what a job does not need (docs/performance.md): what each
 // observable group, each sampling interval and each physics term costs.
 //  - Observable groups and sampling intervals: run_job over a fixed number of
 //    steps (the error target is never met, so every run does the same steps);

@@ -1,5 +1,5 @@
-// Warm start against cold starts on a small real grid (issue 6,
-// docs/performance.md "## Warm start"). For each phi, the rates run from high
+// Warm start against cold starts on a small real grid
+// (docs/performance.md "## Warm start"). For each phi, the rates run from high
 // to low; a cold job starts from a random preparation, a warm job from the
 // final state of the job at the next higher rate (scheduler/warm_start.h
 // picks it, scheduler/warm_start_state.h hands it over as init.from_file).

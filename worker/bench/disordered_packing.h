@@ -25,7 +25,7 @@ inline Configuration disordered_packing(int n, double phi, std::uint64_t seed, d
   std::normal_distribution<double> gauss(0.0, 1.0);
   double area = 0;
   for (int i = 0; i < n; ++i) {
-    const double r = i % 2 == 0 ? 0.5 : 0.7;  // MODEL.md: half d = 1, half d = 1.4
+    const double r = i % 2 == 0 ? 0.5 : 0.7;  // docs/model.md: half d = 1, half d = 1.4
     c.radius.push_back(r);
     area += M_PI * r * r;
   }

@@ -1,5 +1,5 @@
 #pragma once
-// The contact law of one pair (MODEL.md "Contact forces"), as a small pure
+// The contact law of one pair (docs/model.md "Contact forces"), as a small pure
 // function: geometry and velocities in, forces and the updated tangential
 // history out. Loops, lists and memory live in forces.cpp.
 //
@@ -73,7 +73,7 @@ inline ContactForce contact_force(const ContactParams& p, double delta, double v
   return c;
 }
 
-// Energy lost when a contact with history xi opens (MODEL.md "Coulomb").
+// Energy lost when a contact with history xi opens (docs/model.md "Coulomb").
 inline double opening_energy(const ContactParams& p, double xi) { return 0.5 * p.kt * xi * xi; }
 
 }  // namespace rheo::engine

@@ -1,4 +1,4 @@
-// The blow-up detector (MODEL.md "Numerical stability"), cheap enough to call
+// The blow-up detector (docs/model.md "Numerical stability"), cheap enough to call
 // every few steps: one pass over particles, one over listed pairs.
 //  - nan: a non-finite position, velocity, spin or force;
 //  - overlap: an overlap above numerics.max_overlap * R_small;

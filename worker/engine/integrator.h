@@ -1,5 +1,5 @@
 #pragma once
-// Velocity Verlet in peculiar velocities (MODEL.md "Equations"):
+// Velocity Verlet in peculiar velocities (docs/model.md "Equations of motion"):
 //   m du/dt = F_contact - zeta u - m gdot u_y x_hat,   I dw/dt = tau,
 //   dr/dt   = u + gdot y x_hat.
 // One step (docs/model.md "Integrator"):

@@ -1,5 +1,5 @@
 #pragma once
-// Lees-Edwards geometry (MODEL.md "Boundary conditions"): the periodic image
+// Lees-Edwards geometry (docs/model.md "Boundary conditions"): the periodic image
 // above the box is shifted in x by the offset s = frac(strain) * L. Branches
 // instead of floor(): pairs and particles that cross a boundary are rare, so
 // the branches are well predicted and cheaper than a libm call. The general
@@ -19,7 +19,7 @@ struct LeesEdwardsBox {
   LeesEdwardsBox() = default;
   LeesEdwardsBox(double L_, double offset_) : L(L_), half(0.5 * L_), offset(offset_) {}
 
-  // The strain is accumulated (MODEL.md); it is reduced to the offset only here.
+  // The strain is accumulated (docs/model.md); it is reduced to the offset only here.
   static LeesEdwardsBox of_strain(double L_, double strain) {
     return {L_, (strain - std::floor(strain)) * L_};
   }

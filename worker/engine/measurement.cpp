@@ -1,5 +1,5 @@
 // measure() and configuration(): pure passes over the state and the contacts
-// (MODEL.md "Observables"). The step does no work for them; they recompute
+// (docs/model.md "Observables"). The step does no work for them; they recompute
 // each contact's forces from the current state (full-step velocities) and the
 // stored histories, and read the sliding flags of the last force evaluation.
 #include <algorithm>

@@ -1,5 +1,5 @@
 #pragma once
-// Preparation (MODEL.md "Preparation"): random positions from the job's seed,
+// Preparation (docs/model.md "Preparation"): random positions from the job's seed,
 // then FIRE on the frictionless normal springs until the packing is
 // relaxed. Same seed and parameters give the same bits.
 

@@ -1,6 +1,6 @@
 #pragma once
 // The oracle: an obviously correct all-pairs O(N^2) evaluation of the contact
-// forces, written straight from MODEL.md with its own minimum image (floor and
+// forces, written straight from docs/model.md with its own minimum image (floor and
 // round, no branches to get wrong) and histories in a map keyed by particle
 // ids. The fast loop (forces.cpp) must agree with it to rounding.
 

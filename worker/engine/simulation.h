@@ -1,6 +1,6 @@
 #pragma once
 // The engine's public face: one sheared packing of frictional soft disks
-// (MODEL.md). Owns the state (structure of arrays), the neighbour list, the
+// (docs/model.md). Owns the state (structure of arrays), the neighbour list, the
 // contact histories and the integrator. No I/O, no JSON: the runner
 // (worker/run/) drives it and turns its samples into estimates.
 //
@@ -13,7 +13,7 @@
 //    separate pure pass over the contacts (the step does no extra work for
 //    them). Does not change the state.
 //  - slide_energy(): cumulative energy removed by Coulomb resets and by the
-//    tangential springs of contacts that opened (MODEL.md "Coulomb"); the
+//    tangential springs of contacts that opened (docs/model.md "Coulomb"); the
 //    runner differentiates it over a sampling interval to get Gamma_slide.
 //  - health(): the blow-up detector (NaN, overlap above max_overlap * R_small,
 //    kinetic energy explosion), cheap enough to call every few steps.
@@ -31,7 +31,7 @@
 
 namespace rheo::engine {
 
-// One instantaneous measurement (MODEL.md "Observables").
+// One instantaneous measurement (docs/model.md "Observables").
 struct InstantSample {
   // Stress tensor P_ab = (1/L^2)[sum m u_a u_b + sum_{i<j} r_ij,a F_ij,b].
   double pxx = 0, pxy = 0, pyx = 0, pyy = 0;

@@ -16,7 +16,7 @@ struct Simulation::Impl {
   Dynamics dyn;
   State st;
   NeighborList nl;
-  double slide_energy = 0.0;  // cumulative, MODEL.md "Coulomb"
+  double slide_energy = 0.0;  // cumulative, docs/model.md "Coulomb"
 
   // The running energy audit (health.cpp): every kAuditInterval steps the
   // boundary work sigma gdot L^2 and the drag and dashpot dissipation are

@@ -1,7 +1,7 @@
 #pragma once
 // The engine's particle state as a structure of arrays (one contiguous array
 // per quantity, so the force and integration loops stream through memory).
-// Velocities are peculiar: u_i = v_i - gdot * y_i * x_hat (MODEL.md
+// Velocities are peculiar: u_i = v_i - gdot * y_i * x_hat (docs/model.md
 // "Boundary conditions"). The Lees-Edwards strain is accumulated; the offset
 // s = frac(strain) * L is derived from it on demand and never accumulated.
 
@@ -13,7 +13,7 @@
 namespace rheo::engine {
 
 constexpr double kPi = 3.14159265358979323846;
-// MODEL.md "System": half the disks have diameter 1, half diameter 1.4.
+// docs/model.md "System": half the disks have diameter 1, half diameter 1.4.
 constexpr double kRadiusSmall = 0.5;
 constexpr double kRadiusLarge = 0.7;
 
@@ -48,7 +48,7 @@ struct State {
     id.assign(static_cast<std::size_t>(n), 0);
   }
 
-  // Areal density 1: m = pi R^2, I = m R^2 / 2 (MODEL.md "System"). Always
+  // Areal density 1: m = pi R^2, I = m R^2 / 2 (docs/model.md "System"). Always
   // derived the same way, so a restored state gets the same bits.
   void set_radius(int i, double R) {
     radius[i] = R;

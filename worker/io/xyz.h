@@ -1,6 +1,6 @@
 #pragma once
 // Extended XYZ configuration files, as ASE and OVITO read and write them
-// (issue 4; docs/analysis.md "Configuration files"):
+// (docs/analysis.md "Configuration files"):
 //   line 1: particle count N
 //   line 2: Lattice="L 0 0 0 L 0 0 0 Lz" Properties=species:S:1:pos:R:3:radius:R:1
 //           [:velo:R:3][:omega:R:1] pbc="T T F" strain=<accumulated> [rate=<gdot>]

@@ -4,7 +4,7 @@
 // job.run.analysis_strain of steady-state strain; it runs only the groups the
 // job asked for (correlations, connectivity, loops, snapshot), keeps per-sample
 // values, and at the end writes estimates and functions into the Result
-// (names in docs/analysis.md and issue 4). It checkpoints with the runner so a
+// (names in docs/analysis.md). It checkpoints with the runner so a
 // resumed job gives the same bits.
 //
 // Errors: samples spaced by analysis_strain are treated as independent

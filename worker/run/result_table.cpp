@@ -15,7 +15,7 @@ std::string num(const char* f, double x) {
   return buf;
 }
 
-// Issue 2's order; anything else (microstructure groups) follows by name.
+// docs/result.md's order; anything else (microstructure groups) follows by name.
 const std::vector<std::string>& scalar_order() {
   static const std::vector<std::string> order = {
       "sigma", "p", "eta", "mu_m", "pxx", "pyy", "pxy", "pyx",

@@ -1,7 +1,7 @@
 #pragma once
 // The human-readable form of a result (`rheosweep-worker run --format table`):
 // the job in one line, how the run ended, and every observable as
-// mean ± stderr with its n_eff, in the order of issue 2's list.
+// mean ± stderr with its n_eff, in the order of docs/result.md.
 
 #include <ostream>
 

@@ -1,6 +1,6 @@
 #pragma once
 // The runner's checkpoint: everything a resumed job needs to continue as if
-// it had never stopped (PRODUCT.md: same result bits). It wraps the engine's
+// it had never stopped (README.md "Promises": same result bits). It wraps the engine's
 // own blob with the runner's counters and sampled series and the
 // microstructure accumulator's state, in a versioned blob with a checksum
 // (common/binary_io.h).

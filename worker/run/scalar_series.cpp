@@ -115,7 +115,7 @@ void estimate_observables(const ScalarSeries& s, std::size_t start, const JobSpe
   }
 
   if (job.wants("dissipation")) {
-    // Gamma = sigma gdot L^2: the power the boundaries put in (MODEL.md).
+    // Gamma = sigma gdot L^2: the power the boundaries put in (docs/model.md).
     const double c = gdot * L * L;
     std::vector<double> total(s.size()), fric(s.size()), unbalanced(s.size());
     for (std::size_t i = 0; i < s.size(); ++i) {
@@ -134,7 +134,7 @@ void estimate_observables(const ScalarSeries& s, std::size_t start, const JobSpe
 
   if (job.wants("velocities")) {
     // delta_v = sqrt(<|u|^2>), delta_omega = sqrt(<(omega - <omega>)^2>),
-    // averages over particles and samples, then the root (MODEL.md).
+    // averages over particles and samples, then the root (docs/model.md).
     const double mu2 = mean_of(tail(s.u2)), mw2 = mean_of(tail(s.var_omega));
     if (mu2 > 0.0) put("delta_v", estimate_ratio(tail(s.u2), nullptr, n, 0.5));
     if (mw2 > 0.0) put("delta_omega", estimate_ratio(tail(s.var_omega), nullptr, n, 0.5));

@@ -1,6 +1,6 @@
 #pragma once
 // The sampled scalar series of one job: one row per sample, taken every
-// job.run.sample_strain of strain (MODEL.md "Steady state and error"). Every
+// job.run.sample_strain of strain (docs/model.md "Steady state and error"). Every
 // quantity the four scalar groups need is recorded whenever the job samples
 // at all (one measure() gives all of them, and the stopping rule needs sigma
 // anyway), so which groups are reported is decided only at the end. The
