@@ -60,7 +60,6 @@ void Db::exec(const std::string& sql) {
 
 Statement Db::prepare(const std::string& sql) const { return Statement(db_, sql); }
 std::int64_t Db::changes() const { return sqlite3_changes(db_); }
-std::int64_t Db::last_insert_rowid() const { return sqlite3_last_insert_rowid(db_); }
 
 int Db::user_version() const {
   Statement s(db_, "PRAGMA user_version");

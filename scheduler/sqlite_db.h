@@ -31,7 +31,6 @@ class Db {
   void exec(const std::string& sql);  // one or more statements, no results
   Statement prepare(const std::string& sql) const;
   std::int64_t changes() const;
-  std::int64_t last_insert_rowid() const;
   int user_version() const;
   void set_user_version(int v);
   sqlite3* handle() const { return db_; }

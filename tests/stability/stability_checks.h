@@ -55,9 +55,12 @@ inline std::string unstable_problems(const rheo::Result& r) {
   const std::string reason = lower(r.reason);
   if (r.status != rheo::Status::unstable) why << "status " << rheo::to_string(r.status) << ", not unstable; ";
   if (reason.find("strain") == std::string::npos) why << "reason does not give the strain: '" << r.reason << "'; ";
-  if (reason.find("nan") == std::string::npos && reason.find("overlap") == std::string::npos &&
-      reason.find("kinetic") == std::string::npos)
-    why << "reason names no quantity (nan, overlap, kinetic energy): '" << r.reason << "'; ";
+  // The runner's reason starts with the detector's kind ("overlap: max
+  // overlap 0.61 R_small ..."); the kind, not words inside the detail, says
+  // what blew up (the energy-balance detail mentions kinetic energy too).
+  const std::string kind = r.reason.substr(0, r.reason.find(':'));
+  if (kind != "nan" && kind != "overlap" && kind != "kinetic_energy" && kind != "energy_balance")
+    why << "reason names no detector (nan, overlap, kinetic_energy, energy_balance): '" << r.reason << "'; ";
   if (!(r.strain < r.job.run.strain_max)) why << "did not stop early (strain " << r.strain << "); ";
   std::string bad;
   if (!finite_estimates(r, bad)) why << "estimate " << bad << " is not finite; ";

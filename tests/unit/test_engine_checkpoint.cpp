@@ -98,12 +98,15 @@ TEST_CASE("a blob saved right after a spatial sort restores bit-identically", "[
   Simulation a = Simulation::prepare(job);
   // Step until a rebuild that sorted has just happened.
   std::int64_t last = a.internals().nl.builds();
-  for (int k = 0; k < 5000; ++k) {
+  bool after_sort = false;
+  for (int k = 0; k < 5000 && !after_sort; ++k) {
     a.step();
     const auto now = a.internals().nl.builds();
-    if (now != last && (now - 1) % job.numerics.sort_interval == 0) break;
+    after_sort = now != last && (now - 1) % job.numerics.sort_interval == 0;
     last = now;
   }
+  // Without a sorting rebuild within 5000 steps the test would prove nothing.
+  REQUIRE(after_sort);
   const auto blob = a.save();
   Simulation b = Simulation::restore(job, blob);
   a.run(800);

@@ -13,7 +13,7 @@ using namespace rheo;
 using rheo::test::result_for;
 using rheo::test::TempDir;
 
-TEST_CASE("status stays quick with 100 000 jobs in the store", "[store][status][scale]") {
+TEST_CASE("status counts and running rows are exact with 100 000 jobs in the store (times printed, not asserted)", "[store][status][scale]") {
   TempDir dir;
   ManualClock clock(10000.0);
   Store s(dir.file("big.db"), &clock);

@@ -32,7 +32,6 @@ class MicrostructureAccumulator {
   // True when the job asked for at least one microstructure group; the runner
   // may skip building configurations otherwise.
   bool active() const;
-  bool wants_snapshot() const { return snapshot_; }
 
   // Runs the requested groups on one configuration and accumulates. Throws
   // std::invalid_argument (analysis/configuration_check.h) on a configuration
