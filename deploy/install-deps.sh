@@ -12,6 +12,7 @@ packages=(
   libzmq3-dev cppzmq-dev libsodium-dev libcli11-dev catch2
   python3 python3-jsonschema   # schema agreement tests (independent validator)
   gnuplot-nox                  # `rheosweep report` figures (PNG + SVG)
+  chromium chromium-driver     # report test: index.html opened in headless Chromium, every image loaded
   libcairo2-dev                # snapshot pictures (PNG + SVG)
   iproute2 procps              # process and network-namespace tests
   tcpdump                      # netns CURVE test: capture on the veth, no plaintext

@@ -231,19 +231,25 @@ void add_keygen(CLI::App& app, int& rc) {
 
 // ---- report (scheduler/report.h) ---------------------------------------------
 void add_report(CLI::App& app, int& rc) {
-  struct Args {
-    std::string db = "rheosweep.db", sweep, out, gnuplot = "gnuplot";
-  };
-  auto a = std::make_shared<Args>();
+  auto a = std::make_shared<rheo::report::CommandArgs>();
+  auto o = std::make_shared<rheo::report::Options>();
+  a->db = "rheosweep.db";
   auto* cmd = app.add_subcommand("report", "Figures of the paper's kind (PNG, SVG), CSV tables and index.html");
   add_db(cmd, a->db);
-  cmd->add_option("--sweep", a->sweep, "sweep name")->required();
+  auto* sweep = cmd->add_option("--sweep", a->sweep, "sweep name (with --from-results: the report's title)");
   cmd->add_option("--out", a->out, "output directory (created)")->required();
-  cmd->add_option("--gnuplot", a->gnuplot, "gnuplot binary")->capture_default_str();
-  cmd->callback([a, &rc] {
-    rheo::report::Options o;
-    o.gnuplot = a->gnuplot;
-    rc = rheo::report::run_report_command(a->db, a->sweep, a->out, o);
+  auto* from = cmd->add_option("--from-results", a->from_results,
+                               "result JSON files or directories of them, instead of the store "
+                               "(e.g. a report's data/ folder)");
+  cmd->add_option("--snapshots", a->snapshots, "folder of the jobs' snapshot pictures (default: DB.snapshots)");
+  cmd->add_option("--gnuplot", o->gnuplot, "gnuplot binary")->capture_default_str();
+  cmd->callback([a, o, sweep, from, &rc] {
+    if (!sweep->count() && !from->count()) {
+      std::cerr << "rheosweep report: --sweep is required (or --from-results FILES)\n";
+      rc = 2;
+      return;
+    }
+    rc = rheo::report::run_report_command(*a, *o);
   });
 }
 

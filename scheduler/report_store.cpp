@@ -1,42 +1,48 @@
-// The report's one contact with the store: finished results of a sweep, read
-// through the Store API (store.h), never by SQL of its own.
-#include "scheduler/report.h"
-
+// The report's one contact with the store: finished results of a sweep and
+// the count of its jobs by state, read through the Store API (store.h),
+// never by SQL of its own.
 #include <algorithm>
+#include <filesystem>
 
-#include <nlohmann/json.hpp>
-
-#include "common/result_json.h"
+#include "scheduler/report.h"
 #include "scheduler/store.h"
 
 namespace rheo::report {
 
-std::vector<Point> load_points(const Store& store, const std::string& sweep, std::size_t* unreadable) {
+Dataset load_store(const Store& store, const std::string& sweep, const std::string& snapshot_dir) {
   if (!store.has_sweep(sweep)) throw StoreError("--sweep: no sweep named '" + sweep + "' in " + store.path());
   ResultFilter filter;
   filter.sweep = sweep;
-  filter.state = JobState::done;
-  std::vector<Point> points;
-  std::size_t bad = 0;
+  Dataset data;
+  data.source = store.path();
   for (const auto& row : store.results(filter)) {
+    // Done jobs count by their result's status (converged, budget_exhausted);
+    // the others by their state (queued, running, failed, cancelled).
+    const std::string state = row.state == JobState::done && row.has_result ? row.status : to_string(row.state);
+    ++data.counts[state];
+    if (row.state != JobState::done) continue;
     auto text = store.result_json(row.job_id);
     if (!text) {
-      ++bad;
+      ++data.unreadable;
       continue;
     }
     try {
-      Result r = result_from_json(nlohmann::json::parse(*text));
-      points.push_back(
-          {row.job_id, row.phi, row.rate, std::move(r.observables), std::move(r.functions), std::move(r.notes)});
+      Point p = point_from_result_json(*text, row.job_id);
+      p.phi = row.phi;
+      p.rate = row.rate;
+      if (!snapshot_dir.empty()) {
+        const auto png = std::filesystem::path(snapshot_dir) / (row.job_id + ".snapshot.png");
+        if (std::filesystem::exists(png)) p.snapshot_png = png.string();
+      }
+      data.points.push_back(std::move(p));
     } catch (const std::exception&) {
-      ++bad;  // counted and named in the index; one bad row must not stop a report
+      ++data.unreadable;  // counted and named in the index; one bad row must not stop a report
     }
   }
-  std::sort(points.begin(), points.end(), [](const Point& a, const Point& b) {
+  std::stable_sort(data.points.begin(), data.points.end(), [](const Point& a, const Point& b) {
     return a.phi != b.phi ? a.phi < b.phi : a.rate < b.rate;
   });
-  if (unreadable) *unreadable = bad;
-  return points;
+  return data;
 }
 
 }  // namespace rheo::report

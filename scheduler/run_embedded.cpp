@@ -64,7 +64,9 @@ pid_t spawn_worker(const std::string& binary, const std::string& endpoint, const
                    const fs::path& log) {
   std::vector<std::string> args = {binary, "--connect", endpoint, "--checkpoint-interval",
                                    std::to_string(o.checkpoint_interval_s), "--worker-id",
-                                   "run-" + std::to_string(getpid()) + "-" + std::to_string(k)};
+                                   "run-" + std::to_string(getpid()) + "-" + std::to_string(k),
+                                   // Beside the DB, where `rheosweep report` looks (docs/report.md).
+                                   "--snapshot-dir", o.db + ".snapshots"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);

@@ -40,6 +40,8 @@ int main(int argc, char** argv) {
   app.add_option("--key", connect.key_file, "CURVE: this worker's secret key file (PREFIX.key)");
   app.add_option("--worker-id", connect.worker_id, "name in the scheduler's log (default host-pid-random)");
   app.add_option("--spool", connect.spool_dir, "keep undelivered results in this directory");
+  app.add_option("--snapshot-dir", connect.snapshot_dir,
+                 "write the snapshot of a job asking for \"snapshot\" to DIR/JOB_ID.snapshot.*");
 
   // analyze: microstructure groups on one XYZ file (worker/run/analyze_command.h).
   rheo::AnalyzeOptions analyze;

@@ -30,16 +30,17 @@ msg::Progress to_message(const Progress& p) {
 }
 
 JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
-                     double progress_interval_s, int wake_fd)
+                     double progress_interval_s, int wake_fd, std::function<void(const Configuration&)> on_snapshot)
     : wake_fd_(wake_fd) {
   thread_ = std::thread([this, executor = std::move(executor), spec = std::move(spec), resume = std::move(resume),
-                         checkpoint_interval_s, progress_interval_s] {
+                         checkpoint_interval_s, progress_interval_s, on_snapshot = std::move(on_snapshot)] {
     RunHooks hooks;
     hooks.on_progress = [this](const Progress& p) { post_progress(p); };
     hooks.progress_interval_s = progress_interval_s;
     hooks.on_checkpoint = [this](const Blob& b, const Progress& p) { post_checkpoint(b, p); };
     hooks.checkpoint_interval_s = checkpoint_interval_s;
     hooks.should_stop = [this] { return stop_.load(); };
+    hooks.on_snapshot = on_snapshot;
     Finished f;
     try {
       f.result = executor(spec, hooks, resume ? &*resume : nullptr);

@@ -30,8 +30,11 @@ class JobThread {
 
   // `wake_fd` (an eventfd, or -1) is written whenever a checkpoint or the
   // end is posted, so the socket thread's poll returns at once.
+  // `on_snapshot` (optional) receives the job's snapshot configuration
+  // (RunHooks::on_snapshot).
   JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
-            double progress_interval_s, int wake_fd = -1);
+            double progress_interval_s, int wake_fd = -1,
+            std::function<void(const Configuration&)> on_snapshot = {});
   ~JobThread();  // asks the runner to stop and waits
   JobThread(const JobThread&) = delete;
   JobThread& operator=(const JobThread&) = delete;

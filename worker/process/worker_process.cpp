@@ -21,6 +21,7 @@
 #include "worker/process/curve_keys.h"
 #include "worker/process/job_thread.h"
 #include "worker/process/wire.h"
+#include "worker/run/microstructure.h"
 
 namespace rheo {
 
@@ -200,7 +201,22 @@ class Session {
                  j.spec.phi, j.spec.rate, blob ? ", resuming from checkpoint" : "",
                  j.note.empty() ? "" : ", " + j.note);
     job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s,
-                                       wake_fd_);
+                                       wake_fd_, snapshot_writer(j.ref.job_id));
+  }
+
+  // With --snapshot-dir, a job's snapshot goes to DIR/JOB_ID.snapshot.* (the
+  // name `rheosweep report` looks for). A failed write is logged and never
+  // costs the result.
+  std::function<void(const Configuration&)> snapshot_writer(const std::string& job_id) const {
+    if (opt_.snapshot_dir.empty()) return {};
+    return [dir = opt_.snapshot_dir, job_id, worker = worker_id_](const Configuration& c) {
+      try {
+        fs::create_directories(dir);
+        write_snapshot(c, (fs::path(dir) / (job_id + ".snapshot")).string());
+      } catch (const std::exception& e) {
+        spdlog::warn("worker {}: snapshot of job {} not written: {}", worker, job_id, e.what());
+      }
+    };
   }
 
   void on_ack(const msg::Ack& a) {

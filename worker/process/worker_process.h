@@ -37,6 +37,7 @@ struct WorkerOptions {
   std::string server_key_file;         // CURVE: the scheduler's public key (PREFIX.pub)
   std::string key_file;                // CURVE: this worker's secret key (PREFIX.key)
   std::string spool_dir;               // optional: pending results survive a worker restart
+  std::string snapshot_dir;            // optional: a job asking for "snapshot" writes DIR/JOB_ID.snapshot.{xyz,contacts.dat,png,svg}
   int max_jobs = 0;                    // exit after this many jobs (0: no limit)
   double shutdown_grace_s = 10.0;      // on stop, wait at most this long for acks
 };
