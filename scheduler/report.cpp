@@ -167,7 +167,7 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
     }
     h << "</figure>\n";
   }
-  h << "<section id=\"snapshots\">\n<h2>Snapshots (as the paper's Figs. 9-11)</h2>\n";
+  h << "<section id=\"snapshots\">\n<h2>Snapshots (as the paper's pictures of rotations and contacts)</h2>\n";
   if (snapshots.empty()) {
     h << "<p class=\"skip\">No snapshot pictures: no finished job has one (observable group snapshot; "
          "docs/report.md says where the report looks).</p>\n";

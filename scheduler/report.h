@@ -1,6 +1,6 @@
 #pragma once
 // `rheosweep report`: CSV tables and figures of the paper's kind (Maiti,
-// Zippelius, Heussinger, Figs. 1-12) from the finished results of one sweep,
+// Zippelius, Heussinger: every kind of figure it shows) from the finished results of one sweep,
 // rendered with gnuplot as PNG and SVG, plus an index.html that shows them
 // with the jobs' snapshot pictures (docs/report.md).
 //
@@ -12,18 +12,18 @@
 //
 // Figures (each skipped, with the reason in the index, when no result has
 // its data); series per (phi, N, mu):
-//   flow_curve      eta vs sigma, log-log, error bars                    (Fig. 1)
-//   gamma_fric      Gamma_fric/Gamma vs rate                              (Fig. 2)
-//   dv_xi           delta_v/rate vs xi_v, with delta_v = 1.7 xi_v gdot    (Fig. 3)
+//   flow_curve      eta vs sigma, log-log, error bars
+//   gamma_fric      Gamma_fric/Gamma vs rate
+//   dv_xi           delta_v/rate vs xi_v, with delta_v = 1.7 xi_v gdot
 //   dissipation_xi  Gamma_visc/(N gdot^2), Gamma_fric/(N gdot^2) vs xi_v,
-//                   with xi^2 and xi^3 guides                             (Fig. 4)
-//   z_sigma         z vs sigma                                            (Fig. 5)
-//   p_q_phi<phi>    P(q) per rate, one figure per (phi, N, mu)            (Fig. 6)
-//   dv_domega       delta_v/delta_omega vs rate, with 0.32 d              (Fig. 7)
-//   c_absomega      C_|omega|(x) at one rate, with the fitted exponentials (Fig. 8)
-//   c_omega         C_omega(r) at the same kind of rate                   (Fig. 12)
-//   loops_sigma     n_3/n_l vs sigma                                      (Fig. 13)
-//   snapshots       the jobs' own snapshot pictures, in index.html        (Figs. 9-11)
+//                   with xi^2 and xi^3 guides
+//   z_sigma         z vs sigma
+//   p_q_phi<phi>    P(q) per rate, one figure per (phi, N, mu)
+//   dv_domega       delta_v/delta_omega vs rate, with 0.32 d
+//   c_absomega      C_|omega|(x) at one rate, with the fitted exponentials
+//   c_omega         C_omega(r) at the same kind of rate
+//   loops_sigma     n_3/n_l vs sigma
+//   snapshots       the jobs' own snapshot pictures, in index.html
 
 #include <string>
 #include <vector>

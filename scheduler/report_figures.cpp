@@ -33,7 +33,7 @@ constexpr const char* kXiOmega = "xi_omega";
 constexpr const char* kPq = "P_q";
 constexpr const char* kCAbsOmega = "C_absomega";
 constexpr const char* kCOmega = "C_omega";
-// The paper's own lines (Maiti, Zippelius, Heussinger, Figs. 5 and 8):
+// The paper's own lines (Maiti, Zippelius, Heussinger):
 // delta_v ~ 1.7 xi_v gdot, delta_v / delta_omega ~ 0.32 d.
 constexpr double kPaperDvXiSlope = 1.7;
 constexpr double kPaperDvOverDomega = 0.32;
@@ -86,7 +86,7 @@ std::optional<Estimate> dv_over_domega_of(const Point& p) {
   return ratio(get(p, kDeltaV), get(p, kDeltaOmega));
 }
 
-// Gamma_i / (N gdot^2), the paper's Fig. 5 normalisation.
+// Gamma_i / (N gdot^2), the paper's normalisation.
 std::function<std::optional<Estimate>(const Point&)> per_particle_rate2(const char* name) {
   return [name](const Point& p) { return scaled(get(p, name), p.n * p.rate * p.rate); };
 }
@@ -247,8 +247,8 @@ const Function1D* function_of(const Point& p, const char* name) {
   return it == p.functions.end() || it->second.x.empty() ? nullptr : &it->second;
 }
 
-// P(q) per rate, one figure per (phi, N, mu) group (the paper's Fig. 7 is
-// phi = 0.7935 at five rates).
+// P(q) per rate, one figure per (phi, N, mu) group (the paper's is phi =
+// 0.7935 at five rates).
 std::vector<FigureData> p_q_figures(const std::vector<Point>& points, const Groups& groups) {
   std::map<GroupKey, std::vector<const Point*>> by_group;
   for (const auto& p : points)
@@ -287,7 +287,7 @@ std::vector<FigureData> p_q_figures(const std::vector<Point>& points, const Grou
 }
 
 // The rate at which the most (phi, N, mu) groups have the function `name`
-// (the lowest such rate on a tie: the paper's Figs. 8 and 12 are at 1e-6).
+// (the lowest such rate on a tie: the paper's are at 1e-6).
 std::optional<double> common_rate(const std::vector<Point>& points, const char* name) {
   std::map<double, std::set<GroupKey>> groups_at;
   for (const auto& p : points)
@@ -335,7 +335,7 @@ std::optional<Curve> exponential_fit(const Point& p, const Function1D& f, double
   return c;
 }
 
-// C_|omega|(x) (paper Fig. 8) or C_omega(r) (Fig. 12) at one rate, one
+// C_|omega|(x) or C_omega(r) at one rate, one
 // series per (phi, N, mu) group.
 FigureData correlation_figure(const std::vector<Point>& points, const Groups& groups, const char* function,
                               bool with_fit) {

@@ -76,30 +76,36 @@ int run_gnuplot(const std::string& gnuplot, const std::string& script, const std
   return 128 + (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
 }
 
-// Tics of a log axis over [lo, hi] (the final range). Over two decades or
+// Tics of a log axis over [lo, hi] (the final range). Over three decades or
 // more: powers of ten. Over less, gnuplot would label only the decades (often
-// none in range), so the tics are listed: 1-2-5 steps, or every integer
-// mantissa under one decade.
+// none in range), so the tics are listed: the coarsest mantissa set that
+// gives at least three in range (1; 1-2-5; 1-2-3-5; 1-2-3-4-5-7; 1..9), so
+// labels do not run into each other.
 std::string log_tics(const char* axis, double lo, double hi) {
   std::ostringstream s;
-  if (hi >= 100.0 * lo) {
+  if (hi >= 1000.0 * lo) {
     s << "set format " << axis << " '10^{%L}'\n";
     return s.str();
   }
-  const bool fine = hi < 10.0 * lo;
-  const std::vector<double> mantissas =
-      fine ? std::vector<double>{1, 2, 3, 4, 5, 6, 7, 8, 9} : std::vector<double>{1, 2, 5};
+  const std::vector<std::vector<double>> sets = {
+      {1}, {1, 2, 5}, {1, 2, 3, 5}, {1, 2, 3, 4, 5, 7}, {1, 2, 3, 4, 5, 6, 7, 8, 9}};
+  std::vector<double> tics;
+  for (const auto& mantissas : sets) {
+    tics.clear();
+    for (int e = static_cast<int>(std::floor(std::log10(lo))); e <= static_cast<int>(std::ceil(std::log10(hi)));
+         ++e)
+      for (double m : mantissas) {
+        const double v = m * std::pow(10.0, e);
+        if (v >= lo && v <= hi) tics.push_back(v);
+      }
+    if (tics.size() >= 3) break;
+  }
   s << "set format " << axis << " '%g'\nset " << axis << "tics (";
-  bool first = true;
-  for (int e = static_cast<int>(std::floor(std::log10(lo))); e <= static_cast<int>(std::ceil(std::log10(hi))); ++e)
-    for (double m : mantissas) {
-      const double v = m * std::pow(10.0, e);
-      if (v < lo || v > hi) continue;
-      char text[32];
-      std::snprintf(text, sizeof text, "%.6g", v);
-      s << (first ? "" : ", ") << text;
-      first = false;
-    }
+  for (std::size_t i = 0; i < tics.size(); ++i) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", tics[i]);
+    s << (i ? ", " : "") << text;
+  }
   s << ")\n";
   return s.str();
 }
@@ -186,9 +192,10 @@ std::vector<std::string> render_figure(const FigureData& fig, const std::string&
   const Range x = padded(xr, fig.log_x);
   // Curves count where they cross the data's x range, so that a guide line
   // is on the figure however few the points.
+  const Range data_x = xr.empty() ? x : xr;
   for (const auto& c : fig.curves) {
-    const double from = c.x_from < c.x_to ? std::max(c.x_from, x.lo) : x.lo;
-    const double to = c.x_from < c.x_to ? std::min(c.x_to, x.hi) : x.hi;
+    const double from = c.x_from < c.x_to ? std::max(c.x_from, data_x.lo) : data_x.lo;
+    const double to = c.x_from < c.x_to ? std::min(c.x_to, data_x.hi) : data_x.hi;
     for (int k = 0; k <= 32 && from <= to; ++k) {
       const double t = k / 32.0;
       const double xv = fig.log_x ? from * std::pow(to / from, t) : from + (to - from) * t;
@@ -200,11 +207,12 @@ std::vector<std::string> render_figure(const FigureData& fig, const std::string&
   // The caption block under the plot: the dataset's lines, the figure's own.
   std::vector<std::string> caption = fig.caption;
   caption.insert(caption.end(), fig.notes.begin(), fig.notes.end());
-  std::string count = "this figure: " + std::to_string(fig.points()) + " points";
+  std::string count =
+      "this figure: " + std::to_string(fig.points()) + (fig.points() == 1 ? " point" : " points");
   if (fig.unconverged()) count += ", " + std::to_string(fig.unconverged()) + " not converged (open symbols)";
   if (fig.dropped) count += ", " + std::to_string(fig.dropped) + " non-positive left out of a log axis";
   caption.push_back(count);
-  const int line_px = 18, width = 1000;
+  const int line_px = 18, width = 1100;
   const int height = 620 + line_px * static_cast<int>(caption.size());
 
   std::ostringstream gp;
@@ -215,7 +223,8 @@ std::vector<std::string> render_figure(const FigureData& fig, const std::string&
      << "set title " << gnuplot_quote(fig.title) << "\n"
      << "set xlabel " << gnuplot_quote(fig.x_label) << "\n"
      << "set ylabel " << gnuplot_quote(fig.y_label) << "\n"
-     << "set key outside right top spacing 1.2\nset grid\nset bars small\nset samples 400\n"
+     << "set key outside right top spacing 1.1 font ',10'\nset rmargin at screen 0.66\n"
+     << "set grid\nset bars small\nset samples 400\n"
      << "set bmargin at screen " << num(static_cast<double>(line_px * (caption.size() + 3) + 10) / height) << "\n";
   for (std::size_t i = 0; i < caption.size(); ++i)
     gp << "set label " << i + 1 << " " << gnuplot_quote(caption[i]) << " at screen 0.01, screen "
