@@ -79,16 +79,17 @@ int run_gnuplot(const std::string& gnuplot, const std::string& script, const std
 // Tics of a log axis over [lo, hi] (the final range). Over three decades or
 // more: powers of ten. Over less, gnuplot would label only the decades (often
 // none in range), so the tics are listed: the coarsest mantissa set that
-// gives at least three in range (1; 1-2-5; 1-2-3-5; 1-2-3-4-5-7; 1..9), so
-// labels do not run into each other.
+// gives at least three in range, so
+// labels do not run into each other (1; 1-2-5; 1-2-3-5; 1-1.5-2-3-4-5-7).
 std::string log_tics(const char* axis, double lo, double hi) {
   std::ostringstream s;
   if (hi >= 1000.0 * lo) {
     s << "set format " << axis << " '10^{%L}'\n";
     return s.str();
   }
-  const std::vector<std::vector<double>> sets = {
-      {1}, {1, 2, 5}, {1, 2, 3, 5}, {1, 2, 3, 4, 5, 7}, {1, 2, 3, 4, 5, 6, 7, 8, 9}};
+  // The finest set keeps neighbouring tics 0.097 decades apart (4 to 5), so
+  // that on the narrowest axis (0.6 decades) labels do not touch.
+  const std::vector<std::vector<double>> sets = {{1}, {1, 2, 5}, {1, 2, 3, 5}, {1, 1.5, 2, 3, 4, 5, 7}};
   std::vector<double> tics;
   for (const auto& mantissas : sets) {
     tics.clear();
