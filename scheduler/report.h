@@ -63,7 +63,8 @@ Dataset load_store(const Store& store, const std::string& sweep, const std::stri
 // them, or one object per line), or a directory whose *.json files are read.
 // The snapshot of FILE.json is FILE.snapshot.png beside it (what
 // `rheosweep-worker run --out FILE.json` and the report's data/ folder
-// hold), or JOB_ID.snapshot.png in the same directory. Throws
+// hold), or JOB_ID.snapshot.png in the same directory. A job given twice
+// counts once (the first). Throws
 // std::runtime_error naming the file for one that is missing or not a result.
 // (report_results.cpp)
 Dataset load_result_files(const std::vector<std::string>& paths);

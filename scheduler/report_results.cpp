@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -110,6 +111,7 @@ Dataset load_result_files(const std::vector<std::string>& paths) {
   }
   Dataset data;
   data.source = paths.size() == 1 ? paths.front() : std::to_string(files.size()) + " result files";
+  std::set<std::string> seen;  // a job given twice (a folder and a file in it) counts once
   for (const auto& file : files) {
     const auto texts = result_texts(file);
     for (std::size_t i = 0; i < texts.size(); ++i) {
@@ -121,6 +123,7 @@ Dataset load_result_files(const std::vector<std::string>& paths) {
                                  (texts.size() > 1 ? " (result " + std::to_string(i + 1) + ")" : "") + ": " +
                                  e.what());
       }
+      if (!seen.insert(p.job_id).second) continue;
       ++data.counts[p.status];
       // Only the statuses that carry observables are points (docs/result.md).
       if (p.status != "converged" && p.status != "budget_exhausted") continue;

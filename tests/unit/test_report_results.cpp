@@ -58,6 +58,10 @@ TEST_CASE("result files: one object, an array, JSON lines and a directory give t
   const auto from_dir = load_result_files({(t.path / "one").string()});
   const auto from_array = load_result_files({(t.path / "array.json").string()});
   const auto from_lines = load_result_files({(t.path / "lines.jsonl").string()});
+  // The same jobs given twice (a folder and a file in it) count once.
+  const auto twice = load_result_files({(t.path / "one").string(), (t.path / "one" / "a.json").string()});
+  CHECK(twice.points.size() == 2);
+  CHECK(twice.counts.at("converged") == 1);
   for (const auto* d : {&from_dir, &from_array, &from_lines}) {
     REQUIRE(d->points.size() == 2);
     // Sorted by (phi, rate); the job as run gives N, mu and the store's job id.
