@@ -1,9 +1,12 @@
 #include "common/messages.h"
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <limits>
 #include <set>
+
+#include <sys/random.h>
 
 #include "common/job_json.h"
 #include "common/protocol.h"
@@ -21,6 +24,9 @@ constexpr std::size_t kMaxIdChars = 128;
 constexpr std::size_t kMaxReasonChars = 4096;
 const std::set<std::string> kPhases = {"preparing", "transient", "measuring", "done"};
 const std::set<std::string> kAckable = {"checkpoint", "result", "failed", "released", "heartbeat"};
+const std::set<std::string> kWorkerCommands = {"hello",  "ready",  "heartbeat", "checkpoint",
+                                               "result", "failed", "released"};
+constexpr std::size_t kTokenChars = 32;
 
 [[noreturn]] void fail(const std::string& path, const std::string& what, const json& got) {
   std::string g = got.dump();
@@ -84,6 +90,15 @@ class Fields {
     return v->get<bool>();
   }
 
+  // A string of printable ASCII only (0x20..0x7e): what ends up in log
+  // lines and the store's worker column cannot carry newlines or escapes.
+  std::string printable(const char* key, bool required, std::size_t max_chars, bool nonempty = false) {
+    std::string s = text(key, required, max_chars, nonempty);
+    for (const unsigned char c : s)
+      if (c < 0x20 || c > 0x7e) fail(sub(key), "must be printable ASCII (0x20 to 0x7e)", obj_.at(key));
+    return s;
+  }
+
   std::string sub(const std::string& key) const { return path_ + "." + key; }
 
   void finish() const {
@@ -97,16 +112,33 @@ class Fields {
   std::set<std::string> taken_;
 };
 
-JobRef take_ref(Fields& f) {
+enum class Token { forbidden, optional, required };
+
+bool is_token(const std::string& s) {
+  if (s.size() != kTokenChars) return false;
+  for (const char c : s)
+    if (!((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'))) return false;
+  return true;
+}
+
+JobRef take_ref(Fields& f, Token token) {
   JobRef r;
-  r.job_id = f.text("job_id", true, kMaxIdChars, true);
+  r.job_id = f.printable("job_id", true, kMaxIdChars, true);
   r.attempt = f.integer("attempt", true, 1, kMaxAttempt);
+  if (token != Token::forbidden) {
+    r.token = f.text("lease_token", token == Token::required, kTokenChars);
+    if (f.take("lease_token", false) && !is_token(r.token))
+      throw MessageError(f.sub("lease_token") + ": must be 32 lowercase hex digits");
+  }
   return r;
 }
 
-void put_ref(json& j, const JobRef& r) {
+// The token goes only where the protocol carries it (job, and the worker's
+// messages about a job), never into ack, nack or cancel.
+void put_ref(json& j, const JobRef& r, bool with_token) {
   j["job_id"] = r.job_id;
   j["attempt"] = r.attempt;
+  if (with_token && !r.token.empty()) j["lease_token"] = r.token;
 }
 
 Envelope envelope(const char* command, const json& body) { return Envelope{command, body.dump(), std::nullopt}; }
@@ -162,49 +194,50 @@ json to_json(const Hello& m) {
 }
 json to_json(const Heartbeat& m) {
   json j = json::object();
-  if (m.job) put_ref(j, *m.job);
+  if (m.job) put_ref(j, *m.job, true);
   if (m.progress) j["progress"] = to_json(*m.progress);
   return j;
 }
 json to_json(const Job& m) {
   json j = {{"spec", job_to_json(m.spec)}, {"has_checkpoint", m.has_checkpoint}, {"lease_s", m.lease_s}};
-  put_ref(j, m.ref);
+  put_ref(j, m.ref, true);
   if (!m.note.empty()) j["note"] = m.note;
   return j;
 }
 json to_json(const Checkpoint& m) {
   json j = {{"progress", to_json(m.progress)}};
-  put_ref(j, m.ref);
+  put_ref(j, m.ref, true);
   return j;
 }
 json to_json(const ResultMsg& m) {
   json j = {{"result", m.result}};
-  put_ref(j, m.ref);
+  put_ref(j, m.ref, true);
   return j;
 }
 json to_json(const Failed& m) {
   json j = {{"reason", m.reason}};
-  put_ref(j, m.ref);
+  put_ref(j, m.ref, true);
   return j;
 }
 json to_json(const Released& m) {
   json j = json::object();
-  put_ref(j, m.ref);
+  put_ref(j, m.ref, true);
   return j;
 }
 json to_json(const Cancel& m) {
   json j = {{"reason", m.reason}};
-  put_ref(j, m.ref);
+  put_ref(j, m.ref, false);
   return j;
 }
 json to_json(const Ack& m) {
   json j = {{"of", m.of}};
-  put_ref(j, m.ref);
+  put_ref(j, m.ref, false);
   return j;
 }
 json to_json(const Nack& m) {
   json j = {{"of", m.of}, {"reason", m.reason}};
-  put_ref(j, m.ref);
+  if (!m.ref.job_id.empty()) put_ref(j, m.ref, false);
+  if (!m.versions.empty()) j["versions"] = m.versions;
   return j;
 }
 
@@ -233,10 +266,10 @@ Envelope encode(const Nack& m) { return envelope(protocol::kNack, to_json(m)); }
 Hello decode_hello(const json& body) {
   Fields f(body, "hello");
   Hello m;
-  m.worker_id = f.text("worker_id", true, kMaxIdChars, true);
+  m.worker_id = f.printable("worker_id", true, kMaxIdChars, true);
   m.version = static_cast<int>(f.integer("version", true, 1, 1000));
   m.cores = static_cast<int>(f.integer("cores", true, 1, 65536));
-  m.host = f.text("host", false, 256);
+  m.host = f.printable("host", false, 256);
   f.finish();
   return m;
 }
@@ -251,7 +284,7 @@ Heartbeat decode_heartbeat(const json& body) {
   Fields f(body, "heartbeat");
   Heartbeat m;
   const bool has_job = body.is_object() && (body.contains("job_id") || body.contains("attempt"));
-  if (has_job) m.job = take_ref(f);
+  if (has_job) m.job = take_ref(f, Token::optional);
   if (const json* p = f.take("progress", false)) {
     if (!has_job) throw MessageError("heartbeat.progress: only allowed with job_id and attempt");
     m.progress = progress_from_json(*p, "heartbeat.progress");
@@ -263,7 +296,7 @@ Heartbeat decode_heartbeat(const json& body) {
 Job decode_job(const json& body) {
   Fields f(body, "job");
   Job m;
-  m.ref = take_ref(f);
+  m.ref = take_ref(f, Token::required);
   const json* spec = f.take("spec", true);
   try {
     m.spec = job_from_json(*spec);
@@ -280,7 +313,7 @@ Job decode_job(const json& body) {
 Checkpoint decode_checkpoint(const json& body) {
   Fields f(body, "checkpoint");
   Checkpoint m;
-  m.ref = take_ref(f);
+  m.ref = take_ref(f, Token::optional);
   m.progress = progress_from_json(*f.take("progress", true), "checkpoint.progress");
   f.finish();
   return m;
@@ -289,7 +322,7 @@ Checkpoint decode_checkpoint(const json& body) {
 ResultMsg decode_result(const json& body) {
   Fields f(body, "result");
   ResultMsg m;
-  m.ref = take_ref(f);
+  m.ref = take_ref(f, Token::optional);
   m.result = *f.take("result", true);
   try {
     (void)result_from_json(m.result);
@@ -303,7 +336,7 @@ ResultMsg decode_result(const json& body) {
 Failed decode_failed(const json& body) {
   Fields f(body, "failed");
   Failed m;
-  m.ref = take_ref(f);
+  m.ref = take_ref(f, Token::optional);
   m.reason = f.text("reason", true, kMaxReasonChars, true);
   f.finish();
   return m;
@@ -312,7 +345,7 @@ Failed decode_failed(const json& body) {
 Released decode_released(const json& body) {
   Fields f(body, "released");
   Released m;
-  m.ref = take_ref(f);
+  m.ref = take_ref(f, Token::optional);
   f.finish();
   return m;
 }
@@ -320,7 +353,7 @@ Released decode_released(const json& body) {
 Cancel decode_cancel(const json& body) {
   Fields f(body, "cancel");
   Cancel m;
-  m.ref = take_ref(f);
+  m.ref = take_ref(f, Token::forbidden);
   m.reason = f.text("reason", false, kMaxReasonChars);
   f.finish();
   return m;
@@ -339,7 +372,7 @@ std::string take_of(Fields& f, const json& body, const char* what) {
 Ack decode_ack(const json& body) {
   Fields f(body, "ack");
   Ack m;
-  m.ref = take_ref(f);
+  m.ref = take_ref(f, Token::forbidden);
   m.of = take_of(f, body, "ack");
   f.finish();
   return m;
@@ -348,11 +381,64 @@ Ack decode_ack(const json& body) {
 Nack decode_nack(const json& body) {
   Fields f(body, "nack");
   Nack m;
-  m.ref = take_ref(f);
-  m.of = take_of(f, body, "nack");
+  if (body.contains("job_id") || body.contains("attempt")) m.ref = take_ref(f, Token::forbidden);
+  m.of = f.text("of", true, 16);
+  if (!kWorkerCommands.count(m.of))
+    fail("nack.of", "must be one of hello, ready, heartbeat, checkpoint, result, failed, released", body.at("of"));
   m.reason = f.text("reason", true, kMaxReasonChars);
+  if (const json* v = f.take("versions", false)) {
+    if (m.of != "hello") fail("nack.versions", "only allowed in the answer to hello", *v);
+    if (!v->is_array() || v->empty() || v->size() > 64)
+      fail("nack.versions", "must be a list of 1 to 64 integers in [1, 1000]", *v);
+    for (const auto& x : *v) {
+      if (!x.is_number_integer() || x.get<std::int64_t>() < 1 || x.get<std::int64_t>() > 1000)
+        fail("nack.versions", "must be a list of 1 to 64 integers in [1, 1000]", *v);
+      m.versions.push_back(x.get<int>());
+    }
+  }
   f.finish();
   return m;
+}
+
+std::optional<JobRef> job_ref_of(const json& body) {
+  if (!body.is_object()) return std::nullopt;
+  const auto id = body.find("job_id");
+  const auto at = body.find("attempt");
+  if (id == body.end() || at == body.end() || !id->is_string() || !at->is_number_integer()) return std::nullopt;
+  JobRef r;
+  r.job_id = id->get<std::string>();
+  if (r.job_id.empty() || r.job_id.size() > kMaxIdChars) return std::nullopt;
+  for (const unsigned char c : r.job_id)
+    if (c < 0x20 || c > 0x7e) return std::nullopt;
+  if (at->is_number_unsigned() && at->get<std::uint64_t>() > static_cast<std::uint64_t>(kMaxAttempt))
+    return std::nullopt;
+  r.attempt = at->get<std::int64_t>();
+  if (r.attempt < 1 || r.attempt > kMaxAttempt) return std::nullopt;
+  const auto t = body.find("lease_token");
+  if (t != body.end() && t->is_string() && is_token(t->get<std::string>())) r.token = t->get<std::string>();
+  return r;
+}
+
+bool is_worker_command(const std::string& command) { return kWorkerCommands.count(command) > 0; }
+
+std::string new_lease_token() {
+  unsigned char bytes[kTokenChars / 2];
+  std::size_t got = 0;
+  while (got < sizeof bytes) {
+    const ssize_t n = getrandom(bytes + got, sizeof bytes - got, 0);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error("getrandom failed: cannot make a lease token");
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  static const char* hex = "0123456789abcdef";
+  std::string s;
+  for (const unsigned char b : bytes) {
+    s += hex[b >> 4];
+    s += hex[b & 15];
+  }
+  return s;
 }
 
 json parse_body(const Envelope& e) {

@@ -30,9 +30,16 @@ using Blob = std::vector<std::uint8_t>;
 // Which attempt of which job a message is about. The attempt is the lease
 // epoch: it grows every time the job is handed out, so a message from an
 // older lease can be recognised and refused.
+//
+// `token` is the lease token (docs/protocol.md, "Who may act on a lease"):
+// 32 lowercase hex digits, random, handed out with the job. A worker echoes
+// it as `lease_token` in every message about the job; it lets a worker that
+// reconnected (new routing identity) prove the lease is its own. It never
+// travels from the scheduler except inside `job`.
 struct JobRef {
   std::string job_id;
   std::int64_t attempt = 0;
+  std::string token;
 };
 
 // Progress of the running job, as the runner reports it.
@@ -64,7 +71,7 @@ struct Heartbeat {
 // Scheduler -> worker: run this. When has_checkpoint, the blob frame holds
 // the checkpoint to resume from.
 struct Job {
-  JobRef ref;
+  JobRef ref;  // ref.token: the lease token, required in a job
   JobSpec spec;
   bool has_checkpoint = false;
   double lease_s = 0.0;
@@ -104,10 +111,16 @@ struct Ack {
   std::string of;  // the command acknowledged: checkpoint, result, failed, released
 };
 
+// A refusal. `of` is the worker command refused (any of them); `ref` is
+// empty (job_id "") when the refused message was not about a job (hello,
+// ready, or a body too broken to name one). `versions` is set only in the
+// answer to a hello with an unsupported protocol version: the versions this
+// scheduler speaks.
 struct Nack {
   JobRef ref;
   std::string of;
   std::string reason;
+  std::vector<int> versions;
 };
 
 // One message as it travels: command frame, JSON body frame, optional blob.
@@ -166,6 +179,19 @@ nlohmann::json parse_body(const Envelope& e);
 void validate(const Envelope& e);
 
 Progress progress_from_json(const nlohmann::json& j, const std::string& path);
+
+// The job a worker message is about, read leniently from a body that failed
+// to decode (so that the refusal can name it): job_id and attempt when both
+// are present and well-formed, and lease_token when well-formed. None when
+// the body does not name a job.
+std::optional<JobRef> job_ref_of(const nlohmann::json& body);
+
+// Whether `command` is one a worker sends (hello ... released).
+bool is_worker_command(const std::string& command);
+
+// A fresh lease token: 32 lowercase hex digits from the kernel's random
+// source (getrandom), 128 bits.
+std::string new_lease_token();
 nlohmann::json to_json(const Progress& p);
 
 }  // namespace rheo::msg

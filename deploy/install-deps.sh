@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev libsqlite3-dev sqlite3 nlohmann-json3-dev libspdlog-dev
   libzmq3-dev cppzmq-dev libsodium-dev libcli11-dev catch2
   python3 python3-jsonschema   # schema agreement tests (independent validator)
+  python3-zmq                  # protocol conformance test: a worker that is not the C++ one
   gnuplot-nox                  # `rheosweep report` figures (PNG + SVG)
   libcairo2-dev                # snapshot pictures (PNG + SVG)
   iproute2 procps              # process and network-namespace tests

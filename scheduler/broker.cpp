@@ -5,7 +5,9 @@
 #include <spdlog/spdlog.h>
 
 #include "common/job_json.h"
+#include "common/log_escape.h"
 #include "common/protocol.h"
+#include "scheduler/lease_checks.h"
 #include "scheduler/store.h"
 #include "scheduler/warm_start_dispatch.h"
 #include "worker/process/wire.h"
@@ -63,23 +65,26 @@ void Broker::step(std::chrono::milliseconds max_wait) {
     auto got = wire::receive(router_, /*router=*/true);
     if (!got) break;
     if (auto* bad = std::get_if<wire::Malformed>(&*got)) {
+      // Not even framed: no command to answer (docs/protocol.md, silences).
       ++counters_.dropped;
-      spdlog::warn("broker: dropped message from {}: {}", who(bad->identity), bad->reason);
+      spdlog::warn("broker: dropped message from {}: {}", who(bad->identity), log_escape(bad->reason));
       continue;
     }
     const auto& r = std::get<wire::Received>(*got);
+    const Peer peer{r.identity, r.peer_key};
     try {
-      handle(r.identity, r.envelope);
+      handle(peer, r.envelope);
     } catch (const msg::MessageError& e) {
-      ++counters_.dropped;
-      spdlog::warn("broker: dropped {} from {}: {}", r.envelope.command.substr(0, 32), who(r.identity), e.what());
+      refuse_malformed(peer, r.envelope, e.what());
     } catch (const StoreError& e) {
-      // The store refused or failed: nothing was acknowledged; the worker
-      // resends what matters (result, checkpoint) after kResendInterval.
-      spdlog::error("broker: store error on {} from {}: {}", r.envelope.command, who(r.identity), e.what());
+      // The store failed (locked past its busy timeout, disk full): nothing
+      // was committed and nothing is answered, so the worker resends what
+      // matters (result, checkpoint) after kResendInterval. A nack here
+      // would make it drop a good result.
+      spdlog::error("broker: store error on {} from {}: {}", log_escape(r.envelope.command), who(r.identity),
+                    log_escape(e.what()));
     } catch (const std::exception& e) {
-      ++counters_.dropped;
-      spdlog::warn("broker: dropped {} from {}: {}", r.envelope.command.substr(0, 32), who(r.identity), e.what());
+      refuse_malformed(peer, r.envelope, e.what());
     }
   }
   const auto t = steady::now();
@@ -101,31 +106,119 @@ void Broker::step(std::chrono::milliseconds max_wait) {
   }
 }
 
-void Broker::handle(const std::string& identity, const msg::Envelope& e) {
-  const json body = msg::parse_body(e);
-  if (auto it = workers_.find(identity); it != workers_.end()) it->second.last_seen = steady::now();
+void Broker::handle(const Peer& peer, const msg::Envelope& e) {
+  if (auto it = workers_.find(peer.identity); it != workers_.end()) it->second.last_seen = steady::now();
   const std::string& c = e.command;
-  if (c == P::kHello) on_hello(identity, body);
-  else if (c == P::kReady) on_ready(identity, body);
-  else if (c == P::kHeartbeat) on_heartbeat(identity, body);
-  else if (c == P::kCheckpoint) on_checkpoint(identity, body, *e.blob);
-  else if (c == P::kResult) on_result(identity, body);
-  else if (c == P::kFailed) on_failed(identity, body);
-  else if (c == P::kReleased) on_released(identity, body);
-  else throw msg::MessageError("unknown command \"" + c + "\" (not one a worker sends)");
+  if (!msg::is_worker_command(c))
+    throw msg::MessageError("unknown command \"" + c + "\" (not one a worker sends)");
+  const json body = msg::parse_body(e);
+  if (c == P::kHello) on_hello(peer, body);
+  else if (c == P::kReady) on_ready(peer, body);
+  else if (c == P::kHeartbeat) on_heartbeat(peer, body);
+  else if (c == P::kCheckpoint) on_checkpoint(peer, body, *e.blob);
+  else if (c == P::kResult) on_result(peer, body);
+  else if (c == P::kFailed) on_failed(peer, body);
+  else if (c == P::kReleased) on_released(peer, body);
+}
+
+void Broker::refuse_malformed(const Peer& peer, const msg::Envelope& e, const std::string& why) {
+  ++counters_.dropped;
+  spdlog::warn("broker: dropped {} from {}: {}", log_escape(e.command, 32), who(peer.identity), log_escape(why));
+  // An unknown command is not answered: there is no command to name, and
+  // answering garbage would turn the scheduler into an amplifier.
+  if (!msg::is_worker_command(e.command)) return;
+  std::optional<msg::JobRef> ref;
+  try {
+    ref = msg::job_ref_of(msg::parse_body(e));
+  } catch (const std::exception&) {
+    // The body itself is the problem (not JSON, too large, too deep).
+  }
+  if (e.command == P::kResult && ref) return invalid_result(peer, *ref, why);
+  nack(peer.identity, ref.value_or(msg::JobRef{}), e.command, why);
+}
+
+std::string Broker::authorize(const Peer& peer, const msg::JobRef& ref) {
+  const auto job = store_.job(ref.job_id);
+  // Unknown job or an older attempt: the store refuses it as stale, and
+  // nothing changes either way.
+  if (!job || job->attempt != ref.attempt) return "";
+  const auto b = store_.lease_binding(ref.job_id);
+  if (!b || b->attempt != ref.attempt) {
+    ++counters_.refused_foreign;
+    return "attempt " + std::to_string(ref.attempt) + " of job " + ref.job_id +
+           " has no lease binding (leased by an older scheduler); it will expire and be handed out again";
+  }
+  if (options_.curve && b->peer_key != peer.key) {
+    ++counters_.refused_foreign;
+    return "lease held by another CURVE key";
+  }
+  const auto h = holders_.find(ref.job_id);
+  if (h != holders_.end() && h->second == peer.identity) return "";
+  // Constant time in the token's content.
+  bool same = ref.token.size() == b->token.size() && !b->token.empty();
+  if (same) {
+    unsigned char diff = 0;
+    for (std::size_t k = 0; k < b->token.size(); ++k) diff |= static_cast<unsigned char>(ref.token[k] ^ b->token[k]);
+    same = diff == 0;
+  }
+  if (same) {
+    holders_[ref.job_id] = peer.identity;
+    spdlog::info("broker: job {} attempt {} reclaimed by {} with its lease token", ref.job_id, ref.attempt,
+                 who(peer.identity));
+    return "";
+  }
+  ++counters_.refused_foreign;
+  return ref.token.empty() ? "lease held by another connection (no lease_token)"
+                           : "lease held by another connection (wrong lease_token)";
+}
+
+void Broker::invalid_result(const Peer& peer, const msg::JobRef& ref, const std::string& why) {
+  if (const std::string no = authorize(peer, ref); !no.empty()) {
+    spdlog::warn("broker: refused result for job {} attempt {} from {}: {}", log_escape(ref.job_id), ref.attempt,
+                 who(peer.identity), no);
+    return nack(peer.identity, ref, P::kResult, no);
+  }
+  const auto job = store_.job(ref.job_id);
+  if (!job || job->state != JobState::running || job->attempt != ref.attempt) {
+    ++counters_.refused_stale;
+    return nack(peer.identity, ref, P::kResult,
+                "invalid result: " + why + (job ? std::string("; job is ") + to_string(job->state) : ""));
+  }
+  const int count = static_cast<int>(store_.job_events(ref.job_id, kInvalidResultEvent).size()) + 1;
+  store_.log_event(ref.job_id, kInvalidResultEvent, "attempt " + std::to_string(ref.attempt) + ": " + why);
+  ++counters_.invalid_results;
+  std::string outcome;
+  if (count >= kMaxInvalidResults) {
+    store_.fail(ref.job_id, ref.attempt,
+                "invalid result (" + std::to_string(count) + " invalid results): " + why);
+    outcome = "job failed after " + std::to_string(count) + " invalid results";
+  } else {
+    store_.release(ref.job_id, ref.attempt, "invalid result: " + why);
+    outcome = "job re-queued for another attempt (" + std::to_string(count) + " of " +
+              std::to_string(kMaxInvalidResults) + " invalid results)";
+    next_queue_look_ = steady::now();
+  }
+  spdlog::warn("broker: invalid result for job {} attempt {} from {}: {}; {}", ref.job_id, ref.attempt,
+               who(peer.identity), log_escape(why), outcome);
+  nack(peer.identity, ref, P::kResult, "invalid result: " + why + "; " + outcome);
 }
 
 std::string Broker::who(const std::string& identity) const {
   auto it = workers_.find(identity);
-  if (it != workers_.end()) return it->second.worker_id;
+  if (it != workers_.end()) return log_escape(it->second.worker_id, 128);
   return "connection " + wire::printable(identity);
 }
 
-void Broker::on_hello(const std::string& identity, const json& body) {
+void Broker::on_hello(const Peer& peer, const json& body) {
+  const std::string& identity = peer.identity;
   const msg::Hello h = msg::decode_hello(body);
   if (h.version != P::kVersion) {
-    throw msg::MessageError("hello.version: this scheduler speaks protocol " + std::to_string(P::kVersion) +
-                            " (got " + std::to_string(h.version) + ")");
+    const std::string why = "hello.version: this scheduler speaks protocol " + std::to_string(P::kVersion) +
+                            " (got " + std::to_string(h.version) + ")";
+    ++counters_.dropped;
+    spdlog::warn("broker: refused hello from {} ({}): {}", log_escape(h.worker_id, 128), wire::printable(identity),
+                 why);
+    return nack(identity, {}, P::kHello, why, {P::kVersion});
   }
   // A worker that reconnected (new socket, new identity) replaces its old
   // entry; its job keeps its lease, which is keyed by job and attempt.
@@ -139,13 +232,16 @@ void Broker::on_hello(const std::string& identity, const json& body) {
   }
   Worker& w = workers_[identity];
   w.identity = identity;
+  w.key = peer.key;
   w.worker_id = h.worker_id;
   w.cores = h.cores;
   w.last_seen = steady::now();
-  spdlog::info("broker: hello from worker {} on {} ({} cores)", h.worker_id, h.host, h.cores);
+  spdlog::info("broker: hello from worker {} on {} ({} cores)", log_escape(h.worker_id, 128), log_escape(h.host, 256),
+               h.cores);
 }
 
-void Broker::on_ready(const std::string& identity, const json& body) {
+void Broker::on_ready(const Peer& peer, const json& body) {
+  const std::string& identity = peer.identity;
   msg::decode_ready(body);
   auto it = workers_.find(identity);
   if (it == workers_.end()) throw msg::MessageError("ready before hello");
@@ -157,10 +253,16 @@ void Broker::on_ready(const std::string& identity, const json& body) {
   next_queue_look_ = steady::now();
 }
 
-void Broker::on_heartbeat(const std::string& identity, const json& body) {
+void Broker::on_heartbeat(const Peer& peer, const json& body) {
+  const std::string& identity = peer.identity;
   const msg::Heartbeat hb = msg::decode_heartbeat(body);
   ++counters_.heartbeats;
   if (!hb.job) return;
+  if (const std::string no = authorize(peer, *hb.job); !no.empty()) {
+    spdlog::warn("broker: refused heartbeat for job {} attempt {} from {}: {}", hb.job->job_id, hb.job->attempt,
+                 who(identity), no);
+    return nack(identity, *hb.job, P::kHeartbeat, no);
+  }
   JobProgress p;
   if (hb.progress) {
     p.phase = hb.progress->phase;
@@ -173,8 +275,30 @@ void Broker::on_heartbeat(const std::string& identity, const json& body) {
   if (!v) refuse(identity, *hb.job, P::kHeartbeat, v.reason);
 }
 
-void Broker::on_checkpoint(const std::string& identity, const json& body, const msg::Blob& blob) {
+void Broker::on_checkpoint(const Peer& peer, const json& body, const msg::Blob& blob) {
+  const std::string& identity = peer.identity;
   const msg::Checkpoint m = msg::decode_checkpoint(body);
+  if (const std::string no = authorize(peer, m.ref); !no.empty()) {
+    spdlog::warn("broker: refused checkpoint for job {} attempt {} from {}: {}", m.ref.job_id, m.ref.attempt,
+                 who(identity), no);
+    return nack(identity, m.ref, P::kCheckpoint, no);
+  }
+  // Validated on receipt against the spec as leased: a blob the worker could
+  // not resume from is refused now rather than found at the next lease.
+  if (const auto b = store_.lease_binding(m.ref.job_id); b && b->attempt == m.ref.attempt) {
+    std::string problem;
+    try {
+      problem = checkpoint_problem(job_from_json(json::parse(b->spec)), blob);
+    } catch (const std::exception& e) {
+      problem = std::string("leased spec unreadable: ") + e.what();
+    }
+    if (!problem.empty()) {
+      ++counters_.checkpoints_refused;
+      spdlog::warn("broker: refused checkpoint for job {} attempt {} from {}: {}", m.ref.job_id, m.ref.attempt,
+                   who(identity), log_escape(problem));
+      return nack(identity, m.ref, P::kCheckpoint, problem);
+    }
+  }
   // Stored (committed) before the ack leaves: an acked checkpoint survives a
   // scheduler crash.
   const Verdict v = store_.store_checkpoint(m.ref.job_id, m.ref.attempt, m.progress.strain, blob);
@@ -186,10 +310,29 @@ void Broker::on_checkpoint(const std::string& identity, const json& body, const 
   ack(identity, m.ref, P::kCheckpoint);
 }
 
-void Broker::on_result(const std::string& identity, const json& body) {
+void Broker::on_result(const Peer& peer, const json& body) {
+  const std::string& identity = peer.identity;
   msg::ResultMsg m = msg::decode_result(body);
   const auto job = store_.job(m.ref.job_id);
   if (!job) return refuse(identity, m.ref, P::kResult, "unknown job");
+  if (const std::string no = authorize(peer, m.ref); !no.empty()) {
+    spdlog::warn("broker: refused result for job {} attempt {} from {}: {}", m.ref.job_id, m.ref.attempt,
+                 who(identity), no);
+    return nack(identity, m.ref, P::kResult, no);
+  }
+  // The echo and the fields, against the lease as handed out. Checked for the
+  // live attempt only: a duplicate of a stored result is acked as before.
+  if (job->state == JobState::running && job->attempt == m.ref.attempt) {
+    if (const auto b = store_.lease_binding(m.ref.job_id); b && b->attempt == m.ref.attempt) {
+      json leased;
+      try {
+        leased = json::parse(b->spec);
+      } catch (const std::exception&) {
+      }
+      if (const std::string problem = result_problem(m.result, leased); !problem.empty())
+        return invalid_result(peer, m.ref, problem);
+    }
+  }
   const bool retry_job = m.result.contains("job") && wants_retry(m.result["job"]);
   std::optional<RetryRecord> retried;
   if (retry_job) retried = retry_record(store_, m.ref.job_id);
@@ -223,17 +366,29 @@ void Broker::on_result(const std::string& identity, const json& body) {
   ack(identity, m.ref, P::kResult);
 }
 
-void Broker::on_failed(const std::string& identity, const json& body) {
+void Broker::on_failed(const Peer& peer, const json& body) {
+  const std::string& identity = peer.identity;
   const msg::Failed m = msg::decode_failed(body);
+  if (const std::string no = authorize(peer, m.ref); !no.empty()) {
+    spdlog::warn("broker: refused failed for job {} attempt {} from {}: {}", m.ref.job_id, m.ref.attempt,
+                 who(identity), no);
+    return nack(identity, m.ref, P::kFailed, no);
+  }
   const Verdict v = store_.fail(m.ref.job_id, m.ref.attempt, m.reason);
   if (!v) return refuse(identity, m.ref, P::kFailed, v.reason);
   ++counters_.failed;
-  spdlog::warn("broker: job {} attempt {} failed: {}", m.ref.job_id, m.ref.attempt, m.reason);
+  spdlog::warn("broker: job {} attempt {} failed: {}", m.ref.job_id, m.ref.attempt, log_escape(m.reason));
   ack(identity, m.ref, P::kFailed);
 }
 
-void Broker::on_released(const std::string& identity, const json& body) {
+void Broker::on_released(const Peer& peer, const json& body) {
+  const std::string& identity = peer.identity;
   const msg::Released m = msg::decode_released(body);
+  if (const std::string no = authorize(peer, m.ref); !no.empty()) {
+    spdlog::warn("broker: refused released for job {} attempt {} from {}: {}", m.ref.job_id, m.ref.attempt,
+                 who(identity), no);
+    return nack(identity, m.ref, P::kReleased, no);
+  }
   const Verdict v = store_.release(m.ref.job_id, m.ref.attempt, "released by worker " + who(identity));
   if (!v) return refuse(identity, m.ref, P::kReleased, v.reason);
   ++counters_.released;
@@ -247,11 +402,11 @@ void Broker::refuse(const std::string& identity, const msg::JobRef& ref, const c
   const auto job = store_.job(ref.job_id);
   if (job && job->state == JobState::cancelled) {
     spdlog::info("broker: job {} is cancelled; telling {}", ref.job_id, who(identity));
-    reply(identity, msg::encode(msg::Cancel{ref, job->reason}));
+    reply(identity, msg::encode(msg::Cancel{{ref.job_id, ref.attempt, {}}, job->reason}));
     return;
   }
   spdlog::warn("broker: refused {} for job {} attempt {} from {}: {}", of, ref.job_id, ref.attempt,
-               who(identity), why);
+               who(identity), log_escape(why));
   nack(identity, ref, of, why);
 }
 
@@ -295,6 +450,30 @@ void Broker::dispatch() {
       store_.fail(lease->job_id, lease->attempt, std::string("stored spec invalid: ") + e.what());
       continue;
     }
+    // A stored checkpoint the worker could not resume from costs that
+    // checkpoint, not the job: it is discarded and the job starts afresh
+    // (the store keeps only the latest checkpoint of a job).
+    if (lease->checkpoint) {
+      if (const std::string problem = checkpoint_problem(job.spec, *lease->checkpoint); !problem.empty()) {
+        ++counters_.checkpoints_discarded;
+        spdlog::warn("broker: job {}: stored checkpoint at strain {} cannot be restored ({}); discarded, the job "
+                     "starts from the beginning",
+                     lease->job_id, lease->checkpoint_strain, problem);
+        store_.discard_checkpoint(lease->job_id, "cannot be restored (" + problem + "); the job starts afresh");
+        lease->checkpoint.reset();
+      }
+    }
+    // The lease belongs to this connection (and key); the token lets the
+    // same worker reclaim it from a new connection.
+    job.ref.token = msg::new_lease_token();
+    const Verdict bound = store_.bind_lease(
+        lease->job_id, lease->attempt,
+        LeaseBinding{lease->attempt, job.ref.token, it->second.key, job_to_json(job.spec).dump()});
+    if (!bound) {
+      spdlog::warn("broker: job {} attempt {}: {}; not handed out", lease->job_id, lease->attempt, bound.reason);
+      continue;
+    }
+    holders_[lease->job_id] = identity;
     const msg::Blob* blob = lease->checkpoint ? &*lease->checkpoint : nullptr;
     if (!wire::send(router_, msg::encode(job, blob), &identity)) {
       spdlog::warn("broker: worker {} vanished before job {} reached it; re-queued", it->second.worker_id,
@@ -355,8 +534,11 @@ void Broker::ack(const std::string& identity, const msg::JobRef& ref, const char
   reply(identity, msg::encode(msg::Ack{ref, of}));
 }
 
-void Broker::nack(const std::string& identity, const msg::JobRef& ref, const char* of, const std::string& why) {
-  reply(identity, msg::encode(msg::Nack{ref, of, why}));
+void Broker::nack(const std::string& identity, const msg::JobRef& ref, const std::string& of, const std::string& why,
+                  std::vector<int> versions) {
+  // Never echo a token back; keep the reason within the message bound.
+  msg::Nack n{{ref.job_id, ref.attempt, {}}, of, why.substr(0, 4000), std::move(versions)};
+  reply(identity, msg::encode(n));
 }
 
 }  // namespace rheo

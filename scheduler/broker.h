@@ -5,7 +5,15 @@
 // results before acknowledging them, sweeps expired leases back into the
 // queue, and refuses anything stale or malformed with a log line. All state
 // that matters lives in the Store; the broker's own tables (which worker is
-// connected, who waits) are rebuilt from hellos after a restart.
+// connected, who waits, which connection holds which lease) are rebuilt from
+// hellos and lease tokens after a restart.
+//
+// Trust (docs/protocol.md, "Who may act on a lease"): a lease belongs to the
+// connection that took it and, under CURVE, to its key. heartbeat,
+// checkpoint, result, failed and released from any other connection are
+// refused with a nack unless they carry the lease token handed out with the
+// job (a reconnected worker), and change nothing. Every message a worker
+// sends gets exactly one answer or the silence docs/protocol.md lists.
 
 #include <atomic>
 #include <chrono>
@@ -15,6 +23,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 #include <zmq.hpp>
@@ -49,6 +58,10 @@ struct BrokerCounters {
   std::int64_t retried = 0;
   std::int64_t expired = 0;
   std::int64_t refused_stale = 0;  // nacked: stale attempt, not running, ...
+  std::int64_t refused_foreign = 0;  // nacked: the lease belongs to another connection or key
+  std::int64_t invalid_results = 0;  // nacked and the job released / failed (lease_policy.h)
+  std::int64_t checkpoints_refused = 0;   // nacked on receipt: the blob does not check out
+  std::int64_t checkpoints_discarded = 0; // at lease time: the stored blob cannot be restored
   std::int64_t dropped = 0;        // malformed, invalid, oversized, unknown command
 };
 
@@ -76,29 +89,46 @@ class Broker {
  private:
   using steady = std::chrono::steady_clock;
 
+  // Who sent a message: its routing identity and, under CURVE, its key.
+  struct Peer {
+    std::string identity;
+    std::string key;
+  };
+
   struct Worker {
     std::string identity;   // routing id of its current connection
+    std::string key;        // CURVE public key of that connection ("" in plain text)
     std::string worker_id;  // from hello
     int cores = 1;
     steady::time_point last_seen;
     bool waiting = false;  // sent ready, has no job from us yet
   };
 
-  void handle(const std::string& identity, const msg::Envelope& e);
-  void on_hello(const std::string& identity, const nlohmann::json& body);
-  void on_ready(const std::string& identity, const nlohmann::json& body);
-  void on_heartbeat(const std::string& identity, const nlohmann::json& body);
-  void on_checkpoint(const std::string& identity, const nlohmann::json& body, const msg::Blob& blob);
-  void on_result(const std::string& identity, const nlohmann::json& body);
-  void on_failed(const std::string& identity, const nlohmann::json& body);
-  void on_released(const std::string& identity, const nlohmann::json& body);
+  void handle(const Peer& peer, const msg::Envelope& e);
+  void on_hello(const Peer& peer, const nlohmann::json& body);
+  void on_ready(const Peer& peer, const nlohmann::json& body);
+  void on_heartbeat(const Peer& peer, const nlohmann::json& body);
+  void on_checkpoint(const Peer& peer, const nlohmann::json& body, const msg::Blob& blob);
+  void on_result(const Peer& peer, const nlohmann::json& body);
+  void on_failed(const Peer& peer, const nlohmann::json& body);
+  void on_released(const Peer& peer, const nlohmann::json& body);
+  // A message that did not decode: a nack naming the reason (and the job,
+  // when the body names one), or silence for what is not a worker command.
+  void refuse_malformed(const Peer& peer, const msg::Envelope& e, const std::string& why);
+  // "" when `peer` may act on the lease (job, attempt), else why not. A
+  // message with the lease token rebinds the lease to its connection.
+  std::string authorize(const Peer& peer, const msg::JobRef& ref);
+  // The lease holder sent an invalid result: nack, and the job leaves
+  // running (lease_policy.h, kMaxInvalidResults).
+  void invalid_result(const Peer& peer, const msg::JobRef& ref, const std::string& why);
 
   void dispatch();
   void sweep_leases();
   void beat_and_purge();
   void reply(const std::string& identity, const msg::Envelope& e);
   void ack(const std::string& identity, const msg::JobRef& ref, const char* of);
-  void nack(const std::string& identity, const msg::JobRef& ref, const char* of, const std::string& why);
+  void nack(const std::string& identity, const msg::JobRef& ref, const std::string& of, const std::string& why,
+            std::vector<int> versions = {});
   // After a refused job message: cancel if the job was cancelled, else nack.
   void refuse(const std::string& identity, const msg::JobRef& ref, const char* of, const std::string& why);
   std::string who(const std::string& identity) const;
@@ -109,6 +139,7 @@ class Broker {
   zmq::socket_t router_;
   std::map<std::string, Worker> workers_;  // by routing identity
   std::deque<std::string> waiting_;         // identities, first come first served
+  std::map<std::string, std::string> holders_;  // job id -> identity holding its lease
   BrokerCounters counters_;
   steady::time_point next_sweep_, next_beat_, next_queue_look_;
   std::string warm_start_dir_;  // options_.warm_start_dir or its default

@@ -41,6 +41,15 @@ struct LeasePolicy {
 
 inline constexpr const char* kRetryEvent = "retry-halve-dt";
 
+// An invalid result from the lease holder (it fails schemas/result.schema.json,
+// its echo is not the leased spec, or its fields contradict each other,
+// scheduler/lease_checks.h) is answered with a nack and makes the job leave
+// `running`: it is recorded as an event of this kind and released for
+// another attempt (with its checkpoint), and the kMaxInvalidResults-th
+// invalid result of a job fails it for good with the validation reason.
+inline constexpr const char* kInvalidResultEvent = "invalid-result";
+inline constexpr int kMaxInvalidResults = 3;
+
 // Whether a result JSON for a job is to be retried rather than stored:
 // unstable, the spec asks for it, and it was not retried before.
 bool should_retry_halved_dt(const nlohmann::json& result, bool already_retried);

@@ -3,8 +3,13 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
 
 #include <atomic>
 #include <chrono>
@@ -45,26 +50,92 @@ std::string find_worker_binary(const std::string& configured) {
 
 namespace {
 
+constexpr const char* kRunDirPrefix = "rheosweep-run-";
+constexpr const char* kRunDirPid = "run.pid";  // the owning `run`, while it lives
+
+// Directories of earlier runs that died without cleaning up (kill -9): their
+// pid file names a process that no longer exists. A directory kept on
+// purpose ("all workers exited; logs in DIR") has no pid file and stays.
+void remove_stale_run_dirs(const fs::path& tmp) {
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(tmp, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(kRunDirPrefix, 0) != 0 || !entry.is_directory(ec)) continue;
+    std::ifstream in(entry.path() / kRunDirPid);
+    long pid = 0;
+    if (!(in >> pid) || pid <= 0) continue;
+    if (kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;
+    std::error_code rm;
+    fs::remove_all(entry.path(), rm);
+  }
+}
+
 // A private directory for the ipc socket and the workers' logs.
 struct RunDir {
   fs::path path;
   RunDir() {
-    std::string tmpl = (fs::temp_directory_path() / "rheosweep-run-XXXXXX").string();
-    if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory");
+    const fs::path tmp = fs::temp_directory_path();
+    remove_stale_run_dirs(tmp);
+    std::string tmpl = (tmp / (std::string(kRunDirPrefix) + "XXXXXX")).string();
+    if (!mkdtemp(tmpl.data())) throw std::runtime_error("cannot create a temporary directory in " + tmp.string());
     path = tmpl;
+    std::ofstream(path / kRunDirPid) << getpid() << "\n";
   }
   ~RunDir() {
     std::error_code ec;
     if (!keep) fs::remove_all(path, ec);
+    else fs::remove(path / kRunDirPid, ec);
   }
   bool keep = false;
 };
 
+// One embedded `run` per store: an exclusive flock on STORE.run-lock, held
+// for the life of the process (the kernel drops it when the process dies,
+// kill -9 included). The file holds the holder's pid for the message.
+class RunLock {
+ public:
+  explicit RunLock(const std::string& db) : path_(db + ".run-lock") {
+    fd_ = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      error_ = "--db " + db + ": cannot open the run lock " + path_ + ": " + std::strerror(errno);
+      return;
+    }
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      char buf[32] = {0};
+      const auto n = pread(fd_, buf, sizeof buf - 1, 0);
+      const std::string holder = n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("?");
+      error_ = "--db " + db + ": another `rheosweep run` (pid " + holder.substr(0, holder.find_first_of("\n")) +
+               ") is running on this store; wait for it to finish or stop it (Ctrl-C) first";
+      ::close(fd_);
+      fd_ = -1;
+      return;
+    }
+    const std::string pid = std::to_string(getpid()) + "\n";
+    if (ftruncate(fd_, 0) == 0) {
+      [[maybe_unused]] const auto w = pwrite(fd_, pid.data(), pid.size(), 0);
+    }
+  }
+  ~RunLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the flock
+  }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+  const std::string& error() const { return error_; }
+
+ private:
+  std::string path_, error_;
+  int fd_ = -1;
+};
+
 pid_t spawn_worker(const std::string& binary, const std::string& endpoint, const RunOptions& o, int k,
                    const fs::path& log) {
+  // --parent-pid: the worker dies with us (PR_SET_PDEATHSIG); and should
+  // that miss, --exit-on-silence ends it once the broker has been quiet for
+  // a while (it beats every second).
   std::vector<std::string> args = {binary, "--connect", endpoint, "--checkpoint-interval",
                                    std::to_string(o.checkpoint_interval_s), "--worker-id",
-                                   "run-" + std::to_string(getpid()) + "-" + std::to_string(k)};
+                                   "run-" + std::to_string(getpid()) + "-" + std::to_string(k), "--parent-pid",
+                                   std::to_string(getpid()), "--exit-on-silence", "20"};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -142,7 +213,19 @@ int run_embedded(const RunOptions& o) {
   }
   const int k = o.workers > 0 ? o.workers : std::max(1u, std::thread::hardware_concurrency());
 
-  RunDir dir;
+  RunLock lock(o.db);
+  if (!lock.error().empty()) {
+    std::cerr << lock.error() << "\n";
+    return 1;
+  }
+  std::optional<RunDir> run_dir;
+  try {
+    run_dir.emplace();
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return 1;
+  }
+  RunDir& dir = *run_dir;
   // The broker's log goes to a file: the terminal shows progress instead.
   auto previous_logger = spdlog::default_logger();
   auto file_logger = std::make_shared<spdlog::logger>(
@@ -185,39 +268,73 @@ int run_embedded(const RunOptions& o) {
   BrokerOptions bo;
   bo.bind = "ipc://" + (dir.path / "broker.ipc").string();
   bo.policy.lease_s = o.lease_s;
-  Store broker_store(o.db);
-  Broker broker(broker_store, ctx, bo);
-  std::atomic<bool> broker_stop{false};
-  std::thread broker_thread([&] { broker.run(broker_stop); });
-
-  std::vector<pid_t> pids;
-  for (int w = 0; w < k; ++w)
-    pids.push_back(spawn_worker(binary, broker.endpoint(), o, w, dir.path / ("worker-" + std::to_string(w) + ".log")));
-
-  ProgressView view(std::cout, o.tty ? *o.tty : isatty(STDOUT_FILENO) == 1);
-  int code = 0;
-  for (;;) {
-    const StatusReport rep = store->status(o.sweep, 50);
-    view.show(rep);
-    const auto left = rep.counts.at(JobState::queued) + rep.counts.at(JobState::running);
-    if (left == 0) break;
-    if (stop) {
-      code = 130;
-      break;
-    }
-    if (live_workers(pids) == 0) {
-      dir.keep = true;
-      std::cerr << "all workers exited; logs in " << dir.path.string() << "\n";
-      code = 1;
-      break;
-    }
-    std::this_thread::sleep_for(250ms);
+  std::optional<Store> broker_store;
+  std::optional<Broker> broker;
+  try {
+    broker_store.emplace(o.db);
+    broker.emplace(*broker_store, ctx, bo);
+  } catch (const std::exception& e) {
+    // A bind error (an ipc path too long for TMPDIR, ...) or a store that
+    // cannot be opened: nothing has started yet.
+    std::cerr << "rheosweep run: cannot start the broker on " << bo.bind << ": " << e.what() << "\n";
+    return 1;
   }
-  // Workers checkpoint and hand back their jobs while the broker listens.
-  stop_workers(pids, 15s);
-  broker_stop = true;
-  broker_thread.join();
-  view.finish(store->status(o.sweep, 50));
+  std::atomic<bool> broker_stop{false};
+  std::thread broker_thread([&] {
+    try {
+      broker->run(broker_stop);
+    } catch (const std::exception& e) {
+      spdlog::error("broker: stopped: {}", e.what());
+    }
+  });
+
+  // Whatever ends this scope (an exception included): the workers are
+  // stopped while the broker listens, then the broker thread is joined, so
+  // nothing is left running and std::terminate never runs.
+  std::vector<pid_t> pids;
+  struct Teardown {
+    std::vector<pid_t>& pids;
+    std::atomic<bool>& broker_stop;
+    std::thread& broker_thread;
+    ~Teardown() {
+      stop_workers(pids, 15s);
+      broker_stop = true;
+      if (broker_thread.joinable()) broker_thread.join();
+    }
+  };
+  int code = 0;
+  try {
+    Teardown teardown{pids, broker_stop, broker_thread};
+    for (int w = 0; w < k; ++w)
+      pids.push_back(
+          spawn_worker(binary, broker->endpoint(), o, w, dir.path / ("worker-" + std::to_string(w) + ".log")));
+
+    ProgressView view(std::cout, o.tty ? *o.tty : isatty(STDOUT_FILENO) == 1);
+    for (;;) {
+      const StatusReport rep = store->status(o.sweep, 50);
+      view.show(rep);
+      const auto left = rep.counts.at(JobState::queued) + rep.counts.at(JobState::running);
+      if (left == 0) break;
+      if (stop) {
+        code = 130;
+        break;
+      }
+      if (live_workers(pids) == 0) {
+        dir.keep = true;
+        std::cerr << "all workers exited; logs in " << dir.path.string() << "\n";
+        code = 1;
+        break;
+      }
+      std::this_thread::sleep_for(250ms);
+    }
+    // Workers checkpoint and hand back their jobs while the broker listens.
+    stop_workers(pids, 15s);
+    view.finish(store->status(o.sweep, 50));
+  } catch (const std::exception& e) {
+    // Teardown has stopped the workers and joined the broker by now.
+    std::cerr << "rheosweep run: " << e.what() << "; workers stopped, running jobs handed back\n";
+    return 1;
+  }
   if (code == 130) {
     std::cout << "interrupted: running jobs were checkpointed and handed back; run the same command to resume\n";
     return code;

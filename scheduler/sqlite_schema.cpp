@@ -121,6 +121,21 @@ ALTER TABLE sweeps ADD COLUMN warm_start INTEGER NOT NULL DEFAULT 0 CHECK (warm_
 -- A job's chain (same phi, higher rate) without scanning the table.
 CREATE INDEX jobs_by_phi ON jobs (phi, rate);
 )SQL"},
+      {5, "lease bindings: who may act on a lease", R"SQL(
+-- One row per job, for its latest lease (docs/protocol.md, "Who may act on a
+-- lease"): the attempt it was written for, the random lease token handed
+-- out with the job, the CURVE key of the connection that took it ('' in
+-- plain text), and the spec exactly as sent (canonical JSON, defaults
+-- filled in, after any retry or warm-start change), which a result's echo
+-- and a checkpoint's identity are checked against.
+CREATE TABLE leases (
+  job_id   TEXT PRIMARY KEY REFERENCES jobs(id),
+  attempt  INTEGER NOT NULL,
+  token    TEXT NOT NULL,
+  peer_key TEXT NOT NULL,
+  spec     TEXT NOT NULL
+);
+)SQL"},
   };
   return steps;
 }

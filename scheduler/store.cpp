@@ -290,6 +290,31 @@ Verdict Store::renew(const std::string& job_id, std::int64_t attempt, const JobP
   return Verdict::ok();
 }
 
+Verdict Store::bind_lease(const std::string& job_id, std::int64_t attempt, const LeaseBinding& b) {
+  Transaction tx(*db_);
+  if (auto why = staleness(live(*db_, job_id), job_id, attempt); !why.empty()) return Verdict::refused(why);
+  db_->prepare("INSERT OR REPLACE INTO leases (job_id, attempt, token, peer_key, spec) VALUES (?, ?, ?, ?, ?)")
+      .bind(1, job_id)
+      .bind(2, attempt)
+      .bind(3, b.token)
+      .bind(4, b.peer_key)
+      .bind(5, b.spec)
+      .run();
+  tx.commit();
+  return Verdict::ok();
+}
+
+bool Store::discard_checkpoint(const std::string& job_id, const std::string& why) {
+  const double t = now();
+  Transaction tx(*db_);
+  auto q = db_->prepare("DELETE FROM checkpoints WHERE job_id = ?");
+  q.bind(1, job_id).run();
+  const bool had = db_->changes() > 0;
+  if (had) add_event(*db_, t, job_id, "checkpoint-discarded", why);
+  tx.commit();
+  return had;
+}
+
 Verdict Store::store_checkpoint(const std::string& job_id, std::int64_t attempt, double strain, const Blob& blob) {
   if (!(std::isfinite(strain) && strain >= 0.0)) return Verdict::refused("checkpoint.strain: must be >= 0");
   if (blob.empty()) return Verdict::refused("checkpoint: empty blob");
@@ -573,6 +598,13 @@ std::optional<Store::Checkpoint> Store::checkpoint(const std::string& job_id) co
   q.bind(1, job_id);
   if (!q.step()) return std::nullopt;
   return Checkpoint{q.int64(0), q.real(1), q.blob(2)};
+}
+
+std::optional<LeaseBinding> Store::lease_binding(const std::string& job_id) const {
+  auto q = db_->prepare("SELECT attempt, token, peer_key, spec FROM leases WHERE job_id = ?");
+  q.bind(1, job_id);
+  if (!q.step()) return std::nullopt;
+  return LeaseBinding{q.int64(0), q.text(1), q.text(2), q.text(3)};
 }
 
 StatusReport Store::status(const std::optional<std::string>& sweep, std::size_t running_limit,

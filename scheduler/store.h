@@ -112,6 +112,15 @@ struct Lease {
   bool warm_start = false;    // a sweep the job belongs to asked for warm starts
 };
 
+// Who may act on a job's latest lease (bind_lease; docs/protocol.md, "Who
+// may act on a lease").
+struct LeaseBinding {
+  std::int64_t attempt = 0;  // the lease it was written for
+  std::string token;         // the lease token handed out with the job
+  std::string peer_key;      // CURVE public key (Z85) of the taker; "" in plain text
+  std::string spec;          // the spec as sent, canonical JSON text
+};
+
 // A queued job as lease_next offers it to the caller's hold-back test.
 struct QueuedJob {
   std::string job_id;
@@ -273,6 +282,15 @@ class Store {
   // -> queued, keeping the checkpoint.
   Verdict release(const std::string& job_id, std::int64_t attempt, const std::string& reason);
 
+  // Records who holds the running lease (job, attempt): its token, the
+  // taker's CURVE key and the spec as sent. Refused when stale.
+  Verdict bind_lease(const std::string& job_id, std::int64_t attempt, const LeaseBinding& binding);
+
+  // Drops the job's stored checkpoint (it cannot be restored: `why`), with an
+  // event "checkpoint-discarded"; the job then starts from the beginning.
+  // False when it had none.
+  bool discard_checkpoint(const std::string& job_id, const std::string& why);
+
   // Every running job whose lease deadline is before now goes back to queued,
   // keeping its checkpoint; its old attempt is stale from then on.
   std::vector<Requeued> expire_leases();
@@ -310,6 +328,8 @@ class Store {
     Blob blob;
   };
   std::optional<Checkpoint> checkpoint(const std::string& job_id) const;
+  // The binding of the job's latest lease; none before its first bind_lease.
+  std::optional<LeaseBinding> lease_binding(const std::string& job_id) const;
   StatusReport status(const std::optional<std::string>& sweep, std::size_t running_limit = 50,
                       double window_s = 3600.0) const;
   std::vector<ResultRow> results(const ResultFilter& filter) const;

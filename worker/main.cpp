@@ -40,6 +40,11 @@ int main(int argc, char** argv) {
   app.add_option("--key", connect.key_file, "CURVE: this worker's secret key file (PREFIX.key)");
   app.add_option("--worker-id", connect.worker_id, "name in the scheduler's log (default host-pid-random)");
   app.add_option("--spool", connect.spool_dir, "keep undelivered results in this directory");
+  double silence_exit = -1;
+  app.add_option("--exit-on-silence", silence_exit,
+                 "exit (code 1) when the scheduler has said nothing for this many seconds (default: never)");
+  app.add_option("--parent-pid", connect.parent_pid,
+                 "exit when this process dies (rheosweep run passes its own pid)");
 
   // analyze: microstructure groups on one XYZ file (worker/run/analyze_command.h).
   rheo::AnalyzeOptions analyze;
@@ -62,6 +67,7 @@ int main(int argc, char** argv) {
   if (*analyze_cmd) return rheo::analyze_command(analyze, std::cout, std::cerr);
   if (!connect.endpoint.empty()) {
     if (idle_exit >= 0) connect.idle_exit_s = idle_exit;
+    if (silence_exit >= 0) connect.silence_exit_s = silence_exit;
     return rheo::connect_command(connect);
   }
   std::cerr << "rheosweep-worker: give a subcommand (run, validate) or --connect ENDPOINT\n";

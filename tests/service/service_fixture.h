@@ -27,6 +27,7 @@
 #include "scheduler/store.h"
 #include "worker/process/wire.h"
 #include "worker/process/worker_process.h"
+#include "worker/run/runner_checkpoint.h"
 
 namespace rheo::test {
 
@@ -150,6 +151,7 @@ inline Result fake_result(const JobSpec& spec, Status status = Status::converged
   if (status == Status::unstable) r.reason = "overlap above max_overlap";
   r.strain = spec.run.strain_max;
   r.steps = 10;
+  r.target_met = status == Status::converged;  // as the runner sets it (docs/result.md)
   r.observables["sigma"] = {spec.phi * spec.rate, 1e-6, 10};
   r.job = spec;
   r.provenance = current_provenance();
@@ -158,6 +160,19 @@ inline Result fake_result(const JobSpec& spec, Status status = Status::converged
 
 inline nlohmann::json fake_result_json(const nlohmann::json& spec, Status status = Status::converged) {
   return result_to_json(fake_result(job_from_json(spec), status));
+}
+
+// A runner checkpoint the scheduler accepts for `spec` (checksum, magic,
+// version, job identity and counters check out; worker/run/runner_checkpoint.h)
+// without any physics: `tag` fills the engine part, so that tests can tell
+// two blobs apart.
+inline msg::Blob test_checkpoint(const nlohmann::json& spec, std::uint8_t tag) {
+  RunnerCheckpoint c;
+  c.counters.dt = 0.01;
+  c.counters.sample_spacing = 0.01;
+  c.counters.next_sample_step = 1;
+  c.engine = {tag, tag, tag};
+  return encode_checkpoint(job_from_json(spec), c);
 }
 
 // Polls `pred` until true or timeout.

@@ -45,7 +45,7 @@ TEST_CASE("a checkpoint is stored before its ack and a result is committed befor
   CHECK_FALSE(job.has_checkpoint);
   CHECK(job.spec.n == 64);
 
-  const msg::Blob blob = {1, 2, 3, 4, 5};
+  const msg::Blob blob = test_checkpoint(small_job(0.8, 0.01), 5);
   w.send(msg::encode(msg::Checkpoint{job.ref, msg::Progress{"transient", 0.02, 0.05, 5, std::nullopt, 0}}, blob));
   auto ack = w.expect(protocol::kAck);
   REQUIRE(ack);
@@ -81,8 +81,8 @@ TEST_CASE("messages from a stale attempt are refused and change nothing", "[serv
   auto e = first.expect(protocol::kJob);
   REQUIRE(e);
   const msg::Job old = decode_job(*e);
-  first.send(msg::encode(msg::Checkpoint{old.ref, msg::Progress{"transient", 0.01, 0.05, 2, std::nullopt, 0}},
-                         msg::Blob{9, 9, 9}));
+  const msg::Blob nine = test_checkpoint(small_job(0.8, 0.01), 9);
+  first.send(msg::encode(msg::Checkpoint{old.ref, msg::Progress{"transient", 0.01, 0.05, 2, std::nullopt, 0}}, nine));
   REQUIRE(first.expect(protocol::kAck));
 
   RawWorker second(broker.endpoint(), "second");
@@ -95,14 +95,14 @@ TEST_CASE("messages from a stale attempt are refused and change nothing", "[serv
   // The re-leased job resumes from the latest checkpoint, sent as a blob frame.
   CHECK(fresh.has_checkpoint);
   REQUIRE(e->blob);
-  CHECK(*e->blob == msg::Blob{9, 9, 9});
+  CHECK(*e->blob == nine);
 
   // The old attempt speaks up: heartbeat, checkpoint and result all refused.
   first.send(msg::encode(msg::Heartbeat{old.ref, msg::Progress{}}));
   auto n = first.expect(protocol::kNack);
   REQUIRE(n);
   CHECK(msg::decode_nack(msg::parse_body(*n)).of == "heartbeat");
-  first.send(msg::encode(msg::Checkpoint{old.ref, msg::Progress{}}, msg::Blob{6, 6}));
+  first.send(msg::encode(msg::Checkpoint{old.ref, msg::Progress{}}, test_checkpoint(small_job(0.8, 0.01), 6)));
   REQUIRE(first.expect(protocol::kNack));
   first.send(msg::encode(msg::ResultMsg{old.ref, fake_result_json(small_job(0.8, 0.01))}));
   n = first.expect(protocol::kNack);
@@ -113,7 +113,7 @@ TEST_CASE("messages from a stale attempt are refused and change nothing", "[serv
   CHECK(row->state == JobState::running);
   CHECK(row->attempt == fresh.ref.attempt);
   CHECK_FALSE(store.result_json(old.ref.job_id));
-  CHECK(store.checkpoint(old.ref.job_id)->blob == msg::Blob{9, 9, 9});
+  CHECK(store.checkpoint(old.ref.job_id)->blob == nine);
 }
 
 TEST_CASE("garbage, invalid and oversized messages are dropped with a log line; the broker keeps serving",
@@ -225,7 +225,7 @@ TEST_CASE("an unstable job with numerics.retry_halve_dt is retried once with dt 
   CHECK(job.spec.numerics.dt == 0.04);
   // The runner hands over its last good state before reporting the blow-up.
   w.send(msg::encode(msg::Checkpoint{job.ref, msg::Progress{"transient", 0.01, 0.05, 2, std::nullopt, 0}},
-                     msg::Blob{4, 4}));
+                     test_checkpoint(spec, 4)));
   REQUIRE(w.expect(protocol::kAck));
   w.send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(spec, Status::unstable)}));
   REQUIRE(w.expect(protocol::kAck));

@@ -14,8 +14,11 @@ namespace {
 
 // Stands in for run_job: "integrates" for `duration` in 10 ms steps,
 // reporting progress, checkpointing on the hooks' interval and when asked to
-// stop, and returns a valid result. The checkpoint blob encodes the step, so
-// a resumed run can be recognised.
+// stop, and returns a valid result. The checkpoint is a runner checkpoint the
+// scheduler accepts (test_checkpoint) whose engine part is the step, so a
+// resumed run can be recognised.
+int step_of(const JobSpec& spec, const Blob& checkpoint) { return decode_checkpoint(spec, checkpoint).engine.at(0); }
+
 struct FakeRunner {
   std::chrono::milliseconds duration{300};
   std::atomic<int> runs{0}, resumed{0};
@@ -26,14 +29,14 @@ struct FakeRunner {
       int step = 0;
       if (resume) {
         ++resumed;
-        step = (*resume)[0];
+        step = step_of(spec, *resume);
       }
       auto last_cp = std::chrono::steady_clock::now();
       const int steps = static_cast<int>(duration.count() / 10);
       for (; step < steps; ++step) {
         Progress p{Phase::transient, spec.run.strain_max * step / steps, spec.run.strain_max, step, -1.0, 0.0};
         if (hooks.should_stop && hooks.should_stop()) {
-          hooks.on_checkpoint(Blob{static_cast<std::uint8_t>(step)}, p);
+          hooks.on_checkpoint(test_checkpoint(job_to_json(spec), static_cast<std::uint8_t>(step)), p);
           Result r = fake_result(spec, Status::budget_exhausted);
           r.reason = "interrupted";
           return r;
@@ -41,7 +44,7 @@ struct FakeRunner {
         if (hooks.on_progress) hooks.on_progress(p);
         if (hooks.checkpoint_interval_s > 0 && std::chrono::steady_clock::now() - last_cp >
                                                     std::chrono::duration<double>(hooks.checkpoint_interval_s)) {
-          hooks.on_checkpoint(Blob{static_cast<std::uint8_t>(step)}, p);
+          hooks.on_checkpoint(test_checkpoint(job_to_json(spec), static_cast<std::uint8_t>(step)), p);
           last_cp = std::chrono::steady_clock::now();
         }
         std::this_thread::sleep_for(10ms);
@@ -125,7 +128,7 @@ TEST_CASE("a stop request checkpoints the running job, hands it back and exits; 
   CHECK(row->state == JobState::queued);  // handed back, not waiting for a lease to expire
   const auto cp = store.checkpoint(job_id);
   REQUIRE(cp);
-  const int stopped_at = cp->blob[0];
+  const int stopped_at = step_of(job_from_json(small_job(0.8, 0.01)), cp->blob);
   CHECK(stopped_at > 0);
 
   runner.duration = 500ms;

@@ -27,6 +27,14 @@ std::optional<std::variant<Received, Malformed>> receive(zmq::socket_t& socket, 
   ++k;
   Received r;
   r.identity = identity;
+  if (router) {
+    // Set by the ZAP handler (scheduler/curve_auth.cpp) for a CURVE peer;
+    // absent in plain text, where gets() throws.
+    try {
+      if (const char* user = frames[0].gets("User-Id")) r.peer_key = user;
+    } catch (const zmq::error_t&) {
+    }
+  }
   r.envelope.command = frames[k].to_string();
   if (r.envelope.command.size() > 32) return Malformed{identity, "command frame longer than 32 bytes"};
   ++k;

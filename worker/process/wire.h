@@ -17,6 +17,7 @@ namespace rheo::wire {
 
 struct Received {
   std::string identity;  // ROUTER side only
+  std::string peer_key;  // ROUTER side under CURVE: the peer's public key (Z85, the ZAP User-Id); else ""
   msg::Envelope envelope;
 };
 

@@ -10,12 +10,14 @@
 #include <thread>
 
 #include <sys/eventfd.h>
+#include <sys/prctl.h>
 #include <unistd.h>
 
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 #include <zmq.hpp>
 
+#include "common/log_escape.h"
 #include "common/protocol.h"
 #include "common/result_json.h"
 #include "worker/process/curve_keys.h"
@@ -104,6 +106,8 @@ class Session {
       sock_->set(zmq::sockopt::curve_secretkey, secret_key_);
     }
     sock_->connect(opt_.endpoint);
+    if (!ever_connected_) last_heard_any_ = steady::now();
+    ever_connected_ = true;
     last_heard_ = steady::now();
     next_beat_ = last_heard_;
     waiting_ = false;
@@ -117,6 +121,12 @@ class Session {
 
   void check_liveness() {
     const auto now = steady::now();
+    if (opt_.silence_exit_s && !fatal_ &&
+        now - last_heard_any_ > std::chrono::milliseconds(static_cast<long>(*opt_.silence_exit_s * 1000))) {
+      spdlog::error("worker {}: scheduler silent for {} s; exiting", worker_id_, *opt_.silence_exit_s);
+      fatal_ = 1;
+      return;
+    }
     if (!sock_) {
       if (now >= reconnect_at_) connect();
       return;
@@ -148,13 +158,13 @@ class Session {
         spdlog::warn("worker {}: dropped message from scheduler: {}", worker_id_, bad->reason);
         continue;
       }
-      last_heard_ = steady::now();
+      last_heard_ = last_heard_any_ = steady::now();
       backoff_ = P::kReconnectInitial;
       try {
         handle(std::get<wire::Received>(*got).envelope);
       } catch (const std::exception& e) {
-        spdlog::warn("worker {}: dropped {}: {}", worker_id_, std::get<wire::Received>(*got).envelope.command,
-                     e.what());
+        spdlog::warn("worker {}: dropped {}: {}", worker_id_,
+                     log_escape(std::get<wire::Received>(*got).envelope.command, 32), log_escape(e.what()));
       }
     }
   }
@@ -166,13 +176,27 @@ class Session {
     if (e.command == P::kAck) return on_ack(msg::decode_ack(body));
     if (e.command == P::kNack) {
       const auto n = msg::decode_nack(body);
+      if (n.of == P::kHello) {
+        std::string versions;
+        for (const int v : n.versions) versions += (versions.empty() ? "" : ", ") + std::to_string(v);
+        spdlog::error("worker {}: the scheduler refused this worker's protocol version {}: {} (it speaks {}); "
+                      "exiting",
+                      worker_id_, P::kVersion, log_escape(n.reason), versions.empty() ? "?" : versions);
+        fatal_ = 3;
+        return;
+      }
+      if (n.ref.job_id.empty()) {
+        spdlog::warn("worker {}: scheduler refused {}: {}", worker_id_, n.of, log_escape(n.reason));
+        if (n.of == P::kReady) waiting_ = false;
+        return;
+      }
       spdlog::warn("worker {}: scheduler refused {} for job {} attempt {}: {}", worker_id_, n.of, n.ref.job_id,
-                   n.ref.attempt, n.reason);
+                   n.ref.attempt, log_escape(n.reason));
       return abandon(n.ref);
     }
     if (e.command == P::kCancel) {
       const auto c = msg::decode_cancel(body);
-      spdlog::info("worker {}: job {} cancelled: {}", worker_id_, c.ref.job_id, c.reason);
+      spdlog::info("worker {}: job {} cancelled: {}", worker_id_, c.ref.job_id, log_escape(c.reason));
       return abandon(c.ref);
     }
     throw msg::MessageError("unexpected command \"" + e.command + "\"");
@@ -198,14 +222,14 @@ class Session {
     progress_.reset();
     spdlog::info("worker {}: job {} attempt {} (phi {}, rate {}){}{}", worker_id_, j.ref.job_id, j.ref.attempt,
                  j.spec.phi, j.spec.rate, blob ? ", resuming from checkpoint" : "",
-                 j.note.empty() ? "" : ", " + j.note);
+                 j.note.empty() ? "" : ", " + log_escape(j.note));
     job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s,
                                        wake_fd_);
   }
 
   void on_ack(const msg::Ack& a) {
     if (outbox_.empty() || !same(outbox_.front().ref, a.ref) || outbox_.front().of != a.of) return;
-    if (!outbox_.front().spool_path.empty()) fs::remove(outbox_.front().spool_path);
+    unspool(outbox_.front().spool_path);
     outbox_.pop_front();
     if (a.of != P::kCheckpoint) {
       spdlog::info("worker {}: {} of job {} attempt {} acknowledged", worker_id_, a.of, a.ref.job_id, a.ref.attempt);
@@ -217,7 +241,7 @@ class Session {
   void abandon(const msg::JobRef& ref) {
     for (auto it = outbox_.begin(); it != outbox_.end();) {
       if (same(it->ref, ref)) {
-        if (!it->spool_path.empty()) fs::remove(it->spool_path);
+        unspool(it->spool_path);
         it = outbox_.erase(it);
       } else {
         ++it;
@@ -280,19 +304,61 @@ class Session {
   void enqueue(msg::Envelope e, const msg::JobRef& ref, const char* of, bool spool = false) {
     Pending p{std::move(e), ref, of, false, {}, {}};
     if (spool && !opt_.spool_dir.empty()) {
-      p.spool_path = (fs::path(opt_.spool_dir) / (ref.job_id + "." + std::to_string(ref.attempt) + ".result.json"))
-                         .string();
-      std::ofstream(p.spool_path + ".tmp") << p.envelope.body;
-      fs::rename(p.spool_path + ".tmp", p.spool_path);
+      const std::string path =
+          (fs::path(opt_.spool_dir) / (ref.job_id + "." + std::to_string(ref.attempt) + ".result.json")).string();
+      if (const std::string why = spool_write(path, p.envelope.body); why.empty()) {
+        p.spool_path = path;
+      } else {
+        // Best effort: the result is still delivered from memory.
+        spdlog::warn("worker {}: cannot spool the result of job {} to {}: {}; delivering it from memory only",
+                     worker_id_, ref.job_id, path, why);
+      }
     }
     outbox_.push_back(std::move(p));
+  }
+
+  // Writes `body` to `path` through a temporary file and a rename; "" on
+  // success, else why not (nothing left behind).
+  static std::string spool_write(const std::string& path, const std::string& body) {
+    const std::string tmp = path + ".tmp";
+    std::string why;
+    {
+      std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+      if (!out) why = "cannot open " + tmp + " for writing";
+      else if (!(out << body) || !out.flush()) why = "write to " + tmp + " failed";
+      out.close();
+      if (why.empty() && out.fail()) why = "closing " + tmp + " failed";
+    }
+    std::error_code ec;
+    if (why.empty()) {
+      fs::rename(tmp, path, ec);
+      if (ec) why = "rename to " + path + ": " + ec.message();
+    }
+    if (!why.empty()) {
+      std::error_code ignore;
+      if (fs::is_regular_file(tmp, ignore)) fs::remove(tmp, ignore);
+    }
+    return why;
+  }
+
+  void unspool(const std::string& path) {
+    if (path.empty()) return;
+    std::error_code ec;
+    fs::remove(path, ec);
+    if (ec) spdlog::warn("worker {}: cannot remove spool file {}: {}", worker_id_, path, ec.message());
   }
 
   // Results that a previous run of this worker could not deliver.
   void load_spool() {
     if (opt_.spool_dir.empty()) return;
-    fs::create_directories(opt_.spool_dir);
-    for (const auto& entry : fs::directory_iterator(opt_.spool_dir)) {
+    std::error_code ec;
+    fs::create_directories(opt_.spool_dir, ec);
+    if (ec) {
+      spdlog::warn("worker {}: spool directory {}: {}; results will not be spooled", worker_id_, opt_.spool_dir,
+                   ec.message());
+      return;
+    }
+    for (const auto& entry : fs::directory_iterator(opt_.spool_dir, ec)) {
       const std::string path = entry.path().string();
       if (path.size() < 12 || path.substr(path.size() - 12) != ".result.json") continue;
       std::ifstream in(path);
@@ -305,7 +371,7 @@ class Session {
         spdlog::info("worker {}: delivering spooled result of job {} attempt {}", worker_id_, m.ref.job_id,
                      m.ref.attempt);
       } catch (const std::exception& ex) {
-        spdlog::warn("worker {}: ignoring spool file {}: {}", worker_id_, path, ex.what());
+        spdlog::warn("worker {}: ignoring spool file {}: {}", worker_id_, path, log_escape(ex.what()));
       }
     }
   }
@@ -345,6 +411,7 @@ class Session {
   }
 
   std::optional<int> maybe_exit() {
+    if (fatal_) return fatal_;
     const auto now = steady::now();
     const bool idle = !job_ && !current_ && outbox_.empty();
     if (stop_ && !stopping_) {
@@ -381,7 +448,7 @@ class Session {
   std::unique_ptr<zmq::socket_t> sock_;
   int wake_fd_;
   std::string worker_id_, server_key_, public_key_, secret_key_;
-  steady::time_point last_heard_, next_beat_, reconnect_at_, idle_since_, stop_deadline_, linger_until_;
+  steady::time_point last_heard_, last_heard_any_, next_beat_, reconnect_at_, idle_since_, stop_deadline_, linger_until_;
   std::chrono::milliseconds backoff_ = P::kReconnectInitial;
   bool waiting_ = false, stopping_ = false, discard_ = false;
   std::unique_ptr<JobThread> job_;
@@ -389,6 +456,8 @@ class Session {
   std::optional<msg::Progress> progress_;
   std::deque<Pending> outbox_;
   int jobs_done_ = 0;
+  bool ever_connected_ = false;
+  std::optional<int> fatal_;  // exit now with this code
 };
 
 }  // namespace
@@ -406,6 +475,15 @@ int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobE
     spdlog::error("--checkpoint-interval: must be > 0 seconds (got {})", options.checkpoint_interval_s);
     return 2;
   }
+  if (options.parent_pid > 0) {
+    // SIGTERM when the parent dies: the worker stops as on Ctrl-C. A parent
+    // already gone before prctl took effect is caught by getppid().
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != options.parent_pid) {
+      spdlog::error("--parent-pid {}: that process is gone; exiting", options.parent_pid);
+      return 1;
+    }
+  }
   try {
     Session s(options, stop, std::move(executor));
     return s.run();
@@ -415,6 +493,11 @@ int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobE
   } catch (const zmq::error_t& e) {
     spdlog::error("--connect {}: {}", options.endpoint, e.what());
     return 2;
+  } catch (const std::exception& e) {
+    // Nothing may end the worker with std::terminate: a pending result is
+    // lost anyway, but the exit is clean and says why.
+    spdlog::error("worker: {}", log_escape(e.what()));
+    return 1;
   }
 }
 

@@ -17,6 +17,12 @@
 // - Stop request (SIGTERM, SIGINT): the running job checkpoints, the
 //   checkpoint is delivered, the job is handed back ("released"), then exit.
 // - idle_exit_s: exit after waiting that long with no job to run.
+// - The lease token of the job (docs/protocol.md) is echoed in every message
+//   about it, so a result survives a reconnect or a scheduler restart.
+// - nack of hello (unsupported protocol version): log the versions the
+//   scheduler speaks and exit with code 3.
+// - The spool is best effort: a write that fails (disk full) is logged and
+//   the result is still delivered from memory.
 
 #include <atomic>
 #include <functional>
@@ -39,14 +45,24 @@ struct WorkerOptions {
   std::string spool_dir;               // optional: pending results survive a worker restart
   int max_jobs = 0;                    // exit after this many jobs (0: no limit)
   double shutdown_grace_s = 10.0;      // on stop, wait at most this long for acks
+  // Exit (code 1) once the scheduler has sent nothing, heartbeats included,
+  // for this long, across reconnects: a worker whose scheduler is gone for
+  // good does not retry for ever.
+  std::optional<double> silence_exit_s;
+  // > 0: the process that spawned this worker (`rheosweep run`). Its death
+  // sends this worker SIGTERM (PR_SET_PDEATHSIG): it stops as on a signal.
+  int parent_pid = 0;
 };
 
 // The job runner, a seam for tests; run_job by default.
 using JobExecutor = std::function<Result(const JobSpec&, const RunHooks&, const Blob*)>;
 
 // Runs until stop (then hands back a running job), idle exit or max_jobs.
-// Returns the process exit code: 0 on a clean exit, 2 on bad options (with a
-// one-line reason logged).
+// Returns the process exit code: 0 on a clean exit, 1 when the scheduler
+// stayed silent past silence_exit_s, the parent died before the start, or an
+// unexpected error ended the worker (logged), 2 on bad options (with a
+// one-line reason logged), 3 when the scheduler speaks another protocol
+// version.
 int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobExecutor executor = run_job);
 
 // SIGTERM and SIGINT set the returned flag (async-signal-safe).

@@ -1,0 +1,77 @@
+#include "scheduler/lease_checks.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+
+#include "common/job_json.h"
+#include "worker/run/runner_checkpoint.h"
+
+namespace rheo {
+
+using nlohmann::json;
+
+namespace {
+
+// The first dotted path where two canonical jobs differ.
+std::string first_difference(const json& a, const json& b, const std::string& path) {
+  const auto name = [&](const std::string& k) { return path.empty() ? k : path + "." + k; };
+  if (a.is_object() && b.is_object()) {
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      const auto jt = b.find(it.key());
+      if (jt == b.end()) return name(it.key());
+      if (auto d = first_difference(*it, *jt, name(it.key())); !d.empty()) return d;
+    }
+    for (auto jt = b.begin(); jt != b.end(); ++jt)
+      if (!a.contains(jt.key())) return name(jt.key());
+    return "";
+  }
+  return a == b ? "" : (path.empty() ? std::string("(whole job)") : path);
+}
+
+}  // namespace
+
+std::string checkpoint_problem(const JobSpec& leased, const std::vector<std::uint8_t>& blob) {
+  try {
+    (void)decode_checkpoint(leased, blob);
+    return "";
+  } catch (const std::exception& e) {
+    return e.what();
+  }
+}
+
+std::string result_problem(const json& result, const json& leased_spec) {
+  const auto echo = result.find("job");
+  if (echo == result.end()) return "result.job: required (the job as run)";
+  json mine, theirs;
+  try {
+    mine = job_to_json(job_from_json(leased_spec));
+  } catch (const std::exception& e) {
+    return std::string("leased spec unreadable: ") + e.what();
+  }
+  try {
+    theirs = job_to_json(job_from_json(*echo));
+  } catch (const std::exception& e) {
+    return std::string("result.job: ") + e.what();
+  }
+  if (mine != theirs)
+    return "result.job: differs from the leased spec at " + first_difference(mine, theirs, "");
+  const std::string status = result.value("status", "");
+  const bool target_met = result.value("target_met", false);
+  if (target_met != (status == "converged"))
+    return "result.target_met: " + std::string(target_met ? "true" : "false") + " contradicts status " + status +
+           " (true exactly when converged)";
+  const double strain = result.value("strain", 0.0);
+  const double budget = mine["run"]["strain_max"].get<double>();
+  const double rate = mine["rate"].get<double>();
+  const double step = (rate > 0.0 ? rate : 1.0) * mine["numerics"]["dt"].get<double>();
+  if (!(strain <= budget + step + 1e-9 * budget)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "result.strain: %.12g exceeds the budget run.strain_max %.12g", strain, budget);
+    return buf;
+  }
+  return "";
+}
+
+}  // namespace rheo
