@@ -12,27 +12,11 @@ import json
 import os
 import sys
 
-from jsonschema import Draft202012Validator
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "pylib"))
+from message_validator import load, make_validator  # noqa: E402
 
 src = sys.argv[1]
-
-
-def load(path):
-    with open(path) as f:
-        return json.load(f)
-
-
-schemas = {name: load(os.path.join(src, "schemas", name + ".schema.json")) for name in ("messages", "job", "result")}
-for s in schemas.values():
-    Draft202012Validator.check_schema(s)
-try:
-    from referencing import Registry, Resource
-    registry = Registry().with_resources([(s["$id"], Resource.from_contents(s)) for s in schemas.values()])
-    validator = Draft202012Validator(schemas["messages"], registry=registry)
-except ImportError:  # jsonschema < 4.18 (Debian 12 ships 4.10)
-    from jsonschema import RefResolver
-    resolver = RefResolver.from_schema(schemas["messages"], store={s["$id"]: s for s in schemas.values()})
-    validator = Draft202012Validator(schemas["messages"], resolver=resolver)
+validator = make_validator(src)
 
 failures = []
 counts = {}
