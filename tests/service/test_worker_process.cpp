@@ -210,3 +210,26 @@ TEST_CASE("with a spool directory an undelivered result survives the worker's re
   CHECK(runner.runs == 1);  // delivered from the spool, not run again
   CHECK(std::filesystem::is_empty(dir / "spool"));
 }
+
+TEST_CASE("a spool that cannot be written is logged and the result still delivered", "[service][worker]") {
+  // The spool write fails (here: a directory sits where the file goes, as a
+  // full disk would fail the write). Before, the unchecked write and the
+  // throwing rename ended the worker with std::terminate, result undelivered.
+  LogCapture log;
+  TempDir dir;
+  Store store(dir / "s.db");
+  store.submit("s", {small_job(0.8, 0.01)});
+  const std::string job_id = store.results({})[0].job_id;
+  fs::create_directories(dir.path / "spool" / (job_id + ".1.result.json") / "occupied");
+  BrokerThread broker(dir / "s.db", broker_options(dir));
+  FakeRunner runner;
+  runner.duration = 200ms;
+  WorkerOptions o = worker_options(broker.endpoint());
+  o.spool_dir = dir / "spool";
+  WorkerThread w(o, runner.executor());
+  w.join();
+  CHECK(w.exit_code == 0);
+  CHECK(store.job(job_id)->state == JobState::done);
+  CHECK(log.contains("cannot spool the result of job " + job_id));
+  CHECK_FALSE(fs::exists(dir.path / "spool" / (job_id + ".1.result.json.tmp")));
+}
