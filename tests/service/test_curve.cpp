@@ -73,3 +73,47 @@ TEST_CASE("over CURVE an authorised worker gets a job and an unauthorised one ge
   CHECK(store.job(msg::decode_job(msg::parse_body(*e)).ref.job_id)->worker == "good");
   CHECK(log.contains("accepted worker key " + curve::public_from_secret(good_secret)));
 }
+
+TEST_CASE("under CURVE a lease is bound to the key that took it: its token does not help another key",
+          "[service][curve]") {
+  TempDir dir;
+  const auto server = write_keypair(dir / "server");
+  const auto one = write_keypair(dir / "one");
+  const auto two = write_keypair(dir / "two");
+  std::filesystem::create_directory(dir / "authorized");
+  std::filesystem::copy_file(one.public_file, dir / "authorized/one.pub");
+  std::filesystem::copy_file(two.public_file, dir / "authorized/two.pub");
+  Store store(dir / "s.db");
+  store.submit("s", {small_job(0.8, 0.01)});
+  BrokerOptions o;
+  o.bind = "tcp://127.0.0.1:*";
+  o.curve = CurveServerConfig{server.secret_file, dir / "authorized"};
+  BrokerThread broker(dir / "s.db", o);
+  const std::string server_pub = curve::read_key_file(server.public_file);
+  const auto dial = [&](const std::string& id, const KeygenPaths& k) {
+    const std::string secret = curve::read_key_file(k.secret_file);
+    return std::make_unique<RawWorker>(broker.endpoint(), id, server_pub, curve::public_from_secret(secret), secret);
+  };
+
+  auto holder = dial("one", one);
+  holder->hello_ready();
+  auto e = holder->expect(protocol::kJob);
+  REQUIRE(e);
+  const msg::Job job = msg::decode_job(msg::parse_body(*e));
+  const double deadline = store.job(job.ref.job_id)->lease_deadline;
+  // Another authorised key, even with the lease token (leaked, say), is refused.
+  auto other = dial("two", two);
+  other->send(msg::encode(msg::Heartbeat{job.ref, msg::Progress{}}));
+  auto n = other->expect(protocol::kNack);
+  REQUIRE(n);
+  CHECK(msg::decode_nack(msg::parse_body(*n)).reason == "lease held by another CURVE key");
+  other->send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(small_job(0.8, 0.01))}));
+  REQUIRE(other->expect(protocol::kNack));
+  CHECK(store.job(job.ref.job_id)->state == JobState::running);
+  CHECK(store.job(job.ref.job_id)->lease_deadline == deadline);
+  // The same key on a new connection, with the token, reclaims it.
+  auto again = dial("one", one);
+  again->send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(small_job(0.8, 0.01))}));
+  REQUIRE(again->expect(protocol::kAck));
+  CHECK(store.job(job.ref.job_id)->state == JobState::done);
+}

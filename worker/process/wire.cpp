@@ -29,9 +29,10 @@ std::optional<std::variant<Received, Malformed>> receive(zmq::socket_t& socket, 
   r.identity = identity;
   if (router) {
     // Set by the ZAP handler (scheduler/curve_auth.cpp) for a CURVE peer;
-    // absent in plain text, where gets() throws.
+    // absent in plain text, where gets() throws. Read from a frame that came
+    // off the wire (the identity frame is made by the ROUTER itself).
     try {
-      if (const char* user = frames[0].gets("User-Id")) r.peer_key = user;
+      if (const char* user = frames.back().gets("User-Id")) r.peer_key = user;
     } catch (const zmq::error_t&) {
     }
   }
