@@ -141,7 +141,11 @@ void put_ref(json& j, const JobRef& r, bool with_token) {
   if (with_token && !r.token.empty()) j["lease_token"] = r.token;
 }
 
-Envelope envelope(const char* command, const json& body) { return Envelope{command, body.dump(), std::nullopt}; }
+// Invalid UTF-8 (a reason that quotes a peer's bytes, cut mid-character) is
+// replaced rather than thrown on: an answer must always be encodable.
+Envelope envelope(const char* command, const json& body) {
+  return Envelope{command, body.dump(-1, ' ', false, json::error_handler_t::replace), std::nullopt};
+}
 
 // Deepest nesting of arrays and objects in JSON text, strings skipped. The
 // parser, dump() and the destructor of nlohmann::json recurse per level, so

@@ -281,6 +281,9 @@ try:
     check(is_nack(m, "hello", "printable"), "5. hello with a newline in worker_id refused")
     m = answer(h, "hello", {"worker_id": "evil", "version": 1, "cores": 1, "host": "\x1b[31mred"})
     check(is_nack(m, "hello", "printable"), "5. hello with an ANSI escape in host refused")
+    # A reason quoting the peer's bytes, cut inside a UTF-8 character, is still answered.
+    m = answer(h, "hello", {"worker_id": "\u20ac" * 60, "version": 1, "cores": 1})
+    check(is_nack(m, "hello", "at most 128 characters"), "5. hello with a long multibyte worker_id answered")
     job6b, _ = g.take_job("holder-g")
     m = answer(g, "failed", {**ref(job6b), "reason": "boom\n" + forged + "\x1b[2J"})
     check(m is not None and m[0] == "ack", "5. failed with a forged line acked")
