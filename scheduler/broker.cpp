@@ -72,10 +72,11 @@ void Broker::step(std::chrono::milliseconds max_wait) {
     }
     const auto& r = std::get<wire::Received>(*got);
     const Peer peer{r.identity, r.peer_key};
+    std::optional<std::string> invalid;  // why the message was refused
     try {
       handle(peer, r.envelope);
     } catch (const msg::MessageError& e) {
-      refuse_malformed(peer, r.envelope, e.what());
+      invalid = e.what();
     } catch (const StoreError& e) {
       // The store failed (locked past its busy timeout, disk full): nothing
       // was committed and nothing is answered, so the worker resends what
@@ -84,7 +85,15 @@ void Broker::step(std::chrono::milliseconds max_wait) {
       spdlog::error("broker: store error on {} from {}: {}", log_escape(r.envelope.command), who(r.identity),
                     log_escape(e.what()));
     } catch (const std::exception& e) {
-      refuse_malformed(peer, r.envelope, e.what());
+      invalid = e.what();
+    }
+    if (!invalid) continue;
+    try {
+      refuse_malformed(peer, r.envelope, *invalid);
+    } catch (const std::exception& e) {
+      // The refusal itself needed the store and it failed: no answer, as above.
+      spdlog::error("broker: store error while refusing {} from {}: {}", log_escape(r.envelope.command, 32),
+                    who(r.identity), log_escape(e.what()));
     }
   }
   const auto t = steady::now();
@@ -433,7 +442,7 @@ void Broker::dispatch() {
     waiting_.pop_front();
     it->second.waiting = false;
     msg::Job job;
-    job.ref = {lease->job_id, lease->attempt};
+    job.ref = {lease->job_id, lease->attempt, {}};
     job.lease_s = options_.policy.lease_s;
     json spec = lease->spec;
     // A retried job keeps its checkpoint (lease_policy.h): the runner

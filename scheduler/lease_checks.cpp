@@ -62,6 +62,13 @@ std::string result_problem(const json& result, const json& leased_spec) {
   if (target_met != (status == "converged"))
     return "result.target_met: " + std::string(target_met ? "true" : "false") + " contradicts status " + status +
            " (true exactly when converged)";
+  // A job started from a configuration file (a warm start, or the user's
+  // init.from_file) reports the simulation's strain, which begins at the
+  // file's; the scheduler does not read the file, so only a job prepared
+  // from scratch has its strain bounded here.
+  const auto init = mine.find("init");
+  const bool from_file = init != mine.end() && init->is_object() && !init->value("from_file", std::string()).empty();
+  if (from_file) return "";
   const double strain = result.value("strain", 0.0);
   const double budget = mine["run"]["strain_max"].get<double>();
   const double rate = mine["rate"].get<double>();

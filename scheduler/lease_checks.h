@@ -24,7 +24,9 @@ std::string checkpoint_problem(const JobSpec& leased, const std::vector<std::uin
 // job must be the leased spec (both canonicalised: parsed and written back
 // with defaults filled in), `target_met` must be true exactly when the status
 // is converged, and its strain must be within the budget (run.strain_max,
-// plus one step of strain: the runner stops at the first step past it).
+// plus one step of strain: the runner stops at the first step past it) for
+// a job prepared from scratch (one started from init.from_file counts its
+// strain from the file's).
 std::string result_problem(const nlohmann::json& result, const nlohmann::json& leased_spec);
 
 }  // namespace rheo
