@@ -21,13 +21,7 @@ mkdir -p "$TMPDIR"
 grid=(--sweep life --phi 0.8 --rate 0.01 --set n=64 --set seed=3 --set run.strain_max=1000
       --set run.strain_transient_min=1 --set run.rel_error=1e-6)
 workers_of() {  # pids of live rheosweep-worker processes spawned by run pid $1
-  local p exe
-  exe=$(readlink -f "$worker")
-  for p in /proc/[0-9]*; do
-    [[ $(readlink "$p/exe" 2>/dev/null) == "$exe" ]] || continue
-    tr '\0' ' ' <"$p/cmdline" 2>/dev/null | grep -q -- "--worker-id run-$1-" && echo "${p#/proc/}"
-  done
-  return 0
+  pgrep -f -- "rheosweep-worker .*--worker-id run-$1-" || true
 }
 no_workers_of() { [[ -z $(workers_of "$1") ]]; }
 
@@ -44,15 +38,17 @@ set -e
 grep -q "another \`rheosweep run\` (pid $run1) is running on this store" "$base/run2.log" ||
   fail "second run's message: $(cat "$base/run2.log")"
 [[ $(sql "SELECT attempt FROM jobs") == 1 ]] || fail "the second run touched the running job"
-echo "1. second run refused: $(tail -n 1 "$base/run2.log")"
+echo "[${SECONDS}s] 1. second run refused: $(tail -n 1 "$base/run2.log")"
 
 # 2. kill -9 of the run: its workers follow it.
 run_dir=$(ls -d "$TMPDIR"/rheosweep-run-* | head -n 1)
 [[ -f $run_dir/run.pid ]] || fail "no pid file in $run_dir"
 [[ -n $(workers_of "$run1") ]] || fail "no worker of run $run1 found"
+echo "[${SECONDS}s] killing run $run1"
 kill -9 "$run1"
 wait "$run1" 2>/dev/null || true
 wait_for 20 "the orphaned workers to exit" no_workers_of "$run1"
+echo "[${SECONDS}s] its workers are gone"
 [[ -d $run_dir ]] || fail "temporary directory vanished before the next run"
 # Shorten the job (and drop its checkpoint, which is past the new budget) so
 # that the next run finishes it soon.
@@ -61,7 +57,7 @@ sqlite3 "$db" "UPDATE jobs SET spec = json_set(spec, '$.run.strain_max', 3.0); D
   fail "third run failed: $(tail -n 5 "$base/run3.log")"
 [[ ! -d $run_dir ]] || fail "stale temporary directory $run_dir left behind"
 [[ $(sql "SELECT state FROM jobs") == done ]] || fail "job not done after the third run"
-echo "2. orphaned workers exited; stale $run_dir removed; the sweep finished"
+echo "[${SECONDS}s] 2. orphaned workers exited; stale $run_dir removed; the sweep finished"
 
 # 3. The store fails under `run` while it watches (here its sweep is removed
 #    by another process, so the next status query throws).
@@ -79,7 +75,7 @@ set -e
 [[ $rc -eq 1 ]] || fail "run whose store failed exited $rc, expected 1 ($(tail -n 3 "$base/run4.log"))"
 grep -q "rheosweep run: .*no sweep named.*workers stopped" "$base/run4.log" || fail "message: $(tail -n 3 "$base/run4.log")"
 [[ -z $(workers_of "$run4") ]] || fail "workers of run $run4 left running"
-echo "3. store failure under run: $(grep 'rheosweep run:' "$base/run4.log")"
+echo "[${SECONDS}s] 3. store failure under run: $(grep 'rheosweep run:' "$base/run4.log")"
 
 # 4. An ipc path too long for a socket address: refused before anything starts.
 long=$base/$(printf 'd%.0s' {1..120})
@@ -90,5 +86,5 @@ rc=$?
 set -e
 [[ $rc -eq 1 ]] || fail "run with an unbindable endpoint exited $rc, expected 1"
 grep -q "cannot start the broker on ipc://" "$base/run5.log" || fail "message: $(cat "$base/run5.log")"
-echo "4. unbindable endpoint: $(head -c 120 "$base/run5.log")..."
+echo "[${SECONDS}s] 4. unbindable endpoint: $(head -c 120 "$base/run5.log")..."
 echo "PASS"

@@ -412,6 +412,14 @@ class Session {
 
   std::optional<int> maybe_exit() {
     if (fatal_) return fatal_;
+    if (opt_.parent_pid > 0 && getppid() != opt_.parent_pid) {
+      // The spawning `rheosweep run` is gone, and its broker with it: there
+      // is nobody to hand the job back to, so stop at once (its lease
+      // expires; the next run resumes it from its last stored checkpoint).
+      spdlog::warn("worker {}: parent process {} is gone; exiting", worker_id_, opt_.parent_pid);
+      if (job_) job_->request_stop();
+      return 1;
+    }
     const auto now = steady::now();
     const bool idle = !job_ && !current_ && outbox_.empty();
     if (stop_ && !stopping_) {

@@ -50,7 +50,8 @@ struct WorkerOptions {
   // good does not retry for ever.
   std::optional<double> silence_exit_s;
   // > 0: the process that spawned this worker (`rheosweep run`). Its death
-  // sends this worker SIGTERM (PR_SET_PDEATHSIG): it stops as on a signal.
+  // sends this worker SIGTERM (PR_SET_PDEATHSIG), and the worker, seeing
+  // getppid() change, exits at once with code 1: the broker died with it.
   int parent_pid = 0;
 };
 
