@@ -14,8 +14,11 @@ namespace {
 
 // Stands in for run_job: "integrates" for `duration` in 10 ms steps,
 // reporting progress, checkpointing on the hooks' interval and when asked to
-// stop, and returns a valid result. The checkpoint blob encodes the step, so
-// a resumed run can be recognised.
+// stop, and returns a valid result. The checkpoint is a runner checkpoint the
+// scheduler accepts (test_checkpoint) whose engine part is the step, so a
+// resumed run can be recognised.
+int step_of(const JobSpec& spec, const Blob& checkpoint) { return decode_checkpoint(spec, checkpoint).engine.at(0); }
+
 struct FakeRunner {
   std::chrono::milliseconds duration{300};
   std::atomic<int> runs{0}, resumed{0};
@@ -26,14 +29,14 @@ struct FakeRunner {
       int step = 0;
       if (resume) {
         ++resumed;
-        step = (*resume)[0];
+        step = step_of(spec, *resume);
       }
       auto last_cp = std::chrono::steady_clock::now();
       const int steps = static_cast<int>(duration.count() / 10);
       for (; step < steps; ++step) {
         Progress p{Phase::transient, spec.run.strain_max * step / steps, spec.run.strain_max, step, -1.0, 0.0};
         if (hooks.should_stop && hooks.should_stop()) {
-          hooks.on_checkpoint(Blob{static_cast<std::uint8_t>(step)}, p);
+          hooks.on_checkpoint(test_checkpoint(job_to_json(spec), static_cast<std::uint8_t>(step)), p);
           Result r = fake_result(spec, Status::budget_exhausted);
           r.reason = "interrupted";
           return r;
@@ -41,7 +44,7 @@ struct FakeRunner {
         if (hooks.on_progress) hooks.on_progress(p);
         if (hooks.checkpoint_interval_s > 0 && std::chrono::steady_clock::now() - last_cp >
                                                     std::chrono::duration<double>(hooks.checkpoint_interval_s)) {
-          hooks.on_checkpoint(Blob{static_cast<std::uint8_t>(step)}, p);
+          hooks.on_checkpoint(test_checkpoint(job_to_json(spec), static_cast<std::uint8_t>(step)), p);
           last_cp = std::chrono::steady_clock::now();
         }
         std::this_thread::sleep_for(10ms);
@@ -125,7 +128,7 @@ TEST_CASE("a stop request checkpoints the running job, hands it back and exits; 
   CHECK(row->state == JobState::queued);  // handed back, not waiting for a lease to expire
   const auto cp = store.checkpoint(job_id);
   REQUIRE(cp);
-  const int stopped_at = cp->blob[0];
+  const int stopped_at = step_of(job_from_json(small_job(0.8, 0.01)), cp->blob);
   CHECK(stopped_at > 0);
 
   runner.duration = 500ms;
@@ -206,4 +209,27 @@ TEST_CASE("with a spool directory an undelivered result survives the worker's re
   again.join();
   CHECK(runner.runs == 1);  // delivered from the spool, not run again
   CHECK(std::filesystem::is_empty(dir / "spool"));
+}
+
+TEST_CASE("a spool that cannot be written is logged and the result still delivered", "[service][worker]") {
+  // The spool write fails (here: a directory sits where the file goes, as a
+  // full disk would fail the write). Before, the unchecked write and the
+  // throwing rename ended the worker with std::terminate, result undelivered.
+  LogCapture log;
+  TempDir dir;
+  Store store(dir / "s.db");
+  store.submit("s", {small_job(0.8, 0.01)});
+  const std::string job_id = store.results({})[0].job_id;
+  fs::create_directories(dir.path / "spool" / (job_id + ".1.result.json") / "occupied");
+  BrokerThread broker(dir / "s.db", broker_options(dir));
+  FakeRunner runner;
+  runner.duration = 200ms;
+  WorkerOptions o = worker_options(broker.endpoint());
+  o.spool_dir = dir / "spool";
+  WorkerThread w(o, runner.executor());
+  w.join();
+  CHECK(w.exit_code == 0);
+  CHECK(store.job(job_id)->state == JobState::done);
+  CHECK(log.contains("cannot spool the result of job " + job_id));
+  CHECK_FALSE(fs::exists(dir.path / "spool" / (job_id + ".1.result.json.tmp")));
 }
