@@ -191,6 +191,7 @@ JobSpec job_from_json(const json& j) {
     ObjectReader rr(*ru, "job.run");
     rr.real("strain_max", job.run.strain_max, 0.0, true, 1e7, false);
     rr.integer("steps_max", job.run.steps_max, 0, std::numeric_limits<std::int64_t>::max());
+    rr.integer("particle_steps_max", job.run.particle_steps_max, 0, std::numeric_limits<std::int64_t>::max());
     rr.real("strain_transient_min", job.run.strain_transient_min, 0.0, false, 1e7, false);
     rr.real("rel_error", job.run.rel_error, 0.0, true, 1.0, false);
     rr.real("sample_strain", job.run.sample_strain, 0.0, true, 1e3, false);
@@ -245,6 +246,7 @@ json job_to_json(const JobSpec& job) {
                    {"retry_halve_dt", job.numerics.retry_halve_dt}};
   j["run"] = {{"strain_max", job.run.strain_max},
               {"steps_max", job.run.steps_max},
+              {"particle_steps_max", job.run.particle_steps_max},
               {"strain_transient_min", job.run.strain_transient_min},
               {"rel_error", job.run.rel_error},
               {"sample_strain", job.run.sample_strain},

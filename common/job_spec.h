@@ -38,6 +38,11 @@ struct Numerics {
 struct RunParams {
   double strain_max = 50.0;           // strain budget, > 0
   std::int64_t steps_max = 0;         // step budget, >= 0 (0: no step limit)
+  // Cost budget in particle-steps (n x steps, every dt counted), >= 0 (0: no
+  // limit): one spec can serve rates 1e-7 to 1e-2, a strain budget cannot
+  // (docs/job.md). Particle-steps rather than CPU seconds, so that the step a
+  // job stops at never depends on the machine (the same bits everywhere).
+  std::int64_t particle_steps_max = 0;
   double strain_transient_min = 1.0;  // never measure before this strain, >= 0
   double rel_error = 0.02;            // target relative stderr of mean sigma, > 0
   double sample_strain = 0.01;        // scalar sampling interval in strain, > 0

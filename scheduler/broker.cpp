@@ -7,6 +7,7 @@
 #include "common/job_json.h"
 #include "common/protocol.h"
 #include "scheduler/store.h"
+#include "scheduler/lease_order.h"
 #include "scheduler/warm_start_dispatch.h"
 #include "worker/process/wire.h"
 
@@ -267,7 +268,8 @@ void Broker::dispatch() {
     try {
       // Jobs of warm-start sweeps wait for their chain's higher rates.
       lease = store_.lease_next(it->second.worker_id, options_.policy.lease_s,
-                                [this](const QueuedJob& q) { return warm_start::held_back(store_, q); });
+                                [this](const QueuedJob& q) { return warm_start::held_back(store_, q); },
+                                options_.policy.order == schedule::Order::lpt ? lpt_pick(store_) : QueuePick{});
     } catch (const StoreError& e) {
       spdlog::error("broker: lease_next: {}", e.what());
     }

@@ -21,7 +21,7 @@ const json& introduction_defaults() {
     "numerics": {"dt": 0.05, "skin": 0.2, "sort_interval": 100, "max_overlap": 0.5,
                  "fire_ftol": 1e-9, "fire_steps_max": 200000, "retry_halve_dt": false},
     "run": {"strain_max": 50.0, "steps_max": 0, "strain_transient_min": 1.0, "rel_error": 0.02,
-            "sample_strain": 0.01, "analysis_strain": 0.2},
+            "sample_strain": 0.01, "analysis_strain": 0.2, "particle_steps_max": 0},
     "init": {"from_file": ""},
     "observables": ["flow", "contacts", "dissipation", "velocities"]
   })");

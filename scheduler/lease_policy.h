@@ -26,6 +26,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/protocol.h"
+#include "scheduler/schedule.h"
 
 namespace rheo {
 
@@ -37,6 +38,10 @@ struct LeasePolicy {
   // With workers waiting and nothing found, look at the queue again after
   // this long: a submit by another process is dispatched within a second.
   std::chrono::milliseconds queue_poll_interval{250};
+  // Which queued job goes first within a sweep (scheduler/schedule.h):
+  // lpt, longest predicted first after one early point per phi
+  // (scheduler/lease_order.h), or rate, the queue index's own order.
+  schedule::Order order = schedule::Order::lpt;
 };
 
 inline constexpr const char* kRetryEvent = "retry-halve-dt";

@@ -12,6 +12,7 @@
 
 #include "scheduler/grid.h"
 #include "scheduler/keygen.h"
+#include "scheduler/plan_command.h"
 #include "scheduler/report.h"
 #include "scheduler/run_embedded.h"
 #include "scheduler/serve.h"
@@ -79,6 +80,28 @@ void add_submit(CLI::App& app, int& rc) {
   add_grid_flags(cmd, a->grid, "--grid");
   add_warm_start_flag(cmd, a->warm_start);
   cmd->callback([a, &rc] { rc = rheo::submit_command(a->db, a->grid.read(), a->warm_start); });
+}
+
+// ---- plan (scheduler/plan_command.h) ----------------------------------------
+void add_plan(CLI::App& app, int& rc) {
+  struct Args {
+    std::string db;
+    GridFlags grid;
+    rheo::PlanOptions plan;
+  };
+  auto a = std::make_shared<Args>();
+  auto* cmd = app.add_subcommand("plan", "Predict a grid's cost before it runs: strain, steps, CPU time, makespan");
+  auto* db = cmd->add_option("--db", a->db, "learn from the finished jobs of this store (read only)");
+  add_grid_flags(cmd, a->grid, "--grid");
+  cmd->add_option("--workers", a->plan.workers, "workers for the makespan")->capture_default_str();
+  cmd->add_flag("--warm-start", a->plan.warm_start, "chain each phi from high to low rate, as submit --warm-start");
+  cmd->add_option("--order", a->plan.order, "queue order: lpt (longest first) or rate")->capture_default_str();
+  cmd->add_option("--format", a->plan.format, "table or json")->capture_default_str();
+  cmd->callback([a, &rc, db] {
+    rheo::PlanOptions o = a->plan;
+    o.db = given(db, a->db);
+    rc = rheo::plan_command(a->grid.read(), o);
+  });
 }
 
 // ---- status --------------------------------------------------------------
@@ -204,6 +227,8 @@ void add_run(CLI::App& app, int& rc) {
       ->capture_default_str();
   cmd->add_option("--worker-binary", a->run.worker_binary, "rheosweep-worker to spawn (default: next to rheosweep)");
   add_warm_start_flag(cmd, a->run.warm_start);
+  cmd->add_option("--order", a->run.order, "queue order within the sweep: lpt (longest predicted first) or rate")
+      ->capture_default_str();
   cmd->callback([a, &rc] { rc = rheo::run_command(a->grid.read(), a->run); });
 }
 
@@ -254,6 +279,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int rc = 0;
   add_submit(app, rc);
+  add_plan(app, rc);
   add_status(app, rc);
   add_results(app, rc);
   add_resume(app, rc);

@@ -21,6 +21,7 @@
 
 #include "common/job_json.h"
 #include "scheduler/broker.h"
+#include "scheduler/plan.h"
 #include "scheduler/run_progress.h"
 #include "scheduler/store.h"
 #include "worker/process/worker_process.h"
@@ -135,6 +136,13 @@ int run_embedded(const RunOptions& o) {
     std::cerr << "--checkpoint-interval: must be > 0 seconds (got " << o.checkpoint_interval_s << ")\n";
     return 2;
   }
+  schedule::Order order = schedule::Order::lpt;
+  try {
+    order = schedule::order_from_string("--order", o.order);
+  } catch (const std::invalid_argument& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
   const std::string binary = find_worker_binary(o.worker_binary);
   if (binary.empty()) {
     std::cerr << "rheosweep-worker not found next to rheosweep or in ../worker/ (give --worker-binary PATH)\n";
@@ -185,6 +193,7 @@ int run_embedded(const RunOptions& o) {
   BrokerOptions bo;
   bo.bind = "ipc://" + (dir.path / "broker.ipc").string();
   bo.policy.lease_s = o.lease_s;
+  bo.policy.order = order;
   Store broker_store(o.db);
   Broker broker(broker_store, ctx, bo);
   std::atomic<bool> broker_stop{false};
@@ -196,8 +205,24 @@ int run_embedded(const RunOptions& o) {
 
   ProgressView view(std::cout, o.tty ? *o.tty : isatty(STDOUT_FILENO) == 1);
   int code = 0;
+  // The ETA is the cost model's (scheduler/plan.h): what is left, predicted
+  // and played out on the k workers in the broker's order; recomputed every
+  // 2 s, since it reads every unfinished job of the sweep.
+  std::optional<double> eta;
+  auto eta_at = std::chrono::steady_clock::now() - 1h;
   for (;;) {
-    const StatusReport rep = store->status(o.sweep, 50);
+    StatusReport rep = store->status(o.sweep, 50);
+    if (std::chrono::steady_clock::now() - eta_at >= 2s) {
+      eta_at = std::chrono::steady_clock::now();
+      try {
+        const auto e = predict_eta(*store, o.sweep, k, order);
+        eta = e ? std::optional<double>(e->seconds) : std::nullopt;
+      } catch (const std::exception& e) {
+        spdlog::warn("run: ETA: {}", e.what());
+        eta.reset();
+      }
+    }
+    rep.eta_s = eta;
     view.show(rep);
     const auto left = rep.counts.at(JobState::queued) + rep.counts.at(JobState::running);
     if (left == 0) break;

@@ -33,6 +33,8 @@ struct RunOptions {
   // Record warm start on the sweep (docs/store.md); a sweep stored with it
   // keeps it without the flag.
   bool warm_start = false;
+  // Queue order within the sweep (scheduler/schedule.h): lpt or rate.
+  std::string order = "lpt";
 };
 
 // The rheosweep-worker to spawn: RunOptions::worker_binary, else the one next

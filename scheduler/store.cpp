@@ -210,7 +210,8 @@ void Store::set_warm_start(const std::string& sweep, bool on) {
   tx.commit();
 }
 
-std::optional<Lease> Store::lease_next(const std::string& worker_id, double lease_seconds, const HoldBack& hold) {
+std::optional<Lease> Store::lease_next(const std::string& worker_id, double lease_seconds, const HoldBack& hold,
+                                       const QueuePick& pick) {
   if (worker_id.empty()) throw StoreError("worker_id: must not be empty");
   check_lease_seconds(lease_seconds);
   const double t = now();
@@ -220,16 +221,26 @@ std::optional<Lease> Store::lease_next(const std::string& worker_id, double leas
   {
     // Walks the index jobs_queue: the queue order of docs/store.md. The
     // cursor stops at the first job not held back, so without holds this is
-    // the first row, as before.
+    // the first row, as before. With a pick it reads on to the end of that
+    // job's sweep and lets the pick choose among them.
     auto q = db_->prepare(
         "SELECT j.id, j.spec, EXISTS (SELECT 1 FROM sweep_jobs sj JOIN sweeps s ON s.id = sj.sweep_id "
-        "WHERE sj.job_id = j.id AND s.warm_start = 1), EXISTS (SELECT 1 FROM checkpoints c WHERE c.job_id = j.id) "
-        "FROM jobs j WHERE j.state = 'queued' ORDER BY j.sweep_id, j.rate DESC, j.phi, j.id");
+        "WHERE sj.job_id = j.id AND s.warm_start = 1), EXISTS (SELECT 1 FROM checkpoints c WHERE c.job_id = j.id), "
+        "j.sweep_id FROM jobs j WHERE j.state = 'queued' ORDER BY j.sweep_id, j.rate DESC, j.phi, j.id");
+    std::vector<QueuedJob> candidates;
+    std::optional<std::int64_t> sweep_of_first;
     while (q.step()) {
-      if (hold && hold(QueuedJob{q.text(0), json::parse(q.text(1)), q.int64(2) != 0, q.int64(3) != 0})) continue;
-      id = q.text(0);
-      warm = q.int64(2) != 0;
-      break;
+      if (sweep_of_first && q.int64(4) != *sweep_of_first) break;
+      QueuedJob job{q.text(0), json::parse(q.text(1)), q.int64(2) != 0, q.int64(3) != 0};
+      if (hold && hold(job)) continue;
+      sweep_of_first = q.int64(4);
+      candidates.push_back(std::move(job));
+      if (!pick) break;
+    }
+    if (!candidates.empty()) {
+      const std::size_t k = pick ? std::min(pick(candidates), candidates.size() - 1) : 0;
+      id = candidates[k].job_id;
+      warm = candidates[k].warm_start;
     }
   }
   if (id.empty()) {

@@ -33,6 +33,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/job_spec.h"
+#include "scheduler/cost_model.h"
 
 namespace rheo {
 
@@ -124,6 +125,10 @@ struct QueuedJob {
 // Called inside lease_next's transaction: it may use the store's read-only
 // queries (they see the same snapshot), except status().
 using HoldBack = std::function<bool(const QueuedJob&)>;
+// Which of the jobs lease_next may take (the queued, not held jobs of the
+// oldest sweep that has any, in the index order below) it takes: an index
+// into the list. Same rules as HoldBack. Without one, the first.
+using QueuePick = std::function<std::size_t(const std::vector<QueuedJob>&)>;
 
 // A job of one packing fraction, for chain look-ups (jobs_above).
 struct PhiJob {
@@ -207,6 +212,15 @@ struct ResultFilter {
   std::optional<JobState> state;
 };
 
+// A queued or running job with its spec, for the cost model's plan and ETA.
+struct UnfinishedJob {
+  std::string job_id;
+  JobState state = JobState::queued;
+  nlohmann::json spec;     // canonical full job, as stored
+  bool warm_start = false; // a sweep of it is warm-started
+  JobProgress progress;    // as last reported (running jobs)
+};
+
 // ---- the store ---------------------------------------------------------------
 
 class Db;
@@ -244,7 +258,10 @@ class Store {
   // until now + lease_seconds, increments its attempt, and returns it with
   // its latest checkpoint. None when nothing is queued or every queued job is
   // held.
-  std::optional<Lease> lease_next(const std::string& worker_id, double lease_seconds, const HoldBack& hold = {});
+  // `pick`, when given, chooses among the jobs not held back of the oldest
+  // sweep that has any (scheduler/lease_order.h: longest predicted first).
+  std::optional<Lease> lease_next(const std::string& worker_id, double lease_seconds, const HoldBack& hold = {},
+                                  const QueuePick& pick = {});
 
   // Extends a running lease to now + lease_seconds and records progress.
   Verdict renew(const std::string& job_id, std::int64_t attempt, const JobProgress& progress,
@@ -323,6 +340,13 @@ class Store {
   std::vector<Event> events(std::int64_t after_seq = 0, std::size_t limit = 1000) const;
   // One job's events in order, optionally of one kind only (index events_by_job).
   std::vector<Event> job_events(const std::string& job_id, const std::string& kind = {}) const;
+  // What the cost model learns from (scheduler/cost_model.h): every result
+  // that ended in a steady state with an estimate of sigma, oldest first.
+  // Reads a few fields of each result JSON in SQL (scheduler/cost_store.cpp).
+  std::vector<cost::Observation> cost_observations() const;
+  // The queued and running jobs of `sweep` (all sweeps if none), in queue
+  // order (scheduler/cost_store.cpp).
+  std::vector<UnfinishedJob> unfinished_jobs(const std::optional<std::string>& sweep) const;
   // Number of queued jobs (the broker polls this to pick up a new submit).
   std::int64_t queued_count() const;
 

@@ -9,6 +9,7 @@
 
 #include "common/job_json.h"
 #include "scheduler/job_identity.h"
+#include "scheduler/plan.h"
 #include "scheduler/results_format.h"
 #include "scheduler/store.h"
 
@@ -102,20 +103,23 @@ int status_command(const std::string& db, const StatusOptions& o) {
     if (o.sweep && store.warm_start(*o.sweep))
       std::cout << "warm start: each phi chain runs from high to low rate (a queued job may wait for its source)\n";
     const std::int64_t remaining = r.counts.at(JobState::queued) + r.counts.at(JobState::running);
-    if (r.jobs_per_hour > 0.0) {
+    if (r.jobs_per_hour > 0.0)
       std::cout << "throughput: " << fmt("%.3g", r.jobs_per_hour) << " jobs/h from " << r.completed_in_window
                 << " completions in the last " << duration(r.window_s) << " (latest "
-                << duration(r.now - *r.last_completion) << " ago)";
-      if (remaining > 0 && r.eta_s)
-        std::cout << "; ETA " << duration(*r.eta_s) << " for " << remaining << " jobs at that rate";
-      else if (remaining > 0)
-        std::cout << "; ETA unknown: nothing is running (is a scheduler serving " << db << "?)";
-      std::cout << '\n';
-    } else if (remaining == 0) {
+                << duration(r.now - *r.last_completion) << " ago)\n";
+    // The ETA is the cost model's (scheduler/plan.h): the predicted work left
+    // played out on the running workers, at the speed workers reported.
+    if (remaining == 0) {
       std::cout << "nothing left to run\n";
+    } else if (const auto eta = predict_eta(store, o.sweep)) {
+      std::cout << "ETA " << duration(eta->seconds) << " for " << remaining << " jobs: "
+                << fmt("%.3g", eta->particle_steps_left) << " particle-steps predicted on " << eta->workers
+                << " workers at " << fmt("%.3g", eta->particle_steps_per_s) << " particle-steps/s each ("
+                << (eta->measured_speed ? "as reported" : "prior, no worker has reported yet") << "; model from "
+                << eta->observations << " finished jobs)\n";
     } else {
-      std::cout << "throughput: unknown (" << r.completed_in_window << " completions in the last "
-                << duration(r.window_s) << ", need 2); ETA unknown for " << remaining << " jobs\n";
+      std::cout << "ETA unknown for " << remaining << " jobs: nothing is running (is a scheduler serving " << db
+                << "?)\n";
     }
     if (!r.running.empty()) {
       std::cout << "running (" << r.running.size() << " of " << r.running_total << "):\n";

@@ -31,6 +31,7 @@
 #include "worker/run/microstructure.h"
 #include "worker/run/runner_checkpoint.h"
 #include "worker/run/scalar_series.h"
+#include "worker/run/stopping_rule.h"
 
 namespace rheo {
 
@@ -59,18 +60,9 @@ constexpr std::int64_t kHealthInterval = 50;
 // about 20 steps' work at N = 10^4, so at high rates (20 steps per sample)
 // keeping every sample would double the run time; this bounds it to ~2 %.
 constexpr std::int64_t kGoodStateSpacing = 1000;
-// Convergence also requires this many effectively independent samples of
-// sigma, and this many samples in the steady part. Checking the rule after
-// every sample is optional stopping: on a short series blocking cannot see
-// correlations longer than a few samples, reports n_eff ~ n, and a run stops
-// on a lucky, too small stderr. With n_eff >= 20 alone, 1 seed in 16 stopped
-// after strain 0.26 of measurement claiming 1.2 % and was 15 % off
-// (tests/validation/test_error_calibration.cpp, docs/accuracy.md); the seeds
-// that came out calibrated all had n_eff >= 115. 256 samples let blocking
-// resolve correlations up to ~32 samples (strain 0.32 at the default
-// sample_strain, the stress correlation strain measured at phi 0.78-0.80).
-constexpr double kMinNEff = 100.0;
-constexpr std::size_t kMinSteadySamples = 256;
+// The floor of the stopping rule (n_eff and steady samples): stopping_rule.h.
+using stopping::kMinNEff;
+using stopping::kMinSteadySamples;
 
 std::string number(double x) {
   char buf[32];
@@ -243,8 +235,21 @@ class Runner {
   // being integrated. run.steps_max counts steps integrated at every dt.
   void schedule() {
     steps_per_sample_ = steps_for(counters_.sample_spacing, strain_per_step_);
+    // Whichever budget binds first (the strain budget on a tie); the result's
+    // note `budget` names it when it ends the run.
     budget_steps_ = step_at_strain(job_.run.strain_max);
-    if (job_.run.steps_max > 0) budget_steps_ = std::min(budget_steps_, job_.run.steps_max);
+    budget_key_ = "run.strain_max";
+    if (job_.run.steps_max > 0 && job_.run.steps_max < budget_steps_) {
+      budget_steps_ = job_.run.steps_max;
+      budget_key_ = "run.steps_max";
+    }
+    if (job_.run.particle_steps_max > 0) {
+      const std::int64_t s = std::max<std::int64_t>(1, job_.run.particle_steps_max / job_.n);
+      if (s < budget_steps_) {
+        budget_steps_ = s;
+        budget_key_ = "run.particle_steps_max";
+      }
+    }
     transient_samples_ = samples_before(job_.run.strain_transient_min);
     samples_per_analysis_ =
         std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(job_.run.analysis_strain / counters_.sample_spacing *
@@ -400,6 +405,8 @@ class Runner {
     result_.particle_steps_per_s =
         loop_s > 0.0 ? static_cast<double>(job_.n) * static_cast<double>(session_steps_) / loop_s : 0.0;
     result_.target_met = status == Status::converged;
+    if (status == Status::budget_exhausted && reason.empty() && counters_.steps >= budget_steps_)
+      result_.notes["budget"] = budget_key_;
     if (counters_.dt_changes > 0)
       result_.notes["dt_change"] = "continued at numerics.dt " + number(counters_.dt) +
                                    " from a checkpoint at strain done " + number(counters_.segment_strain) +
@@ -443,6 +450,7 @@ class Runner {
 
   double gdot_ = 1.0, strain_per_step_ = 0.0;
   std::int64_t steps_per_sample_ = 1, budget_steps_ = 1;
+  const char* budget_key_ = "run.strain_max";
   std::size_t transient_samples_ = 0, samples_per_analysis_ = 1;
   bool sampling_ = true;
 

@@ -1,0 +1,175 @@
+#include "scheduler/cost_model.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "worker/run/stopping_rule.h"
+
+namespace rheo::cost {
+
+namespace {
+
+// Kernel widths: observations this far from the job in phi, decades of rate
+// and doublings of N weigh exp(-1/2) of one at the same point.
+constexpr double kPhiWidth = 0.01;
+constexpr double kRateWidth = 0.5;
+constexpr double kNWidth = 1.0;
+// The prior's (or the global correction's) weight against the kernel sum:
+// one observation at the job's own point outweighs it two to one.
+constexpr double kPriorWeight = 0.5;
+// The global correction of K, c and T is the mean log-ratio shrunk by this
+// many pseudo observations of zero (the prior is physics); that of the speed
+// is not shrunk (the prior's speed is one machine's, any report beats it).
+constexpr double kGlobalShrink = 1.0;
+
+double lrate(double rate) { return std::log10(rate > 0.0 ? rate : 1.0); }
+double ln2(int n) { return std::log2(static_cast<double>(std::max(n, 1))); }
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+bool usable(const Observation& o) {
+  return o.n > 0 && o.strain > o.steady_strain && o.rel_error > 0.0 && o.n_eff > 0.0 &&
+         std::isfinite(o.rel_error) && std::isfinite(o.n_eff);
+}
+
+}  // namespace
+
+Model::Learned Model::learn(std::vector<Point> at, std::vector<double> log_ratio, double shrink) {
+  Learned l;
+  double sum = 0.0;
+  for (double r : log_ratio) sum += r;
+  l.global = log_ratio.empty() ? 0.0 : sum / (static_cast<double>(log_ratio.size()) + shrink);
+  l.at = std::move(at);
+  l.log_ratio = std::move(log_ratio);
+  return l;
+}
+
+double Model::correction(const Learned& l, double phi, double rate, int n) const {
+  double w_sum = kPriorWeight, r_sum = kPriorWeight * l.global;
+  const double lr = lrate(rate), lnn = ln2(n);
+  for (std::size_t k = 0; k < l.at.size(); ++k) {
+    const double a = (phi - l.at[k].phi) / kPhiWidth, b = (lr - l.at[k].lrate) / kRateWidth,
+                 c = (lnn - l.at[k].ln) / kNWidth;
+    const double w = std::exp(-0.5 * (a * a + b * b + c * c));
+    w_sum += w;
+    r_sum += w * l.log_ratio[k];
+  }
+  return std::exp(r_sum / w_sum);
+}
+
+double Model::prior_error_strain(double phi, double rate, int n) const {
+  const double r = rate > 0.0 ? rate : 1e-3;
+  const double phi_term = std::clamp(std::pow(prior_.phi_factor, (0.80 - phi) / 0.02), 1.0 / 3.0, 9.0);
+  return prior_.k_ref * std::pow(r / 1e-3, -prior_.rate_exponent) *
+         std::pow(static_cast<double>(std::max(n, 1)) / 1000.0, -prior_.n_exponent) * phi_term;
+}
+
+Model::Model(std::vector<Observation> observations, Prior prior) : prior_(prior) {
+  for (auto& o : observations)
+    if (usable(o)) obs_.push_back(std::move(o));
+  std::vector<Point> at;
+  std::vector<double> rk, rc, rt;
+  std::vector<Point> at_speed;
+  std::vector<double> rs, overhead;
+  for (const Observation& o : obs_) {
+    const Point p{o.phi, lrate(o.rate), ln2(o.n)};
+    const double measured = o.strain - o.steady_strain;
+    at.push_back(p);
+    rk.push_back(std::log(measured * o.rel_error * o.rel_error / prior_error_strain(o.phi, o.rate, o.n)));
+    rc.push_back(std::log(measured / o.n_eff / prior_.correlation_strain));
+    // The cut past the minimum transient; a cut at the minimum (0) counts as
+    // a tenth of the prior's, so the log stays finite.
+    const double extra = std::max(o.steady_strain - o.transient_min, 0.1 * prior_.transient_extra);
+    rt.push_back(std::log(extra / prior_.transient_extra));
+    if (o.particle_steps_per_s > 0.0) {
+      at_speed.push_back(p);
+      rs.push_back(std::log(o.particle_steps_per_s / prior_.particle_steps_per_s));
+      overhead.push_back(std::max(0.0, o.wall_s - o.steps * o.n / o.particle_steps_per_s));
+    }
+  }
+  n_speed_ = rs.size();
+  k_ = learn(at, std::move(rk), kGlobalShrink);
+  c_ = learn(at, std::move(rc), kGlobalShrink);
+  t_ = learn(std::move(at), std::move(rt), kGlobalShrink);
+  speed_ = learn(std::move(at_speed), std::move(rs), 0.0);
+  overhead_s_ = overhead.empty() ? prior_.overhead_s : median(std::move(overhead));
+}
+
+double Model::error_strain(double phi, double rate, int n) const {
+  return prior_error_strain(phi, rate, n) * correction(k_, phi, rate, n);
+}
+
+double Model::correlation_strain(double phi, double rate, int n) const {
+  return prior_.correlation_strain * correction(c_, phi, rate, n);
+}
+
+double Model::transient_extra(double phi, double rate, int n) const {
+  return prior_.transient_extra * correction(t_, phi, rate, n);
+}
+
+double Model::particle_steps_per_s(double rate, int n) const {
+  return prior_.particle_steps_per_s * correction(speed_, 0.0, rate, n);
+}
+
+double Model::overhead_s() const { return overhead_s_; }
+
+Prediction Model::finish(const JobSpec& job, Prediction p) const {
+  const double gdot = job.rate > 0.0 ? job.rate : 1.0;  // strains are times at rate 0 (docs/job.md)
+  const double total = p.transient_strain + p.measure_strain;
+  if (job.observables.empty()) {
+    p.strain = job.run.strain_max;
+    p.ends_by = "integrate_only";
+  } else if (total >= job.run.strain_max) {
+    p.strain = job.run.strain_max;
+    p.ends_by = "strain_max";
+  } else {
+    p.strain = total;
+  }
+  p.steps = std::ceil(p.strain / (gdot * job.numerics.dt));
+  if (job.run.steps_max > 0 && p.steps >= static_cast<double>(job.run.steps_max)) {
+    p.steps = static_cast<double>(job.run.steps_max);
+    p.strain = p.steps * gdot * job.numerics.dt;
+    p.ends_by = "steps_max";
+  }
+  if (job.run.particle_steps_max > 0) {
+    const double cap = std::max(1.0, std::floor(static_cast<double>(job.run.particle_steps_max) / job.n));
+    if (p.steps >= cap) {
+      p.steps = cap;
+      p.strain = p.steps * gdot * job.numerics.dt;
+      p.ends_by = "particle_steps_max";
+    }
+  }
+  p.particle_steps = p.steps * job.n;
+  p.seconds = p.particle_steps / particle_steps_per_s(job.rate, job.n) + overhead_s();
+  return p;
+}
+
+Prediction Model::predict(const JobSpec& job) const { return predict_running(job, 0.0, -1.0); }
+
+Prediction Model::predict_running(const JobSpec& job, double strain_done, double rel_error) const {
+  Prediction p;
+  p.error_strain = error_strain(job.phi, job.rate, job.n);
+  p.correlation_strain = correlation_strain(job.phi, job.rate, job.n);
+  p.transient_strain = job.run.strain_transient_min + transient_extra(job.phi, job.rate, job.n);
+  const double measured = strain_done - p.transient_strain;
+  if (rel_error > 0.0 && measured > 0.0) {
+    // The job's own error so far is an observation of K worth about
+    // measured / c independent samples; the model's counts as 10.
+    const double w = measured / p.correlation_strain / 10.0;
+    const double own = measured * rel_error * rel_error;
+    p.error_strain = std::exp((w * std::log(own) + std::log(p.error_strain)) / (w + 1.0));
+  }
+  const double target = p.error_strain / (job.run.rel_error * job.run.rel_error);
+  const double floor = std::max(stopping::kMinNEff * p.correlation_strain,
+                                static_cast<double>(stopping::kMinSteadySamples) * job.run.sample_strain);
+  p.measure_strain = std::max(target, floor);
+  p.ends_by = target >= floor ? "target" : "floor";
+  return finish(job, p);
+}
+
+}  // namespace rheo::cost

@@ -1,0 +1,136 @@
+#pragma once
+// The cost model (docs/performance.md "Cost model"): what a job will cost
+// before it runs, in strain, steps, particle-steps and seconds of one worker,
+// learned from the finished jobs of the store. Pure functions of the job spec
+// and the observations: no SQLite, no clock (the store query that feeds it is
+// Store::cost_observations, scheduler/cost_store.cpp).
+//
+// A job runs its transient, then measures until the relative stderr of sigma
+// reaches run.rel_error and the stopping rule's floor is met
+// (worker/run/stopping_rule.h: n_eff >= 100 and 256 steady samples), or a
+// budget ends it first. The model predicts:
+//   transient strain  T = run.strain_transient_min + the MSER cut past it
+//   error strain      K = measured strain x (relative stderr)^2, the strain
+//                         of measurement a relative error of 1 needs; an
+//                         error e needs K / e^2 (stderr ~ 1/sqrt(strain))
+//   correlation strain c = measured strain / n_eff of sigma (= 2 tau_int as a
+//                         strain); the floor needs 100 c
+//   measure strain    M = max(K / rel_error^2, 100 c, 256 sample_strain)
+//   strain            min(T + M, strain_max), steps = strain / (rate dt),
+//                     capped by steps_max and particle_steps_max / n;
+//                     particle-steps = n x steps
+//   seconds           particle-steps / (particle-steps per second of a
+//                     worker) + a per-job overhead (preparation, start)
+// Each of K, c, T - strain_transient_min, the speed and the overhead is a
+// built-in prior (Prior, from docs/accuracy.md) times a learned correction:
+// the log-ratio observed / prior of every finished job, averaged with a
+// Gaussian kernel in (phi, log10 rate, log2 N) around the job, shrunk to the
+// mean correction of all observations when few are near (and, but for the
+// speed, that mean to 1 when there are few observations).
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "common/job_spec.h"
+
+namespace rheo::cost {
+
+// One finished job (converged or budget_exhausted) as the model learns from it.
+struct Observation {
+  double phi = 0.0, rate = 0.0;
+  int n = 0;
+  double dt = 0.0;
+  double strain = 0.0;              // total strain integrated
+  double steady_strain = 0.0;       // where the steady part starts (MSER cut)
+  double transient_min = 0.0;       // its job's run.strain_transient_min
+  double rel_error = 0.0;           // relative stderr of sigma reached
+  double n_eff = 0.0;               // of sigma
+  double particle_steps_per_s = 0;  // as its worker reported (0: unknown)
+  double wall_s = 0.0;
+  double steps = 0.0;
+  std::string host;                 // provenance.host of the worker
+};
+
+// The built-in prior, for a store that knows nothing yet. From the runs of
+// docs/accuracy.md (phi 0.78 and 0.80; rates 1e-2, 1e-3, 1e-4; N 100 to 2500):
+// a single run's relative error of sigma after strain S is sqrt(K / S) with
+//   K = k_ref (rate / 1e-3)^-rate_exponent (N / 1000)^-n_exponent
+//       x phi_factor^((0.80 - phi) / 0.02), the phi term clamped to [1/3, 9]
+// (0.004 at phi 0.80, rate 1e-3, N 1000: 2.1 % after strain 9; 0.0074 at
+// rate 1e-4; ~3x larger at phi 0.78, just above jamming, and growing there at
+// low rate); the stress decorrelates over a strain of 0.1 - 0.35.
+struct Prior {
+  double k_ref = 0.004;
+  double rate_exponent = 0.25;
+  double n_exponent = 0.5;
+  double phi_factor = 3.0;
+  double correlation_strain = 0.2;
+  double transient_extra = 0.25;       // MSER cut past strain_transient_min
+  double particle_steps_per_s = 3.0e7; // one core (docs/performance.md)
+  double overhead_s = 0.2;             // per job: preparation, process start
+};
+
+// What a job is predicted to cost.
+struct Prediction {
+  double error_strain = 0.0;        // K
+  double correlation_strain = 0.0;  // c
+  double transient_strain = 0.0;    // T
+  double measure_strain = 0.0;      // M, before the budgets
+  double strain = 0.0;              // total, within the budgets
+  double steps = 0.0;
+  double particle_steps = 0.0;
+  double seconds = 0.0;             // on one worker of the learned speed
+  // What ends it, by the model: "target", "floor" (n_eff / sample floor),
+  // "strain_max", "steps_max", "particle_steps_max", or "integrate_only"
+  // (no observables: the strain budget).
+  std::string ends_by;
+};
+
+class Model {
+ public:
+  explicit Model(std::vector<Observation> observations = {}, Prior prior = {});
+
+  Prediction predict(const JobSpec& job) const;
+  // The same with a part already done (a running job): `strain_done` and its
+  // current relative error (< 0 unknown) refine the measure strain; the
+  // prediction is for the whole job.
+  Prediction predict_running(const JobSpec& job, double strain_done, double rel_error) const;
+
+  double error_strain(double phi, double rate, int n) const;
+  double correlation_strain(double phi, double rate, int n) const;
+  double transient_extra(double phi, double rate, int n) const;
+  // Particle-steps per second of one worker at this point: learned from the
+  // speeds workers reported (results' particle_steps_per_s).
+  double particle_steps_per_s(double rate, int n) const;
+  double overhead_s() const;
+
+  const Prior& prior() const { return prior_; }
+  std::size_t observations() const { return obs_.size(); }
+  // Observations that carried a speed (particle_steps_per_s > 0).
+  std::size_t speed_observations() const { return n_speed_; }
+
+  // The prior values alone.
+  double prior_error_strain(double phi, double rate, int n) const;
+
+ private:
+  struct Point {
+    double phi, lrate, ln;
+  };
+  struct Learned {
+    std::vector<Point> at;
+    std::vector<double> log_ratio;  // log(observed / prior) at each point
+    double global = 0.0;            // shrunk mean of log_ratio
+  };
+  static Learned learn(std::vector<Point> at, std::vector<double> log_ratio, double shrink);
+  double correction(const Learned& l, double phi, double rate, int n) const;
+  Prediction finish(const JobSpec& job, Prediction p) const;
+
+  Prior prior_;
+  std::vector<Observation> obs_;
+  Learned k_, c_, t_, speed_;
+  double overhead_s_ = 0.0;
+  std::size_t n_speed_ = 0;
+};
+
+}  // namespace rheo::cost

@@ -1,0 +1,21 @@
+#pragma once
+// The broker's choice among the jobs the queue may hand out next
+// (Store::lease_next's QueuePick): the lpt order of scheduler/schedule.h,
+// with run times from the cost model learned from the store's finished jobs,
+// so the longest jobs (and chains) start first and the sweep's makespan is
+// not the sum of its slow tail. Each phi with nothing started yet first gets
+// its highest-rate job. Warm-start chains stay intact: the store only offers
+// jobs the chain does not hold back, and a chain's head counts with the
+// queued jobs below it.
+//
+// Cost: per lease, one query of the results (a few JSON fields each) and one
+// of the jobs at each candidate phi, so O(finished + queued jobs of the
+// candidates' phi values).
+
+#include "scheduler/store.h"
+
+namespace rheo {
+
+QueuePick lpt_pick(const Store& store);
+
+}  // namespace rheo

@@ -1,0 +1,172 @@
+// The cost model (scheduler/cost_model.h): the prior's prediction worked out
+// by hand, the budgets that cap it, and learning from a seeded store (a real
+// SQLite file with results stored through Store::complete).
+#include <cmath>
+
+#include <catch2/catch.hpp>
+
+#include "scheduler/cost_model.h"
+#include "test_store_fixture.h"
+#include "worker/run/stopping_rule.h"
+
+using namespace rheo;
+using rheo::test::TempDir;
+
+namespace {
+
+JobSpec job_at(double phi, double rate, int n) {
+  JobSpec j;
+  j.phi = phi;
+  j.rate = rate;
+  j.n = n;
+  return j;
+}
+
+// A finished job's result: sigma with the given relative error and n_eff,
+// measured from steady_strain to strain, at a reported speed.
+std::string seeded_result(const nlohmann::json& spec, double strain, double steady_strain, double rel_error,
+                          double n_eff, double speed) {
+  Result r;
+  r.status = Status::budget_exhausted;
+  r.job = job_from_json(spec);
+  r.strain = strain;
+  r.steady_state_strain = steady_strain;
+  r.steps = static_cast<std::int64_t>(std::llround(strain / (r.job.rate * r.job.numerics.dt)));
+  r.particle_steps_per_s = speed;
+  r.wall_s = static_cast<double>(r.steps) * r.job.n / speed + 0.5;  // 0.5 s of overhead
+  r.observables["sigma"] = {3.0e-3, rel_error * 3.0e-3, n_eff};
+  r.provenance = current_provenance();
+  return result_to_json(r).dump();
+}
+
+}  // namespace
+
+TEST_CASE("cost model: the prior's prediction, by hand", "[cost]") {
+  const cost::Model m;
+  const cost::Prior& pr = m.prior();
+  // phi 0.80, rate 1e-3, N 1000: K = k_ref exactly (every factor is 1).
+  const JobSpec j = job_at(0.80, 1e-3, 1000);
+  const cost::Prediction p = m.predict(j);
+  CHECK(p.error_strain == Approx(pr.k_ref));
+  CHECK(p.correlation_strain == Approx(pr.correlation_strain));
+  CHECK(p.transient_strain == Approx(j.run.strain_transient_min + pr.transient_extra));
+  // 2 % needs K / 0.02^2 = 10 strain units; the floor n_eff >= 100 needs
+  // 100 x 0.2 = 20: the floor ends it (the "ran to strain 18-22").
+  CHECK(p.measure_strain == Approx(stopping::kMinNEff * pr.correlation_strain));
+  CHECK(p.ends_by == "floor");
+  CHECK(p.strain == Approx(1.25 + 20.0));
+  CHECK(p.steps == Approx(std::ceil(21.25 / (1e-3 * 0.05))));
+  CHECK(p.particle_steps == Approx(p.steps * 1000));
+  CHECK(p.seconds == Approx(p.particle_steps / pr.particle_steps_per_s + pr.overhead_s));
+
+  // 1 % needs 40 strain units: the target ends it.
+  JobSpec tight = j;
+  tight.run.rel_error = 0.01;
+  const cost::Prediction t = m.predict(tight);
+  CHECK(t.ends_by == "target");
+  CHECK(t.measure_strain == Approx(pr.k_ref / 1e-4));
+
+  // Rate 1e-5 is (1e-2)^-0.25 = 3.16x harder per strain, at 100x the steps.
+  const cost::Prediction slow = m.predict(job_at(0.80, 1e-5, 1000));
+  CHECK(slow.error_strain == Approx(pr.k_ref * std::pow(1e-2, -pr.rate_exponent)));
+  // phi 0.78 (just above jamming): 3x the error strain.
+  CHECK(m.predict(job_at(0.78, 1e-3, 1000)).error_strain == Approx(3.0 * pr.k_ref));
+  // 4x the particles: half the error strain (K ~ N^-1/2).
+  CHECK(m.predict(job_at(0.80, 1e-3, 4000)).error_strain == Approx(0.5 * pr.k_ref));
+}
+
+TEST_CASE("cost model: the budgets cap the prediction and say so", "[cost]") {
+  const cost::Model m;
+  JobSpec j = job_at(0.80, 1e-3, 1000);
+  j.run.strain_max = 5.0;
+  cost::Prediction p = m.predict(j);
+  CHECK(p.ends_by == "strain_max");
+  CHECK(p.strain == Approx(5.0));
+  CHECK(p.steps == Approx(1e5));
+  j.run.steps_max = 20000;
+  p = m.predict(j);
+  CHECK(p.ends_by == "steps_max");
+  CHECK(p.steps == Approx(20000));
+  CHECK(p.strain == Approx(20000 * 1e-3 * 0.05));
+  j.run.particle_steps_max = 1000 * 15000 + 999;  // floor(/ n): 15000 steps
+  p = m.predict(j);
+  CHECK(p.ends_by == "particle_steps_max");
+  CHECK(p.steps == Approx(15000));
+  JobSpec quiet = job_at(0.80, 1e-3, 1000);
+  quiet.observables.clear();
+  p = m.predict(quiet);
+  CHECK(p.ends_by == "integrate_only");
+  CHECK(p.strain == Approx(quiet.run.strain_max));
+}
+
+TEST_CASE("cost model: learns error strain, correlation strain and speed from a seeded store", "[cost]") {
+  TempDir dir;
+  Store store(dir.file("cost.db"));
+  const cost::Model prior_only(store.cost_observations());
+  CHECK(prior_only.observations() == 0);
+
+  // Three finished jobs at (0.80, 1e-3, N 100), seeds 1-3: measured 20
+  // strain units (1 to 21) at 2.5 % with n_eff 50: K = 20 x 0.025^2 =
+  // 0.0125, c = 20 / 50 = 0.4, at 1.0e7 particle-steps/s.
+  const double k_obs = 20.0 * 0.025 * 0.025, c_obs = 20.0 / 50.0;
+  std::vector<double> k_pred;
+  for (int seed = 1; seed <= 3; ++seed) {
+    const nlohmann::json spec = {{"phi", 0.80}, {"rate", 1e-3}, {"n", 100}, {"seed", seed}};
+    store.submit("seeded", std::vector<nlohmann::json>{spec});
+    const auto lease = store.lease_next("w", 60.0);
+    REQUIRE(lease);
+    REQUIRE(store.complete(lease->job_id, lease->attempt, seeded_result(spec, 21.0, 1.0, 0.025, 50.0, 1.0e7)));
+    const cost::Model m(store.cost_observations());
+    REQUIRE(m.observations() == static_cast<std::size_t>(seed));
+    k_pred.push_back(m.error_strain(0.80, 1e-3, 100));
+  }
+  const cost::Model m(store.cost_observations());
+  const double k_prior = m.prior_error_strain(0.80, 1e-3, 100);
+  // Each observation at the job's own point weighs 1, the prior 0.5 (that
+  // at the global correction, the mean log-ratio shrunk by one pseudo
+  // observation): after n of them the log-ratio learned is
+  // (0.5 n / (n + 1) + n) / (n + 0.5) of the observed one.
+  for (int n = 1; n <= 3; ++n) {
+    const double f = (0.5 * n / (n + 1.0) + n) / (n + 0.5);
+    CHECK(k_pred[n - 1] == Approx(k_prior * std::pow(k_obs / k_prior, f)).epsilon(1e-9));
+  }
+  // It learns as results come in: each prediction is closer to what was observed.
+  CHECK(std::fabs(std::log(k_pred[2] / k_obs)) < std::fabs(std::log(k_pred[1] / k_obs)));
+  CHECK(std::fabs(std::log(k_pred[1] / k_obs)) < std::fabs(std::log(k_pred[0] / k_obs)));
+  const double f3 = (0.5 * 3 / 4.0 + 3) / 3.5;
+  CHECK(m.correlation_strain(0.80, 1e-3, 100) ==
+        Approx(m.prior().correlation_strain * std::pow(c_obs / m.prior().correlation_strain, f3)).epsilon(1e-9));
+  // The speed's global correction is not shrunk: three equal reports are the speed.
+  CHECK(m.particle_steps_per_s(1e-3, 100) == Approx(1.0e7).epsilon(1e-9));
+  CHECK(m.particle_steps_per_s(1e-6, 10000) == Approx(1.0e7).epsilon(1e-9));
+  CHECK(m.overhead_s() == Approx(0.5).margin(1e-6));
+  CHECK(m.speed_observations() == 3);
+
+  // Far from the observations (phi 0.70, rate 1e-6) only the global
+  // correction applies: 3/4 of the observed log-ratio, at prior weight.
+  const double far = m.error_strain(0.70, 1e-6, 100) / m.prior_error_strain(0.70, 1e-6, 100);
+  CHECK(far == Approx(std::pow(k_obs / k_prior, 0.75)).epsilon(1e-3));
+
+  // A job that blew up is not learned from.
+  const nlohmann::json bad = {{"phi", 0.80}, {"rate", 1e-3}, {"n", 100}, {"seed", 9}};
+  store.submit("seeded", std::vector<nlohmann::json>{bad});
+  const auto lease = store.lease_next("w", 60.0);
+  REQUIRE(lease);
+  REQUIRE(store.complete(lease->job_id, lease->attempt, test::result_for(bad, 2e-4, Status::unstable)));
+  CHECK(store.cost_observations().size() == 3);
+}
+
+TEST_CASE("cost model: a running job's own error refines its measure strain", "[cost]") {
+  const cost::Model m;
+  JobSpec j = job_at(0.80, 1e-3, 1000);
+  j.run.rel_error = 0.01;
+  const cost::Prediction fresh = m.predict(j);
+  // 10 strain units measured at 2 % (K = 0.004, the prior's own value): no change.
+  const cost::Prediction same = m.predict_running(j, fresh.transient_strain + 10.0, 0.02);
+  CHECK(same.measure_strain == Approx(fresh.measure_strain));
+  // At 4 % instead (K 4x the prior), worth 10 / 0.2 / 10 = 5 model weights:
+  // K = 0.004 x 4^(5/6).
+  const cost::Prediction worse = m.predict_running(j, fresh.transient_strain + 10.0, 0.04);
+  CHECK(worse.error_strain == Approx(0.004 * std::pow(4.0, 5.0 / 6.0)));
+  CHECK(worse.strain > fresh.strain);
+}
