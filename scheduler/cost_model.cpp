@@ -18,8 +18,7 @@ constexpr double kNWidth = 1.0;
 // one observation at the job's own point outweighs it two to one.
 constexpr double kPriorWeight = 0.5;
 // The global correction of K, c and T is the mean log-ratio shrunk by this
-// many pseudo observations of zero (the prior is physics); that of the speed
-// is not shrunk (the prior's speed is one machine's, any report beats it).
+// many pseudo observations of zero.
 constexpr double kGlobalShrink = 1.0;
 
 double lrate(double rate) { return std::log10(rate > 0.0 ? rate : 1.0); }
@@ -74,8 +73,9 @@ Model::Model(std::vector<Observation> observations, Prior prior) : prior_(prior)
     if (usable(o)) obs_.push_back(std::move(o));
   std::vector<Point> at;
   std::vector<double> rk, rc, rt;
-  std::vector<Point> at_speed;
-  std::vector<double> rs, overhead;
+  std::vector<double> overhead;
+  // Loop-time fit T = u ps + v m (m = samples x q(N)), weights 1 / T^2.
+  double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
   for (const Observation& o : obs_) {
     const Point p{o.phi, lrate(o.rate), ln2(o.n)};
     const double measured = o.strain - o.steady_strain;
@@ -86,17 +86,40 @@ Model::Model(std::vector<Observation> observations, Prior prior) : prior_(prior)
     // a tenth of the prior's, so the log stays finite.
     const double extra = std::max(o.steady_strain - o.transient_min, 0.1 * prior_.transient_extra);
     rt.push_back(std::log(extra / prior_.transient_extra));
-    if (o.particle_steps_per_s > 0.0) {
-      at_speed.push_back(p);
-      rs.push_back(std::log(o.particle_steps_per_s / prior_.particle_steps_per_s));
-      overhead.push_back(std::max(0.0, o.wall_s - o.steps * o.n / o.particle_steps_per_s));
+    if (o.particle_steps_per_s > 0.0 && o.steps > 0.0) {
+      const double ps = o.steps * o.n, loop = ps / o.particle_steps_per_s;
+      const double m = o.strain / o.sample_strain * sample_cost(o.n);
+      const double w = 1.0 / (loop * loop);
+      a11 += w * ps * ps;
+      a12 += w * ps * m;
+      a22 += w * m * m;
+      b1 += w * ps * loop;
+      b2 += w * m * loop;
+      overhead.push_back(std::max(0.0, o.wall_s - loop));
+      ++n_speed_;
     }
   }
-  n_speed_ = rs.size();
   k_ = learn(at, std::move(rk), kGlobalShrink);
   c_ = learn(at, std::move(rc), kGlobalShrink);
   t_ = learn(std::move(at), std::move(rt), kGlobalShrink);
-  speed_ = learn(std::move(at_speed), std::move(rs), 0.0);
+  u_ = v_ = 1.0 / prior_.particle_steps_per_s;
+  if (n_speed_ > 0) {
+    const double det = a11 * a22 - a12 * a12;
+    bool fitted = false;
+    if (n_speed_ >= 2 && det > 1e-6 * a11 * a22) {
+      const double u = (b1 * a22 - b2 * a12) / det, v = (a11 * b2 - a12 * b1) / det;
+      if (u > 0.0 && v >= 0.0) {
+        u_ = u;
+        v_ = v;
+        fitted = true;
+      }
+    }
+    if (!fitted) {
+      // One parameter: v = u, T = u (ps + m).
+      const double den = a11 + 2 * a12 + a22;
+      if (den > 0.0 && b1 + b2 > 0.0) u_ = v_ = (b1 + b2) / den;
+    }
+  }
   overhead_s_ = overhead.empty() ? prior_.overhead_s : median(std::move(overhead));
 }
 
@@ -112,8 +135,14 @@ double Model::transient_extra(double phi, double rate, int n) const {
   return prior_.transient_extra * correction(t_, phi, rate, n);
 }
 
-double Model::particle_steps_per_s(double rate, int n) const {
-  return prior_.particle_steps_per_s * correction(speed_, 0.0, rate, n);
+double Model::sample_cost(int n) const {
+  return prior_.sample_cost_base + prior_.sample_cost_per_particle * static_cast<double>(n);
+}
+
+double Model::run_seconds(const JobSpec& job, double steps) const {
+  const double gdot = job.rate > 0.0 ? job.rate : 1.0;
+  const double samples = job.observables.empty() ? 0.0 : steps * gdot * job.numerics.dt / job.run.sample_strain;
+  return u_ * steps * job.n + v_ * samples * sample_cost(job.n);
 }
 
 double Model::overhead_s() const { return overhead_s_; }
@@ -145,7 +174,7 @@ Prediction Model::finish(const JobSpec& job, Prediction p) const {
     }
   }
   p.particle_steps = p.steps * job.n;
-  p.seconds = p.particle_steps / particle_steps_per_s(job.rate, job.n) + overhead_s();
+  p.seconds = run_seconds(job, p.steps) + overhead_s();
   return p;
 }
 

@@ -19,14 +19,23 @@
 //   strain            min(T + M, strain_max), steps = strain / (rate dt),
 //                     capped by steps_max and particle_steps_max / n;
 //                     particle-steps = n x steps
-//   seconds           particle-steps / (particle-steps per second of a
-//                     worker) + a per-job overhead (preparation, start)
-// Each of K, c, T - strain_transient_min, the speed and the overhead is a
-// built-in prior (Prior, from docs/accuracy.md) times a learned correction:
-// the log-ratio observed / prior of every finished job, averaged with a
-// Gaussian kernel in (phi, log10 rate, log2 N) around the job, shrunk to the
-// mean correction of all observations when few are near (and, but for the
-// speed, that mean to 1 when there are few observations).
+//   seconds           u x particle-steps + v x samples x q(N) + overhead:
+//                     u the seconds per particle-step, v those per sample
+//                     in units of q(N) = 240 + 1.5 N particle-steps (what a
+//                     sample costs: measure() ~ N, the stopping rule's
+//                     blocking ~ constant), overhead per job (preparation,
+//                     start). At N = 16 and rate 1e-2 a sample every 10
+//                     steps costs more than the steps; at low rates nothing.
+// Each of K, c and T - strain_transient_min is a built-in prior (Prior, from
+// docs/accuracy.md) times a learned correction: the log-ratio observed /
+// prior of every finished job, averaged with a Gaussian kernel in (phi,
+// log10 rate, log2 N) around the job, shrunk to the mean correction of all
+// observations when few are near, and that mean to 1 when there are few.
+// u and v are a least-squares fit to the loop times of the finished jobs
+// (steps x N / the particle-steps per second each reported), weighted by
+// relative error; with too little spread in samples per step to separate
+// them, v = u (the prior's sample cost); overhead is the median of wall time
+// less loop time.
 
 #include <cstddef>
 #include <string>
@@ -45,6 +54,7 @@ struct Observation {
   double steady_strain = 0.0;       // where the steady part starts (MSER cut)
   double transient_min = 0.0;       // its job's run.strain_transient_min
   double rel_error = 0.0;           // relative stderr of sigma reached
+  double sample_strain = 0.01;      // its job's run.sample_strain
   double n_eff = 0.0;               // of sigma
   double particle_steps_per_s = 0;  // as its worker reported (0: unknown)
   double wall_s = 0.0;
@@ -67,7 +77,9 @@ struct Prior {
   double phi_factor = 3.0;
   double correlation_strain = 0.2;
   double transient_extra = 0.25;       // MSER cut past strain_transient_min
-  double particle_steps_per_s = 3.0e7; // one core (docs/performance.md)
+  double particle_steps_per_s = 3.0e7; // one core (docs/performance.md): 1 / u
+  double sample_cost_base = 240.0;     // q(N) = base + per_particle N, in particle-steps
+  double sample_cost_per_particle = 1.5;
   double overhead_s = 0.2;             // per job: preparation, process start
 };
 
@@ -100,9 +112,12 @@ class Model {
   double error_strain(double phi, double rate, int n) const;
   double correlation_strain(double phi, double rate, int n) const;
   double transient_extra(double phi, double rate, int n) const;
-  // Particle-steps per second of one worker at this point: learned from the
-  // speeds workers reported (results' particle_steps_per_s).
-  double particle_steps_per_s(double rate, int n) const;
+  // Particle-steps per second of one worker, sampling aside (1 / u): learned
+  // from the speeds workers reported (results' particle_steps_per_s).
+  double particle_steps_per_s() const { return 1.0 / u_; }
+  // Seconds of one worker for `steps` of `job` (sampling included, the
+  // per-job overhead not).
+  double run_seconds(const JobSpec& job, double steps) const;
   double overhead_s() const;
 
   const Prior& prior() const { return prior_; }
@@ -128,7 +143,9 @@ class Model {
 
   Prior prior_;
   std::vector<Observation> obs_;
-  Learned k_, c_, t_, speed_;
+  double sample_cost(int n) const;  // q(N)
+  Learned k_, c_, t_;
+  double u_ = 0.0, v_ = 0.0;
   double overhead_s_ = 0.0;
   std::size_t n_speed_ = 0;
 };

@@ -4,6 +4,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scheduler/cost_model.h"
 #include "scheduler/sqlite_db.h"
 #include "scheduler/store.h"
 
@@ -18,7 +19,7 @@ std::vector<cost::Observation> Store::cost_observations() const {
       "json_extract(r.json, '$.job.run.strain_transient_min'), json_extract(r.json, '$.observables.sigma.mean'), "
       "json_extract(r.json, '$.observables.sigma.stderr'), json_extract(r.json, '$.observables.sigma.n_eff'), "
       "json_extract(r.json, '$.particle_steps_per_s'), r.wall_s, r.steps, "
-      "COALESCE(json_extract(r.json, '$.provenance.host'), '') "
+      "COALESCE(json_extract(r.json, '$.provenance.host'), ''), json_extract(r.json, '$.job.run.sample_strain') "
       "FROM results r JOIN jobs j ON j.id = r.job_id "
       "WHERE r.status IN ('converged', 'budget_exhausted') AND json_extract(r.json, '$.observables.sigma.n_eff') "
       "IS NOT NULL ORDER BY r.stored");
@@ -39,6 +40,7 @@ std::vector<cost::Observation> Store::cost_observations() const {
     o.wall_s = q.real(11);
     o.steps = static_cast<double>(q.int64(12));
     o.host = q.text(13);
+    o.sample_strain = q.is_null(14) ? 0.01 : q.real(14);
     out.push_back(std::move(o));
   }
   return out;

@@ -24,8 +24,8 @@ Plan make_plan(const cost::Model& model, std::vector<PlanItem> items, int worker
       // again as a tenth of what it did (the prediction was short).
       it.particle_steps_left = 0.1 * done;
     }
-    const double speed = model.particle_steps_per_s(it.job.rate, it.job.n);
-    it.seconds_left = it.particle_steps_left / speed + (it.running ? 0.0 : model.overhead_s());
+    it.seconds_left = model.run_seconds(it.job, it.particle_steps_left / it.job.n) +
+                      (it.running ? 0.0 : model.overhead_s());
     plan.cpu_s += it.seconds_left;
     plan.particle_steps += it.particle_steps_left;
     schedule::Task t;
@@ -55,7 +55,7 @@ std::optional<Eta> predict_eta(const Store& store, const std::optional<std::stri
   Eta eta;
   eta.observations = model.observations();
   eta.measured_speed = model.speed_observations() > 0;
-  eta.particle_steps_per_s = model.particle_steps_per_s(1e-3, 1000);
+  eta.particle_steps_per_s = model.particle_steps_per_s();
   if (left.empty()) return eta;
   std::vector<PlanItem> items;
   int running = 0;

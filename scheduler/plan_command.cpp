@@ -49,7 +49,7 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
   const Plan plan = make_plan(model, items, o.workers, order);
   const schedule::Order other = order == schedule::Order::lpt ? schedule::Order::rate : schedule::Order::lpt;
   const Plan alt = make_plan(model, items, o.workers, other);
-  const double speed = model.particle_steps_per_s(1e-3, 1000);
+  const double speed = model.particle_steps_per_s();
 
   if (o.format == "json") {
     nlohmann::json jobs = nlohmann::json::array();

@@ -33,9 +33,12 @@
 #include <nlohmann/json.hpp>
 
 #include "common/job_spec.h"
-#include "scheduler/cost_model.h"
 
 namespace rheo {
+
+namespace cost {
+struct Observation;  // scheduler/cost_model.h
+}
 
 using Blob = std::vector<std::uint8_t>;
 

@@ -58,7 +58,7 @@ for bad in "--workers 0" "--order fastest" "--format xml" "--db $tmp/none.db"; d
 done
 
 # Learning from a store: one tiny job run for real.
-"$rs" run --db "$tmp/s.db" --sweep tiny --phi 0.80 --rate 1e-2 --set n=16 --set run.strain_max=3 \
+"$rs" run --db "$tmp/s.db" --sweep tiny --phi 0.80 --rate 1e-2 --set n=64 --set run.strain_max=3 \
   --set run.strain_transient_min=0.5 --workers 1 >"$tmp/run.log" 2>&1 || fail "run: $(cat "$tmp/run.log")"
 out=$("$rs" plan --db "$tmp/s.db" "${grid[@]}")
 grep -q "model learned from 1 finished jobs in $tmp/s.db" <<<"$out" || fail "learned: $out"

@@ -57,7 +57,10 @@ TEST_CASE("cost model: the prior's prediction, by hand", "[cost]") {
   CHECK(p.strain == Approx(1.25 + 20.0));
   CHECK(p.steps == Approx(std::ceil(21.25 / (1e-3 * 0.05))));
   CHECK(p.particle_steps == Approx(p.steps * 1000));
-  CHECK(p.seconds == Approx(p.particle_steps / pr.particle_steps_per_s + pr.overhead_s));
+  // Seconds: the particle-steps and the samples (one per 0.01 strain, each
+  // worth q(1000) = 240 + 1.5 x 1000 particle-steps) at the prior's speed.
+  const double samples = p.steps * 1e-3 * 0.05 / 0.01;
+  CHECK(p.seconds == Approx((p.particle_steps + samples * 1740.0) / pr.particle_steps_per_s + pr.overhead_s));
 
   // 1 % needs 40 strain units: the target ends it.
   JobSpec tight = j;
@@ -136,9 +139,11 @@ TEST_CASE("cost model: learns error strain, correlation strain and speed from a 
   const double f3 = (0.5 * 3 / 4.0 + 3) / 3.5;
   CHECK(m.correlation_strain(0.80, 1e-3, 100) ==
         Approx(m.prior().correlation_strain * std::pow(c_obs / m.prior().correlation_strain, f3)).epsilon(1e-9));
-  // The speed's global correction is not shrunk: three equal reports are the speed.
-  CHECK(m.particle_steps_per_s(1e-3, 100) == Approx(1.0e7).epsilon(1e-9));
-  CHECK(m.particle_steps_per_s(1e-6, 10000) == Approx(1.0e7).epsilon(1e-9));
+  // Three equal reports cannot separate the cost of a step from that of a
+  // sample: with the prior's sample cost (v = u), the loop time 4.2e7
+  // particle-steps / 1e7 per s = 4.2 s is u (4.2e7 + 2100 samples x
+  // q(100) = 390).
+  CHECK(m.particle_steps_per_s() == Approx(1.0e7 * (4.2e7 + 2100 * 390.0) / 4.2e7).epsilon(1e-9));
   CHECK(m.overhead_s() == Approx(0.5).margin(1e-6));
   CHECK(m.speed_observations() == 3);
 
@@ -154,6 +159,38 @@ TEST_CASE("cost model: learns error strain, correlation strain and speed from a 
   REQUIRE(lease);
   REQUIRE(store.complete(lease->job_id, lease->attempt, test::result_for(bad, 2e-4, Status::unstable)));
   CHECK(store.cost_observations().size() == 3);
+}
+
+TEST_CASE("cost model: the cost of a step and of a sample, separated by two sampling densities", "[cost]") {
+  // Seconds per particle-step u0 = 1 / 2e7, per sample v0 q(N) with v0 = 3 u0
+  // (a machine where sampling is dear). At N 100, strain 10, dt 0.05: rate
+  // 1e-2 is 2e6 particle-steps and 1000 samples, rate 1e-4 2e8 and 1000.
+  const double u0 = 1.0 / 2e7, v0 = 3.0 * u0, q = 240.0 + 1.5 * 100;
+  std::vector<cost::Observation> obs;
+  for (double rate : {1e-2, 1e-4}) {
+    cost::Observation o;
+    o.phi = 0.80;
+    o.rate = rate;
+    o.n = 100;
+    o.dt = 0.05;
+    o.strain = 10.0;
+    o.steady_strain = 1.0;
+    o.transient_min = 1.0;
+    o.rel_error = 0.03;
+    o.n_eff = 50.0;
+    o.steps = 10.0 / (rate * 0.05);
+    const double loop = u0 * o.steps * 100 + v0 * 1000 * q;
+    o.particle_steps_per_s = o.steps * 100 / loop;
+    o.wall_s = loop + 0.3;
+    obs.push_back(o);
+  }
+  const cost::Model m(obs);
+  CHECK(m.particle_steps_per_s() == Approx(2e7).epsilon(1e-9));
+  JobSpec j = job_at(0.80, 1e-2, 100);
+  CHECK(m.run_seconds(j, 2e4) == Approx(u0 * 2e6 + v0 * 1000 * q).epsilon(1e-9));
+  CHECK(m.overhead_s() == Approx(0.3).margin(1e-9));
+  j.observables.clear();  // integrate only: no samples
+  CHECK(m.run_seconds(j, 2e4) == Approx(u0 * 2e6).epsilon(1e-9));
 }
 
 TEST_CASE("cost model: a running job's own error refines its measure strain", "[cost]") {

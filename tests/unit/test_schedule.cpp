@@ -107,7 +107,7 @@ TEST_CASE("plan: running jobs count what is left, on the workers they hold", "[s
   const Plan half = make_plan(model, {b}, 1, Order::lpt);
   CHECK(half.particle_steps == Approx(fresh.items[0].predicted.particle_steps - b.steps_done * 1000.0));
   CHECK(half.schedule.makespan ==
-        Approx(half.particle_steps / model.particle_steps_per_s(1e-3, 1000)));
+        Approx(model.run_seconds(b.job, half.particle_steps / 1000.0)));
   const Plan both = make_plan(model, {a, b}, 2, Order::lpt);
   CHECK(both.schedule.makespan == Approx(fresh.schedule.makespan));
   CHECK(both.cpu_s == Approx(fresh.cpu_s + half.cpu_s));
