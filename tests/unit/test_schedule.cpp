@@ -2,6 +2,7 @@
 // (scheduler/plan.h), and the broker's longest-first pick on a real store
 // (scheduler/lease_order.h), with and without warm-start chains.
 #include <algorithm>
+#include <cmath>
 
 #include <catch2/catch.hpp>
 
@@ -159,4 +160,28 @@ TEST_CASE("lease order: the store hands out longest first, each phi's top rate f
       CHECK(at(0.78, 1e-3) < at(0.78, 1e-4));
     }
   }
+}
+
+TEST_CASE("lease order: in a long queue the pick sees both ends, and still finds the longest job", "[schedule]") {
+  TempDir dir;
+  Store store(dir.file("long.db"));
+  // 600 rates at one phi, 1e-2 down to 1e-5: more than the 256 rows read
+  // from each end of the queue.
+  std::vector<nlohmann::json> specs;
+  for (int k = 0; k < 600; ++k)
+    specs.push_back({{"phi", 0.80}, {"rate", 1e-2 * std::pow(1e-3, k / 599.0)}, {"n", 64}});
+  store.submit("long", specs);
+  const QueuePick pick = lpt_pick(store);
+  std::vector<std::size_t> offered;
+  const QueuePick spy = [&](const std::vector<QueuedJob>& c) {
+    offered.push_back(c.size());
+    return pick(c);
+  };
+  const auto first = store.lease_next("w", 60.0, {}, spy);
+  const auto second = store.lease_next("w", 60.0, {}, spy);
+  REQUIRE(first);
+  REQUIRE(second);
+  CHECK(offered == std::vector<std::size_t>{512, 512});
+  CHECK(first->spec["rate"].get<double>() == Approx(1e-2));   // the early point of phi 0.80
+  CHECK(second->spec["rate"].get<double>() == Approx(1e-5));  // the longest job, from the far end
 }
