@@ -8,9 +8,9 @@
 // jobs the chain does not hold back, and a chain's head counts with the
 // queued jobs below it.
 //
-// Cost: per lease, one query of the results (a few JSON fields each) and one
-// of the jobs at each candidate phi, so O(finished + queued jobs of the
-// candidates' phi values).
+// Cost: per lease, the candidates (at most 256 from each end of the sweep's
+// queue, Store::lease_next), one query of the results (a few JSON fields
+// each) and one of the jobs at each candidate phi.
 
 #include "scheduler/store.h"
 

@@ -91,3 +91,16 @@ TEST_CASE("an invalid spec has no identity: JobError names the field", "[identit
   CHECK_THROWS_WITH(job_identity(json{{"phi", 1.2}, {"rate", 1e-5}}), Catch::Contains("job.phi"));
   CHECK_THROWS_WITH(job_identity(json{{"phi", 0.8}}), Catch::Contains("job.rate: required"));
 }
+
+TEST_CASE("run.particle_steps_max, added later, leaves the ids of jobs that do not state it", "[identity]") {
+  // Its default of introduction is its default, 0 (no cost budget): a job
+  // from before the key has the same canonical form today, spelled out or not.
+  const json before = {{"phi", 0.8}, {"rate", 1e-4}, {"run", {{"strain_max", 30.0}}}};
+  json today = job_to_json(job_from_json(before));
+  REQUIRE(today.at("run").at("particle_steps_max") == 0);
+  CHECK(job_identity(today).canonical == R"({"numerics":{"skin":"auto"},"phi":0.8,"rate":0.0001,"run":{"strain_max":30.0}})");
+  CHECK(job_identity(today).id == job_identity(before).id);
+  // A job that states a budget runs differently: another job.
+  today["run"]["particle_steps_max"] = 1000000;
+  CHECK(job_identity(today).id != job_identity(before).id);
+}
