@@ -1,16 +1,20 @@
-// The fast contact-force loop (Verlet half list, branchy Lees-Edwards minimum
-// image, templated fast paths) equals the all-pairs reference written straight
-// from MODEL.md, to rounding: forces, torques, updated histories and the
+// The fast contact forces (Verlet half list, per-pair kernel then gather,
+// templated fast paths) equal the all-pairs reference written straight from
+// MODEL.md, to rounding, on every kernel path the CPU has (baseline, AVX2,
+// AVX-512; plain off x86-64): forces, torques, updated histories and the
 // dissipated sliding energy, on random sheared configurations that straddle
 // the Lees-Edwards boundary, at strains whose offset is beyond one box length.
+// The paths also agree with each other bit for bit (same operations per pair).
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstring>
 
 #include "tests/unit/test_engine_support.h"
 #include "worker/engine/forces.h"
 #include "worker/engine/lees_edwards.h"
 #include "worker/engine/reference_forces.h"
+#include "worker/engine/simd_path.h"
 
 using namespace rheo::engine;
 using namespace rheo::engine::testing;
@@ -32,7 +36,38 @@ HistoryMap seed_histories(const State& s, NeighborList& nl, std::uint64_t seed) 
   return h;
 }
 
+template <class T>
+bool same_bits(const std::vector<T>& a, const std::vector<T>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(T)) == 0;
+}
+
+// The fast forces of one path on a fresh copy of the configuration.
+struct PathResult {
+  State s;
+  NeighborList nl;
+  double slide = 0.0;
+};
+
+PathResult compare_path(double strain, const ContactParams& p, bool sort, SimdPath path);
+
 void compare(double strain, const ContactParams& p, bool sort) {
+  std::vector<PathResult> results;
+  for (SimdPath path : supported_simd_paths()) {
+    INFO("kernel path " << to_string(path));
+    results.push_back(compare_path(strain, p, sort, path));
+  }
+  for (std::size_t q = 1; q < results.size(); ++q) {
+    INFO("path " << to_string(supported_simd_paths()[q]) << " against " << to_string(supported_simd_paths()[0]));
+    CHECK(same_bits(results[q].s.fx, results[0].s.fx));
+    CHECK(same_bits(results[q].s.fy, results[0].s.fy));
+    CHECK(same_bits(results[q].s.torque, results[0].s.torque));
+    CHECK(same_bits(results[q].nl.xi, results[0].nl.xi));
+    CHECK(same_bits(results[q].nl.sliding, results[0].nl.sliding));
+    CHECK(std::memcmp(&results[q].slide, &results[0].slide, sizeof(double)) == 0);
+  }
+}
+
+PathResult compare_path(double strain, const ContactParams& p, bool sort, SimdPath path) {
   const double dt = 0.05;
   State s = random_sheared_state(300, 0.84, 0.03, strain, 7 + static_cast<std::uint64_t>(strain * 100));
   NeighborList nl(0.2, kRadiusLarge);
@@ -59,7 +94,7 @@ void compare(double strain, const ContactParams& p, bool sort) {
   std::fill(s.fx.begin(), s.fx.end(), 0.0);
   std::fill(s.fy.begin(), s.fy.end(), 0.0);
   std::fill(s.torque.begin(), s.torque.end(), 0.0);
-  const double slide = add_contact_forces(s, nl, p, dt);
+  const double slide = add_contact_forces(s, nl, p, dt, path);
 
   // Scale of one contact force: k_n times the largest overlap (~1 here).
   const double tol = 1e-12 * p.kn * 1.4;
@@ -78,6 +113,7 @@ void compare(double strain, const ContactParams& p, bool sort) {
   }
   CHECK(slide == Approx(ref.slide_energy).epsilon(1e-12));
   if (p.friction()) CHECK(ref.slide_energy > 0.0);
+  return {s, nl, slide};
 }
 
 }  // namespace

@@ -4,9 +4,12 @@
 // paper's model, drag and all) for a warm-up, then time `--steps` steps
 // `--repeats` times and print the median, once with no measurement and once
 // with measure() every 0.01 strain (2000 steps at these settings).
-// Two clocks: wall time, and this thread's CPU time (CLOCK_THREAD_CPUTIME_ID),
-// which stays meaningful when other processes share the core (the wall
-// figure is the one to quote only when the machine is otherwise idle).
+// Two clocks: wall time, and particle-steps per second of the process's CPU
+// time (CLOCK_PROCESS_CPUTIME_ID, all threads, spinning at barriers
+// included), which stays meaningful when other processes share the cores (the wall figure is the one to quote only when
+// the machine is otherwise idle). `--threads 1 2` times each thread count on
+// the same packing; the kernel path is RHEO_SIMD's or the widest the CPU has
+// (printed, with the engine's heap bytes per particle).
 #include <algorithm>
 #include <chrono>
 #include <ctime>
@@ -31,9 +34,9 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double thread_cpu_s() {
+double process_cpu_s() {
   timespec t{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
@@ -62,10 +65,12 @@ void write_lammps_data(const std::string& path, const Simulation& sim) {
 int main(int argc, char** argv) {
   CLI::App app{"rheosweep engine benchmark: particle-steps per second"};
   std::vector<int> sizes = {2500, 10000};
+  std::vector<int> thread_counts = {1};
   int repeats = 5, steps = 4000, warmup = 4000;
   double phi = 0.80, rate = 1e-4, dt = 0.05, mu = 1.0, sample_strain = 0.01, skin = 0.0;
   int sort_interval = Numerics{}.sort_interval;
   app.add_option("--n", sizes, "particle counts")->capture_default_str();
+  app.add_option("--threads", thread_counts, "thread counts, each timed on the same packing")->capture_default_str();
   app.add_option("--repeats", repeats, "timed repeats per case (median reported)")->capture_default_str();
   app.add_option("--steps", steps, "steps per timed repeat")->capture_default_str();
   app.add_option("--warmup", warmup, "steps before timing")->capture_default_str();
@@ -80,8 +85,8 @@ int main(int argc, char** argv) {
                  "also write each prepared packing to PREFIX<N>.data for worker/bench/lammps/in.shear");
   CLI11_PARSE(app, argc, argv);
 
-  std::printf("%8s %8s %12s %19s %12s %8s %6s %7s\n", "N", "measure", "wall ps/s", "wall min..max", "cpu ps/s",
-              "pairs/N", "z", "builds");
+  std::printf("%8s %7s %8s %12s %19s %12s %8s %6s %7s\n", "N", "threads", "measure", "wall ps/s", "wall min..max",
+              "cpu ps/cpu-s", "pairs/N", "z", "builds");
   for (int n : sizes) {
     JobSpec job;
     job.n = n;
@@ -97,13 +102,15 @@ int main(int argc, char** argv) {
     if (!lammps_prefix.empty()) write_lammps_data(lammps_prefix + std::to_string(n) + ".data", sim);
     sim.run(warmup);
     const int measure_every = static_cast<int>(sample_strain / (rate * dt) + 0.5);
+    for (int threads : thread_counts)
     for (bool with_measure : {false, true}) {
+      sim.set_threads(threads);
       std::vector<double> rates, cpu_rates;
       const auto builds0 = sim.internals().nl.builds();
       double sink = 0.0;
       for (int r = 0; r < repeats; ++r) {
         const auto t0 = std::chrono::steady_clock::now();
-        const double c0 = thread_cpu_s();
+        const double c0 = process_cpu_s();
         // As the runner does: run() up to the next measurement.
         for (std::int64_t left = steps; left > 0;) {
           const std::int64_t to_next = with_measure ? measure_every - sim.steps() % measure_every : left;
@@ -113,16 +120,18 @@ int main(int argc, char** argv) {
           if (with_measure && sim.steps() % measure_every == 0) sink += sim.measure().pxy;
         }
         rates.push_back(static_cast<double>(n) * steps / seconds_since(t0));
-        cpu_rates.push_back(static_cast<double>(n) * steps / (thread_cpu_s() - c0));
+        cpu_rates.push_back(static_cast<double>(n) * steps / (process_cpu_s() - c0));
       }
       const auto m = sim.measure();
-      std::printf("%8d %8s %12.3e %9.2e..%8.2e %12.3e %8.2f %6.2f %7lld%s\n", n, with_measure ? "0.01" : "off",
+      std::printf("%8d %7d %8s %12.3e %9.2e..%8.2e %12.3e %8.2f %6.2f %7lld%s\n", n, threads, with_measure ? "0.01" : "off",
                   median(rates), *std::min_element(rates.begin(), rates.end()),
                   *std::max_element(rates.begin(), rates.end()), median(cpu_rates),
                   static_cast<double>(sim.internals().nl.pairs()) / n, 2.0 * m.n_contacts / n,
                   static_cast<long long>(sim.internals().nl.builds() - builds0), sink == 12345.0 ? "!" : "");
     }
-    std::printf("# N=%d: preparation (FIRE) %.2f s, Verlet skin %.4g\n", n, prep_s, verlet_skin(job));
+    std::printf("# N=%d: preparation (FIRE) %.2f s, Verlet skin %.4g, kernel path %s, engine heap %.0f bytes/particle\n",
+                n, prep_s, verlet_skin(job), to_string(sim.simd_path()),
+                static_cast<double>(sim.memory_bytes()) / n);
   }
   return 0;
 }

@@ -110,6 +110,10 @@ EngineSnapshot read_checkpoint(const JobSpec& job, const std::vector<std::uint8_
     throw std::runtime_error("checkpoint: inconsistent neighbour list");
   for (auto j : nl.partner)
     if (j < 0 || static_cast<std::size_t>(j) >= n) throw std::runtime_error("checkpoint: neighbour index out of range");
+  if (nl.start[0] != 0) throw std::runtime_error("checkpoint: inconsistent neighbour list");
+  for (std::size_t i = 0; i < n; ++i)
+    if (nl.start[i] > nl.start[i + 1]) throw std::runtime_error("checkpoint: inconsistent neighbour list");
+  nl.index_pairs();  // derived arrays, not stored
   return snap;
 }
 

@@ -1,99 +1,107 @@
 #include "worker/engine/forces.h"
 
-#include <cmath>
-
-#include "worker/engine/lees_edwards.h"
+#include <algorithm>
 
 namespace rheo::engine {
+
+void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, double hist_dt, SimdPath path) {
+  friction_ = p.friction();
+  kernel_ = pair_kernel(path, friction_, p.dashpot());
+  const std::size_t pairs = nl.partner.size();
+  // Room for 4 pairs per particle, as the list keeps (no allocation in the step).
+  const std::size_t room = std::max(pairs, static_cast<std::size_t>(4 * s.size()));
+  for (auto* v : {&fx_, &fy_, &ft_}) {
+    if (v->capacity() < room) v->reserve(room);
+    v->resize(pairs);
+  }
+  chunk_slide_.resize(static_cast<std::size_t>(force_chunks(s.size())));
+  PairKernelArgs& a = args_;
+  a.x = s.x.data();
+  a.y = s.y.data();
+  a.ux = s.ux.data();
+  a.uy = s.uy.data();
+  a.w = s.omega.data();
+  a.R = s.radius.data();
+  a.owner = nl.owner.data();
+  a.partner = nl.partner.data();
+  a.xi = nl.xi.data();
+  a.sliding = nl.sliding.data();
+  a.fx = fx_.data();
+  a.fy = fy_.data();
+  a.ft = ft_.data();
+  a.box = LeesEdwardsBox(s.L, s.offset());
+  a.gdot = s.rate;
+  a.p = p;
+  a.hist_dt = hist_dt;
+}
+
+void ContactPass::pair_chunk(const NeighborList& nl, int c) {
+  const int n = static_cast<int>(nl.start.size()) - 1;
+  const int i0 = c * kForceChunk, i1 = std::min(n, i0 + kForceChunk);
+  chunk_slide_[c] = kernel_(args_, nl.start[i0], nl.start[i1]);
+}
+
 namespace {
 
-template <bool Friction, bool Dashpot>
-double contact_loop(State& s, NeighborList& nl, const ContactParams& p, double hist_dt) {
-  const int n = s.size();
-  const LeesEdwardsBox box(s.L, s.offset());
-  const double gdot = s.rate;
-  const double* __restrict x = s.x.data();
-  const double* __restrict y = s.y.data();
-  const double* __restrict ux = s.ux.data();
-  const double* __restrict uy = s.uy.data();
-  const double* __restrict w = s.omega.data();
+template <bool Friction>
+void gather_range(State& s, const NeighborList& nl, const double* __restrict pfx, const double* __restrict pfy,
+                  const double* __restrict pft, int i0, int i1) {
+  const std::int32_t* __restrict start = nl.start.data();
+  const std::int32_t* __restrict rs = nl.rev_start.data();
+  const std::int32_t* __restrict rp = nl.rev_pair.data();
   const double* __restrict R = s.radius.data();
   double* __restrict fx = s.fx.data();
   double* __restrict fy = s.fy.data();
   double* __restrict tq = s.torque.data();
-  const std::int32_t* __restrict start = nl.start.data();
-  const std::int32_t* __restrict partner = nl.partner.data();
-  double* __restrict xi = nl.xi.data();
-  std::uint8_t* __restrict sliding = nl.sliding.data();
-  double slide = 0.0;
-
-  for (int i = 0; i < n; ++i) {
-    const double xi_ = x[i], yi = y[i], Ri = R[i];
-    double uxi = 0.0, uyi = 0.0, wi = 0.0;
-    if constexpr (Friction || Dashpot) {
-      uxi = ux[i];
-      uyi = uy[i];
+  for (int i = i0; i < i1; ++i) {
+    // As partner j of earlier particles (their scatter fx[j] -= F came first)...
+    double gx = 0.0, gy = 0.0, gt = 0.0;
+    for (int q = rs[i]; q < rs[i + 1]; ++q) {
+      const int k = rp[q];
+      gx -= pfx[k];
+      gy -= pfy[k];
+      if constexpr (Friction) gt -= R[i] * pft[k];  // tau_j = -R_j F_t
     }
-    if constexpr (Friction) wi = w[i];
-    double fxi = 0.0, fyi = 0.0, ti = 0.0;
+    // ...then its own pairs, summed apart and added at the end.
+    double ox = 0.0, oy = 0.0, ot = 0.0;
     for (int k = start[i]; k < start[i + 1]; ++k) {
-      const int j = partner[k];
-      double dx = xi_ - x[j], dy = yi - y[j];
-      minimum_image(box, dx, dy);
-      const double sum_r = Ri + R[j];
-      const double r2 = dx * dx + dy * dy;
-      if (r2 >= sum_r * sum_r) {
-        if constexpr (Friction) {
-          if (xi[k] != 0.0) {  // the contact opened: its spring energy is dissipated
-            slide += opening_energy(p, xi[k]);
-            xi[k] = 0.0;
-          }
-          sliding[k] = 0;
-        }
-        continue;
-      }
-      const double r = std::sqrt(r2);
-      const double inv_r = 1.0 / r;
-      const double nx = dx * inv_r, ny = dy * inv_r;
-      double vn = 0.0, vt = 0.0;
-      if constexpr (Friction || Dashpot) {
-        // v_ij = u_i - u_j + gdot * dy_ij * x_hat with the minimum-image dy.
-        const double vx = uxi - ux[j] + gdot * dy;
-        const double vy = uyi - uy[j];
-        vn = vx * nx + vy * ny;
-        if constexpr (Friction) vt = -vx * ny + vy * nx - (Ri * wi + R[j] * w[j]);
-      }
-      const ContactForce c =
-          contact_force<Friction, Dashpot>(p, sum_r - r, vn, vt, Friction ? xi[k] : 0.0, hist_dt);
-      // F on i = fn n + ft t, t = (-n_y, n_x); opposite on j.
-      const double Fx = c.fn * nx - c.ft * ny;
-      const double Fy = c.fn * ny + c.ft * nx;
-      fxi += Fx;
-      fyi += Fy;
-      fx[j] -= Fx;
-      fy[j] -= Fy;
-      if constexpr (Friction) {
-        xi[k] = c.xi;
-        sliding[k] = c.sliding;
-        slide += c.slide_energy;
-        ti -= Ri * c.ft;        // tau_i = -R_i F_t
-        tq[j] -= R[j] * c.ft;   // tau_j = -R_j F_t
-      }
+      ox += pfx[k];
+      oy += pfy[k];
+      if constexpr (Friction) ot -= R[i] * pft[k];  // tau_i = -R_i F_t
     }
-    fx[i] += fxi;
-    fy[i] += fyi;
-    if constexpr (Friction) tq[i] += ti;
+    fx[i] = gx + ox;
+    fy[i] = gy + oy;
+    if constexpr (Friction) tq[i] = gt + ot;
   }
-  return slide;
 }
 
 }  // namespace
 
-double add_contact_forces(State& s, NeighborList& nl, const ContactParams& p, double hist_dt) {
-  if (p.friction()) {
-    return p.dashpot() ? contact_loop<true, true>(s, nl, p, hist_dt) : contact_loop<true, false>(s, nl, p, hist_dt);
+void ContactPass::gather(State& s, const NeighborList& nl, int i0, int i1) const {
+  if (friction_)
+    gather_range<true>(s, nl, fx_.data(), fy_.data(), ft_.data(), i0, i1);
+  else
+    gather_range<false>(s, nl, fx_.data(), fy_.data(), ft_.data(), i0, i1);
+}
+
+double ContactPass::slide_energy() const {
+  double slide = 0.0;
+  for (double e : chunk_slide_) slide += e;
+  return slide;
+}
+
+double add_contact_forces(State& s, NeighborList& nl, const ContactParams& p, double hist_dt, SimdPath path) {
+  ContactPass pass;
+  pass.bind(s, nl, p, hist_dt, path);
+  for (int c = 0; c < pass.chunks(); ++c) pass.pair_chunk(nl, c);
+  const std::vector<double> fx0 = s.fx, fy0 = s.fy, tq0 = s.torque;
+  pass.gather(s, nl, 0, s.size());
+  for (int i = 0; i < s.size(); ++i) {
+    s.fx[i] += fx0[i];
+    s.fy[i] += fy0[i];
+    if (p.friction()) s.torque[i] += tq0[i];  // frictionless: the gather leaves torques alone
   }
-  return p.dashpot() ? contact_loop<false, true>(s, nl, p, hist_dt) : contact_loop<false, false>(s, nl, p, hist_dt);
+  return pass.slide_energy();
 }
 
 }  // namespace rheo::engine

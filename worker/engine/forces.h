@@ -1,18 +1,61 @@
 #pragma once
-// The fast contact-force loop over the Verlet half list: the one place where
-// the contact law meets the particles. Branch-free specialisations for the
-// terms that are off (no friction: no histories, no torques; no dashpot).
+// Contact forces in two passes (docs/model.md "Contact kernel and threads"):
+//  1. the pair kernel (pair_kernel.h, one of the SIMD paths) computes each
+//     listed pair's force once into per-pair buffers and advances its
+//     history, chunk by chunk (kForceChunk particles' pairs per chunk);
+//  2. each particle gathers its pairs in a fixed order: first the pairs that
+//     list it as partner (ascending pair index) with the minus sign, then
+//     its own pairs (ascending), exactly the order in which the one-pass
+//     scatter loop used to add them.
+// Chunks and particles are independent within a pass, so any split over
+// threads gives the same bits; the sliding energy is summed per chunk in pair
+// order, then over chunks in chunk order.
+
+#include <vector>
 
 #include "worker/engine/contact_law.h"
 #include "worker/engine/neighbor_list.h"
+#include "worker/engine/pair_kernel.h"
+#include "worker/engine/simd_path.h"
 #include "worker/engine/state.h"
 
 namespace rheo::engine {
 
-// Adds the contact forces and torques of every listed pair to s.fx, s.fy,
-// s.torque, advances the histories in nl by hist_dt (0: evaluate only) with
-// the current velocities, records the sliding flags, and returns the energy
-// removed by Coulomb resets and by opened contacts.
-double add_contact_forces(State& s, NeighborList& nl, const ContactParams& p, double hist_dt);
+// Particles per chunk of the per-pair pass (and of the per-particle sweeps).
+// Fixed, not derived from the thread count: it sets the order in which the
+// sliding energy is summed.
+constexpr int kForceChunk = 64;
+inline int force_chunks(int n) { return (n + kForceChunk - 1) / kForceChunk; }
+
+// The per-pair buffers of one evaluation and the kernel bound to them.
+class ContactPass {
+ public:
+  // Binds the kernel of `path` to the current state and list (after any
+  // rebuild) and sizes the buffers; allocation-free once warmed up.
+  void bind(State& s, NeighborList& nl, const ContactParams& p, double hist_dt, SimdPath path);
+  // Pass 1 for one chunk of particles.
+  void pair_chunk(const NeighborList& nl, int c);
+  // Pass 2 for particles [i0, i1): their total contact force and (with
+  // friction) torque, assigned to s.fx, s.fy, s.torque.
+  void gather(State& s, const NeighborList& nl, int i0, int i1) const;
+  // The dissipated energy of the evaluation, chunk partials in chunk order.
+  double slide_energy() const;
+  int chunks() const { return static_cast<int>(chunk_slide_.size()); }
+  // Heap bytes of the buffers.
+  std::size_t bytes() const {
+    return (fx_.capacity() + fy_.capacity() + ft_.capacity() + chunk_slide_.capacity()) * sizeof(double);
+  }
+
+ private:
+  PairKernel kernel_ = nullptr;
+  PairKernelArgs args_{};
+  bool friction_ = false;
+  std::vector<double> fx_, fy_, ft_, chunk_slide_;
+};
+
+// Both passes on one thread with the default path, adding the contact forces
+// to s.fx, s.fy, s.torque; returns the dissipated energy (as the step does).
+double add_contact_forces(State& s, NeighborList& nl, const ContactParams& p, double hist_dt,
+                          SimdPath path = default_simd_path());
 
 }  // namespace rheo::engine

@@ -12,47 +12,20 @@ bool sort_due(const NeighborList& nl, const Dynamics& d) {
   return d.sort_interval > 0 && nl.builds() % d.sort_interval == 0;
 }
 
-// Adds drag and the shear term -m gdot u_y x_hat to the contact forces, then
-// kicks by h = dt/2. Spins move only when there is friction (torques exist).
-template <bool Spin>
-void add_body_forces_and_kick(State& s, const Dynamics& d, double h) {
-  const int n = s.size();
-  const double zeta = d.zeta, gdot = s.rate;
-  double* __restrict fx = s.fx.data();
-  double* __restrict fy = s.fy.data();
-  double* __restrict ux = s.ux.data();
-  double* __restrict uy = s.uy.data();
-  double* __restrict w = s.omega.data();
-  const double* __restrict tq = s.torque.data();
-  const double* __restrict m = s.mass.data();
-  const double* __restrict im = s.inv_mass.data();
-  const double* __restrict iI = s.inv_inertia.data();
-#pragma omp simd
-  for (int i = 0; i < n; ++i) {
-    fx[i] += -zeta * ux[i] - m[i] * gdot * uy[i];
-    fy[i] += -zeta * uy[i];
-    ux[i] += h * fx[i] * im[i];
-    uy[i] += h * fy[i] * im[i];
-    if constexpr (Spin) w[i] += h * tq[i] * iI[i];
-  }
-}
-
-// Half kick with the stored force, drift, wrap, displacement bookkeeping;
-// zeroes the force accumulators for the next evaluation. Returns max |D|^2.
+// Half kick with the stored force, drift, wrap, displacement bookkeeping for
+// particles [i0, i1). Returns their max |D|^2. The force arrays are assigned
+// by the gather, so they need no zeroing here.
 // (Doing the previous step's closing kick in this same sweep gives the same
 // bits but measured 4-6 % slower, docs/performance.md.)
 template <bool Spin>
-double kick_drift(State& s, NeighborList& nl, const Dynamics& d, double h) {
-  const int n = s.size();
+double kick_drift(State& s, NeighborList& nl, const Dynamics& d, double h, int i0, int i1) {
   const double dt = d.dt, gdot = s.rate;
-  s.strain += gdot * dt;
-  s.time += dt;
   const LeesEdwardsBox box(s.L, s.offset());
   double* __restrict x = s.x.data();
   double* __restrict y = s.y.data();
-  double* __restrict fx = s.fx.data();
-  double* __restrict fy = s.fy.data();
-  double* __restrict tq = s.torque.data();
+  const double* __restrict fx = s.fx.data();
+  const double* __restrict fy = s.fy.data();
+  const double* __restrict tq = s.torque.data();
   double* __restrict ux = s.ux.data();
   double* __restrict uy = s.uy.data();
   double* __restrict w = s.omega.data();
@@ -63,15 +36,10 @@ double kick_drift(State& s, NeighborList& nl, const Dynamics& d, double h) {
   // Scalar on purpose: vectorised (the wrap as SSE2 selects) it measured 6 %
   // slower than these well-predicted branches (docs/performance.md).
   double max_d2 = 0.0;
-  for (int i = 0; i < n; ++i) {
+  for (int i = i0; i < i1; ++i) {
     ux[i] += h * fx[i] * im[i];
     uy[i] += h * fy[i] * im[i];
-    if constexpr (Spin) {
-      w[i] += h * tq[i] * iI[i];
-      tq[i] = 0.0;
-    }
-    fx[i] = 0.0;
-    fy[i] = 0.0;
+    if constexpr (Spin) w[i] += h * tq[i] * iI[i];
     const double ddx = ux[i] * dt, ddy = uy[i] * dt;
     x[i] += ddx + gdot * (y[i] + 0.5 * ddy) * dt;
     y[i] += ddy;
@@ -83,32 +51,91 @@ double kick_drift(State& s, NeighborList& nl, const Dynamics& d, double h) {
   return max_d2;
 }
 
+// Adds drag and the shear term -m gdot u_y x_hat to the contact forces of
+// particles [i0, i1), then kicks by h = dt/2. Spins move only when there is
+// friction (torques exist).
+template <bool Spin>
+void add_body_forces_and_kick(State& s, const Dynamics& d, double h, int i0, int i1) {
+  const double zeta = d.zeta, gdot = s.rate;
+  double* __restrict fx = s.fx.data();
+  double* __restrict fy = s.fy.data();
+  double* __restrict ux = s.ux.data();
+  double* __restrict uy = s.uy.data();
+  double* __restrict w = s.omega.data();
+  const double* __restrict tq = s.torque.data();
+  const double* __restrict m = s.mass.data();
+  const double* __restrict im = s.inv_mass.data();
+  const double* __restrict iI = s.inv_inertia.data();
+#pragma omp simd
+  for (int i = i0; i < i1; ++i) {
+    fx[i] += -zeta * ux[i] - m[i] * gdot * uy[i];
+    fy[i] += -zeta * uy[i];
+    ux[i] += h * fx[i] * im[i];
+    uy[i] += h * fy[i] * im[i];
+    if constexpr (Spin) w[i] += h * tq[i] * iI[i];
+  }
+}
+
+int chunk_end(int c, int n) { return std::min(n, (c + 1) * kForceChunk); }
+
 }  // namespace
 
-void compute_forces(State& s, NeighborList& nl, const Dynamics& d) {
+void compute_forces(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex) {
   if (static_cast<int>(nl.start.size()) != s.size() + 1) nl.build(s, sort_due(nl, d));
-  std::fill(s.fx.begin(), s.fx.end(), 0.0);
-  std::fill(s.fy.begin(), s.fy.end(), 0.0);
-  std::fill(s.torque.begin(), s.torque.end(), 0.0);
-  add_contact_forces(s, nl, d.contact, 0.0);
-  for (int i = 0; i < s.size(); ++i) {
+  const int n = s.size();
+  if (!d.contact.friction()) std::fill(s.torque.begin(), s.torque.end(), 0.0);
+  w.pass.bind(s, nl, d.contact, 0.0, ex.simd);
+  const int nc = w.pass.chunks();
+#pragma omp parallel num_threads(ex.threads) if (ex.threads > 1)
+  {
+#pragma omp for schedule(static)
+    for (int c = 0; c < nc; ++c) w.pass.pair_chunk(nl, c);
+#pragma omp for schedule(static)
+    for (int c = 0; c < nc; ++c) w.pass.gather(s, nl, c * kForceChunk, chunk_end(c, n));
+  }
+  for (int i = 0; i < n; ++i) {
     s.fx[i] += -d.zeta * s.ux[i] - s.mass[i] * s.rate * s.uy[i];
     s.fy[i] += -d.zeta * s.uy[i];
   }
 }
 
-double verlet_step(State& s, NeighborList& nl, const Dynamics& d) {
+double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex) {
   const double h = 0.5 * d.dt;
   const bool spin = d.contact.friction();
-  const double max_d2 = spin ? kick_drift<true>(s, nl, d, h) : kick_drift<false>(s, nl, d, h);
-  if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d));
-  const double slide = add_contact_forces(s, nl, d.contact, d.dt);
-  if (spin)
-    add_body_forces_and_kick<true>(s, d, h);
-  else
-    add_body_forces_and_kick<false>(s, d, h);
+  const int n = s.size();
+  const int nc = force_chunks(n);
+  s.strain += s.rate * d.dt;
+  s.time += d.dt;
+  w.chunk_max.resize(static_cast<std::size_t>(nc));
+  // One parallel region per step; `omp for` ends with a barrier, `single`
+  // runs the (serial) list build while the others wait.
+#pragma omp parallel num_threads(ex.threads) if (ex.threads > 1)
+  {
+#pragma omp for schedule(static)
+    for (int c = 0; c < nc; ++c)
+      w.chunk_max[c] = spin ? kick_drift<true>(s, nl, d, h, c * kForceChunk, chunk_end(c, n))
+                            : kick_drift<false>(s, nl, d, h, c * kForceChunk, chunk_end(c, n));
+#pragma omp single
+    {
+      double max_d2 = 0.0;
+      for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
+      if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d));
+      w.pass.bind(s, nl, d.contact, d.dt, ex.simd);
+    }
+#pragma omp for schedule(static)
+    for (int c = 0; c < nc; ++c) w.pass.pair_chunk(nl, c);
+#pragma omp for schedule(static)
+    for (int c = 0; c < nc; ++c) {
+      const int i0 = c * kForceChunk, i1 = chunk_end(c, n);
+      w.pass.gather(s, nl, i0, i1);
+      if (spin)
+        add_body_forces_and_kick<true>(s, d, h, i0, i1);
+      else
+        add_body_forces_and_kick<false>(s, d, h, i0, i1);
+    }
+  }
   ++s.step;
-  return slide;
+  return w.pass.slide_energy();
 }
 
 }  // namespace rheo::engine

@@ -12,9 +12,15 @@
 //      slip velocity; it makes those terms first order in dt, the
 //      conservative part stays second order)
 //   5. second half kick: u += (dt/2) F / m.
+// With threads, each sweep is split over chunks of particles (or of their
+// pairs) and every sum keeps an order that does not depend on the split, so
+// the bits are the same for every thread count (docs/model.md "Contact
+// kernel and threads").
 
 #include "worker/engine/contact_law.h"
+#include "worker/engine/forces.h"
 #include "worker/engine/neighbor_list.h"
+#include "worker/engine/simd_path.h"
 #include "worker/engine/state.h"
 
 namespace rheo::engine {
@@ -26,11 +32,24 @@ struct Dynamics {
   int sort_interval = 100;  // spatially sort every this many list builds (0: never)
 };
 
+// How a step is executed: not part of the trajectory (same bits for every
+// value), so not part of the job or the checkpoint.
+struct Execution {
+  int threads = 1;
+  SimdPath simd = SimdPath::baseline;
+};
+
+// The scratch a step reuses (per-pair forces, per-chunk maxima).
+struct StepScratch {
+  ContactPass pass;
+  std::vector<double> chunk_max;
+};
+
 // Fills s.fx, s.fy, s.torque with the total force at the current state
 // without advancing the histories (used at the start of a run).
-void compute_forces(State& s, NeighborList& nl, const Dynamics& d);
+void compute_forces(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex);
 
 // One step; returns the sliding energy dissipated during it.
-double verlet_step(State& s, NeighborList& nl, const Dynamics& d);
+double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex);
 
 }  // namespace rheo::engine

@@ -110,6 +110,7 @@ void NeighborList::build(State& s, bool sort) {
   for (auto* v : {&partner, &hist_b_}) if (v->capacity() < room) v->reserve(room);
   for (auto* v : {&xi, &hist_xi_}) if (v->capacity() < room) v->reserve(room);
   if (sliding.capacity() < room) sliding.reserve(room);
+  for (auto* v : {&owner, &rev_pair}) if (v->capacity() < room) v->reserve(room);
   start[0] = 0;
 
   auto consider = [&](int i, int j) {
@@ -171,10 +172,27 @@ void NeighborList::build(State& s, bool sort) {
           }
       }
   }
+  index_pairs();
   disp_x.assign(static_cast<std::size_t>(n), 0.0);
   disp_y.assign(static_cast<std::size_t>(n), 0.0);
   strain_at_build_ = s.strain;
   ++builds_;
+}
+
+void NeighborList::index_pairs() {
+  const int n = static_cast<int>(start.size()) - 1;
+  const std::size_t pairs = partner.size();
+  owner.resize(pairs);
+  rev_start.assign(static_cast<std::size_t>(n) + 1, 0);
+  for (int i = 0; i < n; ++i)
+    for (int k = start[i]; k < start[i + 1]; ++k) {
+      owner[k] = i;
+      ++rev_start[partner[k] + 1];
+    }
+  for (int j = 0; j < n; ++j) rev_start[j + 1] += rev_start[j];
+  rev_pair.resize(pairs);
+  scratch_i_.assign(rev_start.begin(), rev_start.end() - 1);  // fill cursors; k ascending
+  for (std::size_t k = 0; k < pairs; ++k) rev_pair[scratch_i_[partner[k]]++] = static_cast<std::int32_t>(k);
 }
 
 std::vector<PairHistory> NeighborList::histories(const State& s) const {

@@ -56,6 +56,21 @@ class NeighborList {
   std::vector<std::int32_t> partner;
   std::vector<double> xi;
   std::vector<std::uint8_t> sliding;
+  // Derived from start/partner by index_pairs() (build() and the checkpoint
+  // reader call it): the owner i of each listed pair, and for each particle j
+  // the pairs that list it as partner, rev_pair[rev_start[j] .. rev_start[j+1]),
+  // in ascending pair order. The force gather reads them.
+  std::vector<std::int32_t> owner;
+  std::vector<std::int32_t> rev_start, rev_pair;
+  void index_pairs();
+  // Heap bytes of the build's scratch arrays (cells, history buckets).
+  std::size_t scratch_bytes() const {
+    std::size_t b = 0;
+    for (const auto* v : {&cell_of_, &cell_start_, &cell_items_, &order_, &hist_start_, &hist_b_, &scratch_i_})
+      b += v->capacity() * sizeof(std::int32_t);
+    for (const auto* v : {&hist_xi_, &scratch_d_}) b += v->capacity() * sizeof(double);
+    return b;
+  }
   // Non-affine displacement since the last build (reset by build()).
   std::vector<double> disp_x, disp_y;
 
@@ -83,6 +98,7 @@ class NeighborList {
   std::vector<double> hist_xi_, scratch_d_;
   std::vector<std::int32_t> scratch_i_;
 };
+
 
 // Calls f(i, j, k, dx, dy, r2, sum_r) for every listed pair k = (i, j) that
 // overlaps (r2 < sum_r^2), with (dx, dy) the minimum image of r_i - r_j. The

@@ -29,7 +29,9 @@ Dynamics dynamics_from_job(const JobSpec& job) {
 }
 
 Simulation::Impl::Impl(const JobSpec& j, State s)
-    : job(j), dyn(dynamics_from_job(j)), st(std::move(s)), nl(verlet_skin(j), kRadiusLarge) {}
+    : job(j), dyn(dynamics_from_job(j)), st(std::move(s)), nl(verlet_skin(j), kRadiusLarge) {
+  exec.simd = default_simd_path();
+}
 
 Simulation::Simulation(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Simulation::Simulation(Simulation&&) noexcept = default;
@@ -56,7 +58,7 @@ Simulation Simulation::prepare(const JobSpec& job) {
   // (about 10 % at N = 10000, docs/performance.md).
   impl->nl.build(impl->st, true);
   impl->nl.clear_histories();
-  compute_forces(impl->st, impl->nl, impl->dyn);
+  compute_forces(impl->st, impl->nl, impl->dyn, impl->scratch, impl->exec);
   return Simulation(std::move(impl));
 }
 
@@ -92,7 +94,7 @@ Simulation Simulation::from_configuration(const JobSpec& job, const Configuratio
   for (double R : c.radius) r_max = std::max(r_max, R);
   impl->nl = NeighborList(verlet_skin(job), std::max(r_max, kRadiusLarge));
   impl->nl.build(impl->st, job.numerics.sort_interval > 0);
-  compute_forces(impl->st, impl->nl, impl->dyn);
+  compute_forces(impl->st, impl->nl, impl->dyn, impl->scratch, impl->exec);
   return Simulation(std::move(impl));
 }
 
@@ -122,7 +124,7 @@ std::vector<std::uint8_t> Simulation::save() const {
 }
 
 void Simulation::step() {
-  impl_->slide_energy += verlet_step(impl_->st, impl_->nl, impl_->dyn);
+  impl_->slide_energy += verlet_step(impl_->st, impl_->nl, impl_->dyn, impl_->scratch, impl_->exec);
   if (impl_->st.step % Impl::kAuditInterval == 0) impl_->audit_energy(*this);
 }
 
@@ -137,6 +139,35 @@ double Simulation::strain() const { return impl_->st.strain; }
 double Simulation::time() const { return impl_->st.time; }
 std::int64_t Simulation::steps() const { return impl_->st.step; }
 double Simulation::dt() const { return impl_->dyn.dt; }
+void Simulation::set_threads(int threads) {
+  if (threads < 1 || threads > kMaxThreads)
+    throw std::invalid_argument("threads: " + std::to_string(threads) + " is outside 1 .. " + std::to_string(kMaxThreads));
+  impl_->exec.threads = threads;
+}
+int Simulation::threads() const { return impl_->exec.threads; }
+void Simulation::set_simd_path(SimdPath p) {
+  const auto ok = supported_simd_paths();
+  if (std::find(ok.begin(), ok.end(), p) == ok.end())
+    throw std::invalid_argument(std::string("simd path ") + to_string(p) + " is not supported by this CPU");
+  impl_->exec.simd = p;
+}
+SimdPath Simulation::simd_path() const { return impl_->exec.simd; }
+
+std::size_t Simulation::memory_bytes() const {
+  const auto& s = impl_->st;
+  const auto& nl = impl_->nl;
+  std::size_t b = 0;
+  auto add = [&b](const auto& v) { b += v.capacity() * sizeof(v[0]); };
+  for (const auto* v : {&s.x, &s.y, &s.ux, &s.uy, &s.omega, &s.fx, &s.fy, &s.torque, &s.radius, &s.mass,
+                        &s.inv_mass, &s.inv_inertia, &nl.xi, &nl.disp_x, &nl.disp_y})
+    add(*v);
+  for (const auto* v : {&s.id, &nl.start, &nl.partner, &nl.owner, &nl.rev_start, &nl.rev_pair}) add(*v);
+  add(nl.sliding);
+  b += nl.scratch_bytes() + impl_->scratch.pass.bytes() + impl_->scratch.chunk_max.capacity() * sizeof(double) +
+       impl_->degree_scratch.capacity() * sizeof(int);
+  return b;
+}
+
 void Simulation::set_dt(double dt) {
   impl_->dyn.dt = dt;
   impl_->audit = {};

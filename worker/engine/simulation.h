@@ -28,6 +28,7 @@
 #include "common/binary_io.h"
 #include "common/job_spec.h"
 #include "worker/analysis/configuration.h"
+#include "worker/engine/simd_path.h"
 
 namespace rheo::engine {
 
@@ -93,6 +94,20 @@ class Simulation {
   // belong to the old dt (a run at dt 0.8 is out of balance before the audit
   // judges, and a stable continuation would inherit that).
   void set_dt(double dt);
+
+  // Execution settings, not part of the trajectory: every thread count and
+  // every kernel path gives the same bits (docs/model.md "Contact kernel and
+  // threads"), so they may change at any step, also after restore().
+  // set_threads throws std::invalid_argument outside 1 .. kMaxThreads;
+  // set_simd_path if the CPU lacks the path. The default path is RHEO_SIMD or
+  // the widest the CPU has (simd_path.h).
+  static constexpr int kMaxThreads = 1024;
+  void set_threads(int threads);
+  int threads() const;
+  void set_simd_path(SimdPath p);
+  SimdPath simd_path() const;
+  // Heap bytes the engine holds for this packing (state, list, scratch).
+  std::size_t memory_bytes() const;
 
   // The engine's inside (worker/engine/simulation_impl.h), for the engine's
   // own tests and benchmark only; everyone else uses the methods above.

@@ -16,6 +16,10 @@ struct Simulation::Impl {
   Dynamics dyn;
   State st;
   NeighborList nl;
+  // Execution settings (threads, kernel path) and the step's scratch: not
+  // part of the trajectory, so neither saved nor compared on restore.
+  Execution exec;
+  StepScratch scratch;
   double slide_energy = 0.0;  // cumulative, MODEL.md "Coulomb"
 
   // The running energy audit (health.cpp): every kAuditInterval steps the

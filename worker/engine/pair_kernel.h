@@ -1,0 +1,63 @@
+#pragma once
+// The contact-pair kernel: for a range [k0, k1) of listed pairs (Verlet half
+// list, pair k = (owner[k], partner[k])), the pair force on the owner and the
+// updated tangential history, written per pair. Nothing is accumulated per
+// particle here; forces.cpp gathers the per-pair forces into each particle in
+// a fixed order, so the result does not depend on how ranges are split over
+// threads (docs/model.md "Contact kernel and threads").
+//
+// Per pair, every path computes exactly the scalar contact law of
+// contact_law.h with the same operations in the same order (no FMA: the
+// build has -ffp-contract=off and the vector kernels use separate multiplies
+// and adds), so the paths give the same bits. Pairs that do not touch get
+// zero force; with friction, their history is retired (xi = 0, its spring
+// energy booked as dissipated) and their sliding flag cleared.
+
+#include <cstdint>
+
+#include "worker/engine/contact_law.h"
+#include "worker/engine/lees_edwards.h"
+#include "worker/engine/simd_path.h"
+
+namespace rheo::engine {
+
+struct PairKernelArgs {
+  // Per particle.
+  const double* x;
+  const double* y;
+  const double* ux;
+  const double* uy;
+  const double* w;
+  const double* R;
+  // Per listed pair.
+  const std::int32_t* owner;
+  const std::int32_t* partner;
+  double* xi;              // history, read and updated (friction only)
+  std::uint8_t* sliding;   // sliding flag, written (friction only)
+  double* fx;              // pair force on the owner, x
+  double* fy;              // pair force on the owner, y
+  double* ft;              // tangential force component along t (friction only)
+  LeesEdwardsBox box;
+  double gdot = 0.0;
+  ContactParams p;
+  double hist_dt = 0.0;    // 0: evaluate without advancing histories
+};
+
+// Returns the energy dissipated by Coulomb resets and opened contacts in the
+// range, summed in pair order.
+using PairKernel = double (*)(const PairKernelArgs&, int k0, int k1);
+
+// The kernel of a path for the model's fast path (friction on/off x dashpot
+// on/off).
+PairKernel pair_kernel(SimdPath path, bool friction, bool dashpot);
+
+// The portable kernel (plain and baseline paths); declared for the vector
+// kernels' remainders.
+template <bool Friction, bool Dashpot>
+double pair_kernel_scalar(const PairKernelArgs& a, int k0, int k1);
+
+// The x86-64 vector kernels (pair_kernel_x86.cpp); nullptr off x86-64.
+PairKernel pair_kernel_avx2(bool friction, bool dashpot);
+PairKernel pair_kernel_avx512(bool friction, bool dashpot);
+
+}  // namespace rheo::engine

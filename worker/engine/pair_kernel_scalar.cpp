@@ -1,0 +1,87 @@
+// The portable contact-pair kernel (pair_kernel.h): the plain path off
+// x86-64 and the baseline path on it, and the remainder loop of the vector
+// kernels.
+#include <cmath>
+
+#include "worker/engine/pair_kernel.h"
+
+namespace rheo::engine {
+
+template <bool Friction, bool Dashpot>
+double pair_kernel_scalar(const PairKernelArgs& a, int k0, int k1) {
+  const LeesEdwardsBox box = a.box;
+  const double gdot = a.gdot;
+  const double* __restrict x = a.x;
+  const double* __restrict y = a.y;
+  const double* __restrict ux = a.ux;
+  const double* __restrict uy = a.uy;
+  const double* __restrict w = a.w;
+  const double* __restrict R = a.R;
+  const std::int32_t* __restrict owner = a.owner;
+  const std::int32_t* __restrict partner = a.partner;
+  double* __restrict xi = a.xi;
+  std::uint8_t* __restrict sliding = a.sliding;
+  double* __restrict pfx = a.fx;
+  double* __restrict pfy = a.fy;
+  double* __restrict pft = a.ft;
+  double slide = 0.0;
+  for (int k = k0; k < k1; ++k) {
+    const int i = owner[k], j = partner[k];
+    double dx = x[i] - x[j], dy = y[i] - y[j];
+    minimum_image(box, dx, dy);
+    const double sum_r = R[i] + R[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= sum_r * sum_r) {
+      pfx[k] = 0.0;
+      pfy[k] = 0.0;
+      if constexpr (Friction) {
+        pft[k] = 0.0;
+        if (xi[k] != 0.0) {  // the contact opened: its spring energy is dissipated
+          slide += opening_energy(a.p, xi[k]);
+          xi[k] = 0.0;
+        }
+        sliding[k] = 0;
+      }
+      continue;
+    }
+    const double r = std::sqrt(r2);
+    const double inv_r = 1.0 / r;
+    const double nx = dx * inv_r, ny = dy * inv_r;
+    double vn = 0.0, vt = 0.0;
+    if constexpr (Friction || Dashpot) {
+      // v_ij = u_i - u_j + gdot * dy_ij * x_hat with the minimum-image dy.
+      const double vx = ux[i] - ux[j] + gdot * dy;
+      const double vy = uy[i] - uy[j];
+      vn = vx * nx + vy * ny;
+      if constexpr (Friction) vt = -vx * ny + vy * nx - (R[i] * w[i] + R[j] * w[j]);
+    }
+    const ContactForce c =
+        contact_force<Friction, Dashpot>(a.p, sum_r - r, vn, vt, Friction ? xi[k] : 0.0, a.hist_dt);
+    // F on i = fn n + ft t, t = (-n_y, n_x); opposite on j.
+    pfx[k] = c.fn * nx - c.ft * ny;
+    pfy[k] = c.fn * ny + c.ft * nx;
+    if constexpr (Friction) {
+      pft[k] = c.ft;
+      xi[k] = c.xi;
+      sliding[k] = c.sliding;
+      slide += c.slide_energy;
+    }
+  }
+  return slide;
+}
+
+template double pair_kernel_scalar<true, true>(const PairKernelArgs&, int, int);
+template double pair_kernel_scalar<true, false>(const PairKernelArgs&, int, int);
+template double pair_kernel_scalar<false, true>(const PairKernelArgs&, int, int);
+template double pair_kernel_scalar<false, false>(const PairKernelArgs&, int, int);
+
+PairKernel pair_kernel(SimdPath path, bool friction, bool dashpot) {
+  PairKernel k = nullptr;
+  if (path == SimdPath::avx512) k = pair_kernel_avx512(friction, dashpot);
+  if (path == SimdPath::avx2) k = pair_kernel_avx2(friction, dashpot);
+  if (k != nullptr) return k;
+  if (friction) return dashpot ? pair_kernel_scalar<true, true> : pair_kernel_scalar<true, false>;
+  return dashpot ? pair_kernel_scalar<false, true> : pair_kernel_scalar<false, false>;
+}
+
+}  // namespace rheo::engine

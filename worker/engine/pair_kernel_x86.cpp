@@ -1,0 +1,125 @@
+// The AVX2 and AVX-512 contact-pair kernels (pair_kernel.h). Compiled for
+// any x86-64 target: only these functions carry the wider instruction sets
+// (GCC target pragmas), and they are called only when the CPU reports them
+// (simd_path.cpp), so the binary stays portable. The kernel is written once,
+// in pair_kernel_simd.inc, over a small traits class per instruction set.
+// Nothing from a shared header is instantiated inside the target regions
+// (which could leak wide instructions into baseline code through inline
+// functions the linker merges): the traits use intrinsics only, and the
+// remainder calls the baseline kernel of pair_kernel_scalar.cpp.
+#include "worker/engine/pair_kernel.h"
+
+#if defined(__x86_64__)
+// GCC 12's AVX-512 intrinsics start from _mm512_undefined_pd() and trip
+// -Wmaybe-uninitialized inside its own headers (a compiler bug, not ours).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+
+namespace rheo::engine {
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2_impl {
+
+struct V {
+  using D = __m256d;
+  using M = __m256d;  // all-ones lanes
+  static constexpr int W = 4;
+  static D set1(double a) { return _mm256_set1_pd(a); }
+  static D zero() { return _mm256_setzero_pd(); }
+  static D load(const double* p) { return _mm256_loadu_pd(p); }
+  static void store(double* p, D v) { _mm256_storeu_pd(p, v); }
+  static D gather(const double* base, const std::int32_t* idx) {
+    // The masked form with a zero source: the plain one reads an undefined
+    // source register (GCC 12 warns about it).
+    return _mm256_mask_i32gather_pd(zero(), base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)),
+                                    _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
+  }
+  static D add(D a, D b) { return _mm256_add_pd(a, b); }
+  static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
+  static D mul(D a, D b) { return _mm256_mul_pd(a, b); }
+  static D div(D a, D b) { return _mm256_div_pd(a, b); }
+  static D sqrt(D a) { return _mm256_sqrt_pd(a); }
+  static D max(D a, D b) { return _mm256_max_pd(a, b); }
+  static D sign() { return _mm256_set1_pd(-0.0); }
+  static D abs(D a) { return _mm256_andnot_pd(sign(), a); }
+  static D copysign(D mag, D s) { return _mm256_or_pd(_mm256_andnot_pd(sign(), mag), _mm256_and_pd(sign(), s)); }
+  static M gt(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
+  static M lt(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
+  static M nge(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_NGE_UQ); }
+  static M neq(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ); }
+  static M mand(M a, M b) { return _mm256_and_pd(a, b); }
+  static M mandnot(M a, M b) { return _mm256_andnot_pd(a, b); }  // ~a & b
+  static D blend(M m, D a, D b) { return _mm256_blendv_pd(a, b, m); }  // m ? b : a
+  static D zero_unless(M m, D a) { return _mm256_and_pd(m, a); }
+  static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
+};
+
+#include "worker/engine/pair_kernel_simd.inc"
+
+PairKernel kernel(bool friction, bool dashpot) { return pair_kernel_vec_for<V>(friction, dashpot); }
+
+}  // namespace avx2_impl
+#pragma GCC pop_options
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace avx512_impl {
+
+struct V {
+  using D = __m512d;
+  using M = __mmask8;
+  static constexpr int W = 8;
+  static D set1(double a) { return _mm512_set1_pd(a); }
+  static D zero() { return _mm512_setzero_pd(); }
+  static D load(const double* p) { return _mm512_loadu_pd(p); }
+  static void store(double* p, D v) { _mm512_storeu_pd(p, v); }
+  static D gather(const double* base, const std::int32_t* idx) {
+    return _mm512_mask_i32gather_pd(zero(), 0xFF, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), base, 8);
+  }
+  static D add(D a, D b) { return _mm512_add_pd(a, b); }
+  static D sub(D a, D b) { return _mm512_sub_pd(a, b); }
+  static D mul(D a, D b) { return _mm512_mul_pd(a, b); }
+  static D div(D a, D b) { return _mm512_div_pd(a, b); }
+  static D sqrt(D a) { return _mm512_sqrt_pd(a); }
+  static D max(D a, D b) { return _mm512_max_pd(a, b); }
+  // Sign-bit logic through the integer unit (AVX-512F has no and/or on pd).
+  static __m512i sign() { return _mm512_set1_epi64(static_cast<long long>(0x8000000000000000ull)); }
+  static D abs(D a) { return _mm512_castsi512_pd(_mm512_andnot_si512(sign(), _mm512_castpd_si512(a))); }
+  static D copysign(D mag, D s) {
+    return _mm512_castsi512_pd(_mm512_or_si512(_mm512_andnot_si512(sign(), _mm512_castpd_si512(mag)),
+                                               _mm512_and_si512(sign(), _mm512_castpd_si512(s))));
+  }
+  static M gt(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
+  static M lt(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
+  static M nge(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_NGE_UQ); }
+  static M neq(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
+  static M mand(M a, M b) { return static_cast<M>(a & b); }
+  static M mandnot(M a, M b) { return static_cast<M>(~a & b); }
+  static D blend(M m, D a, D b) { return _mm512_mask_blend_pd(m, a, b); }  // m ? b : a
+  static D zero_unless(M m, D a) { return _mm512_maskz_mov_pd(m, a); }
+  static unsigned bits(M m) { return static_cast<unsigned>(m); }
+};
+
+#include "worker/engine/pair_kernel_simd.inc"
+
+PairKernel kernel(bool friction, bool dashpot) { return pair_kernel_vec_for<V>(friction, dashpot); }
+
+}  // namespace avx512_impl
+#pragma GCC pop_options
+
+PairKernel pair_kernel_avx2(bool friction, bool dashpot) { return avx2_impl::kernel(friction, dashpot); }
+PairKernel pair_kernel_avx512(bool friction, bool dashpot) { return avx512_impl::kernel(friction, dashpot); }
+
+}  // namespace rheo::engine
+#pragma GCC diagnostic pop
+
+#else  // not x86-64: the plain path only
+
+namespace rheo::engine {
+PairKernel pair_kernel_avx2(bool, bool) { return nullptr; }
+PairKernel pair_kernel_avx512(bool, bool) { return nullptr; }
+}  // namespace rheo::engine
+
+#endif
