@@ -18,9 +18,11 @@ function(rheo_folder_library name folder)
   endif()
 endfunction()
 
-rheo_folder_library(rheo_engine engine Eigen3::Eigen OpenMP::OpenMP_CXX)
-# Threads within one job: OpenMP parallel loops over fixed chunks
-# (docs/model.md "Contact kernel and threads"); libgomp comes with g++.
+rheo_folder_library(rheo_engine engine Eigen3::Eigen Threads::Threads)
+# The integrator's closing kick is vectorised through `#pragma omp simd` (no
+# OpenMP runtime: -fopenmp-simd only reads the pragmas). Threads within a job
+# are the engine's own team (worker/engine/thread_team.h).
+target_compile_options(rheo_engine PRIVATE -fopenmp-simd)
 rheo_folder_library(rheo_analysis analysis Eigen3::Eigen)
 rheo_folder_library(rheo_io io rheo_analysis rheo_common PkgConfig::CAIRO)
 rheo_folder_library(rheo_run run rheo_engine rheo_analysis rheo_io rheo_common)

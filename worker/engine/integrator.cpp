@@ -86,13 +86,11 @@ void compute_forces(State& s, NeighborList& nl, const Dynamics& d, StepScratch& 
   if (!d.contact.friction()) std::fill(s.torque.begin(), s.torque.end(), 0.0);
   w.pass.bind(s, nl, d.contact, 0.0, ex.simd);
   const int nc = w.pass.chunks();
-#pragma omp parallel num_threads(ex.threads) if (ex.threads > 1)
-  {
-#pragma omp for schedule(static)
-    for (int c = 0; c < nc; ++c) w.pass.pair_chunk(nl, c);
-#pragma omp for schedule(static)
-    for (int c = 0; c < nc; ++c) w.pass.gather(s, nl, c * kForceChunk, chunk_end(c, n));
-  }
+  ThreadTeam& team = w.team_for(ex.threads);
+  team.parallel_for(nc, [&](int c0, int c1) {
+    for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
+  });
+  team.parallel_for(nc, [&](int c0, int c1) { w.pass.gather(s, nl, c0 * kForceChunk, chunk_end(c1 - 1, n)); });
   for (int i = 0; i < n; ++i) {
     s.fx[i] += -d.zeta * s.ux[i] - s.mass[i] * s.rate * s.uy[i];
     s.fy[i] += -d.zeta * s.uy[i];
@@ -107,33 +105,28 @@ double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w
   s.strain += s.rate * d.dt;
   s.time += d.dt;
   w.chunk_max.resize(static_cast<std::size_t>(nc));
-  // One parallel region per step; `omp for` ends with a barrier, `single`
-  // runs the (serial) list build while the others wait.
-#pragma omp parallel num_threads(ex.threads) if (ex.threads > 1)
-  {
-#pragma omp for schedule(static)
-    for (int c = 0; c < nc; ++c)
+  ThreadTeam& team = w.team_for(ex.threads);
+  // Three sweeps over chunks; the (serial) list build between the first two.
+  team.parallel_for(nc, [&](int c0, int c1) {
+    for (int c = c0; c < c1; ++c)
       w.chunk_max[c] = spin ? kick_drift<true>(s, nl, d, h, c * kForceChunk, chunk_end(c, n))
                             : kick_drift<false>(s, nl, d, h, c * kForceChunk, chunk_end(c, n));
-#pragma omp single
-    {
-      double max_d2 = 0.0;
-      for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
-      if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d));
-      w.pass.bind(s, nl, d.contact, d.dt, ex.simd);
-    }
-#pragma omp for schedule(static)
-    for (int c = 0; c < nc; ++c) w.pass.pair_chunk(nl, c);
-#pragma omp for schedule(static)
-    for (int c = 0; c < nc; ++c) {
-      const int i0 = c * kForceChunk, i1 = chunk_end(c, n);
-      w.pass.gather(s, nl, i0, i1);
-      if (spin)
-        add_body_forces_and_kick<true>(s, d, h, i0, i1);
-      else
-        add_body_forces_and_kick<false>(s, d, h, i0, i1);
-    }
-  }
+  });
+  double max_d2 = 0.0;
+  for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
+  if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d));
+  w.pass.bind(s, nl, d.contact, d.dt, ex.simd);
+  team.parallel_for(nc, [&](int c0, int c1) {
+    for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
+  });
+  team.parallel_for(nc, [&](int c0, int c1) {
+    const int i0 = c0 * kForceChunk, i1 = chunk_end(c1 - 1, n);
+    w.pass.gather(s, nl, i0, i1);
+    if (spin)
+      add_body_forces_and_kick<true>(s, d, h, i0, i1);
+    else
+      add_body_forces_and_kick<false>(s, d, h, i0, i1);
+  });
   ++s.step;
   return w.pass.slide_energy();
 }

@@ -17,11 +17,14 @@
 // the bits are the same for every thread count (docs/model.md "Contact
 // kernel and threads").
 
+#include <memory>
+
 #include "worker/engine/contact_law.h"
 #include "worker/engine/forces.h"
 #include "worker/engine/neighbor_list.h"
 #include "worker/engine/simd_path.h"
 #include "worker/engine/state.h"
+#include "worker/engine/thread_team.h"
 
 namespace rheo::engine {
 
@@ -39,10 +42,16 @@ struct Execution {
   SimdPath simd = SimdPath::baseline;
 };
 
-// The scratch a step reuses (per-pair forces, per-chunk maxima).
+// The scratch a step reuses (per-pair forces, per-chunk maxima) and the
+// thread team, (re)made for Execution::threads when that changes.
 struct StepScratch {
   ContactPass pass;
   std::vector<double> chunk_max;
+  std::unique_ptr<ThreadTeam> team;
+  ThreadTeam& team_for(int threads) {
+    if (!team || team->size() != threads) team = std::make_unique<ThreadTeam>(threads);
+    return *team;
+  }
 };
 
 // Fills s.fx, s.fy, s.torque with the total force at the current state
