@@ -31,6 +31,11 @@ struct Function1D {
 
 struct Provenance {
   std::string version, git_commit, compiler, flags, build_type, host;
+  // How the engine ran (execution settings, not part of the job): the
+  // contact-kernel path (plain, baseline, avx2, avx512) and the threads of
+  // the job's last stretch; empty / 0 in results of older binaries.
+  std::string simd;
+  int threads = 0;
 };
 
 struct Result {

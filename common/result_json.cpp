@@ -52,6 +52,8 @@ json result_to_json(const Result& r) {
   j["provenance"] = {{"version", r.provenance.version},     {"git_commit", r.provenance.git_commit},
                      {"compiler", r.provenance.compiler},   {"flags", r.provenance.flags},
                      {"build_type", r.provenance.build_type}, {"host", r.provenance.host}};
+  if (!r.provenance.simd.empty()) j["provenance"]["simd"] = r.provenance.simd;
+  if (r.provenance.threads > 0) j["provenance"]["threads"] = r.provenance.threads;
   return j;
 }
 
@@ -78,6 +80,8 @@ Result result_from_json(const json& j) {
     const json& p = j.at("provenance");
     r.provenance = {p.value("version", ""), p.value("git_commit", ""), p.value("compiler", ""),
                     p.value("flags", ""),   p.value("build_type", ""), p.value("host", "")};
+    r.provenance.simd = p.value("simd", "");
+    r.provenance.threads = p.value("threads", 0);
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("result: malformed: ") + e.what());
   }

@@ -200,6 +200,9 @@ void add_run(CLI::App& app, int& rc) {
   add_grid_flags(cmd, a->grid, "grid");
   add_db(cmd, a->run.db);
   cmd->add_option("--workers", a->run.workers, "worker processes (0: one per core)")->capture_default_str();
+  cmd->add_option("--threads-per-job", a->run.threads_per_job,
+                  "engine threads of each job, 0 .. 1024 (0: cores / workers, at least 1; same bits for every value)")
+      ->capture_default_str();
   cmd->add_option("--checkpoint-interval", a->run.checkpoint_interval_s, "seconds between checkpoints")
       ->capture_default_str();
   cmd->add_option("--worker-binary", a->run.worker_binary, "rheosweep-worker to spawn (default: next to rheosweep)");

@@ -60,11 +60,12 @@ struct RunDir {
   bool keep = false;
 };
 
-pid_t spawn_worker(const std::string& binary, const std::string& endpoint, const RunOptions& o, int k,
+pid_t spawn_worker(const std::string& binary, const std::string& endpoint, const RunOptions& o, int k, int threads,
                    const fs::path& log) {
   std::vector<std::string> args = {binary, "--connect", endpoint, "--checkpoint-interval",
                                    std::to_string(o.checkpoint_interval_s), "--worker-id",
-                                   "run-" + std::to_string(getpid()) + "-" + std::to_string(k)};
+                                   "run-" + std::to_string(getpid()) + "-" + std::to_string(k),
+                                   "--threads", std::to_string(threads)};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -135,12 +136,19 @@ int run_embedded(const RunOptions& o) {
     std::cerr << "--checkpoint-interval: must be > 0 seconds (got " << o.checkpoint_interval_s << ")\n";
     return 2;
   }
+  if (o.threads_per_job < 0 || o.threads_per_job > 1024) {
+    std::cerr << "--threads-per-job: must be in [0, 1024] (0: the cores divided among the workers) (got "
+              << o.threads_per_job << ")\n";
+    return 2;
+  }
   const std::string binary = find_worker_binary(o.worker_binary);
   if (binary.empty()) {
     std::cerr << "rheosweep-worker not found next to rheosweep or in ../worker/ (give --worker-binary PATH)\n";
     return 1;
   }
-  const int k = o.workers > 0 ? o.workers : std::max(1u, std::thread::hardware_concurrency());
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int k = o.workers > 0 ? o.workers : cores;
+  const int threads = o.threads_per_job > 0 ? o.threads_per_job : std::max(1, cores / k);
 
   RunDir dir;
   // The broker's log goes to a file: the terminal shows progress instead.
@@ -192,7 +200,7 @@ int run_embedded(const RunOptions& o) {
 
   std::vector<pid_t> pids;
   for (int w = 0; w < k; ++w)
-    pids.push_back(spawn_worker(binary, broker.endpoint(), o, w, dir.path / ("worker-" + std::to_string(w) + ".log")));
+    pids.push_back(spawn_worker(binary, broker.endpoint(), o, w, threads, dir.path / ("worker-" + std::to_string(w) + ".log")));
 
   ProgressView view(std::cout, o.tty ? *o.tty : isatty(STDOUT_FILENO) == 1);
   int code = 0;

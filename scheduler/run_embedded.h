@@ -26,6 +26,9 @@ struct RunOptions {
   std::string sweep;
   std::vector<nlohmann::json> specs;  // the expanded grid (may be empty: resume the sweep)
   int workers = 0;                     // 0: one per core
+  // Engine threads of each worker's job (--threads-per-job); 0: the cores
+  // divided among the workers (at least 1). Same bits for every value.
+  int threads_per_job = 0;
   double checkpoint_interval_s = 60.0;
   double lease_s = 30.0;
   std::string worker_binary;           // empty: next to this executable, or ../worker/

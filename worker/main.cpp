@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--checkpoint", run.checkpoint_path, "write checkpoints to this file");
   run_cmd->add_option("--checkpoint-every", run.checkpoint_every_s, "seconds between checkpoints (default 60)");
   run_cmd->add_option("--resume", run.resume_path, "continue from this checkpoint");
+  run_cmd->add_option("--threads", run.threads, "engine threads for the job, 1 .. 1024 (same bits for every count)")
+      ->check(CLI::Range(1, 1024));
   run_cmd->add_option("--snapshot", run.snapshot_prefix,
                       "prefix of the snapshot files of a job asking for \"snapshot\" (default: beside --out)");
 
@@ -40,6 +42,8 @@ int main(int argc, char** argv) {
   app.add_option("--key", connect.key_file, "CURVE: this worker's secret key file (PREFIX.key)");
   app.add_option("--worker-id", connect.worker_id, "name in the scheduler's log (default host-pid-random)");
   app.add_option("--spool", connect.spool_dir, "keep undelivered results in this directory");
+  app.add_option("--threads", connect.threads,
+                 "engine threads per job, 1 .. 1024, reported to the scheduler as this worker's cores (default 1)");
 
   // analyze: microstructure groups on one XYZ file (worker/run/analyze_command.h).
   rheo::AnalyzeOptions analyze;

@@ -30,8 +30,8 @@ msg::Progress to_message(const Progress& p) {
 }
 
 JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
-                     double progress_interval_s, int wake_fd)
-    : wake_fd_(wake_fd) {
+                     double progress_interval_s, int wake_fd, int threads)
+    : wake_fd_(wake_fd), threads_(threads) {
   thread_ = std::thread([this, executor = std::move(executor), spec = std::move(spec), resume = std::move(resume),
                          checkpoint_interval_s, progress_interval_s] {
     RunHooks hooks;
@@ -40,6 +40,7 @@ JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> res
     hooks.on_checkpoint = [this](const Blob& b, const Progress& p) { post_checkpoint(b, p); };
     hooks.checkpoint_interval_s = checkpoint_interval_s;
     hooks.should_stop = [this] { return stop_.load(); };
+    hooks.threads = [this] { return threads_.load(); };
     Finished f;
     try {
       f.result = executor(spec, hooks, resume ? &*resume : nullptr);

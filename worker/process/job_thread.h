@@ -30,13 +30,16 @@ class JobThread {
 
   // `wake_fd` (an eventfd, or -1) is written whenever a checkpoint or the
   // end is posted, so the socket thread's poll returns at once.
+  // `threads`: the engine threads the job starts with (set_threads changes
+  // them while it runs; the runner picks the value up between stretches).
   JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
-            double progress_interval_s, int wake_fd = -1);
+            double progress_interval_s, int wake_fd = -1, int threads = 1);
   ~JobThread();  // asks the runner to stop and waits
   JobThread(const JobThread&) = delete;
   JobThread& operator=(const JobThread&) = delete;
 
   void request_stop() { stop_ = true; }
+  void set_threads(int t) { threads_ = t; }
   bool stop_requested() const { return stop_; }
   // Takes everything posted since the last call.
   Posted take();
@@ -49,6 +52,7 @@ class JobThread {
 
   int wake_fd_ = -1;
   std::atomic<bool> stop_{false}, done_{false};
+  std::atomic<int> threads_{1};
   std::mutex mutex_;
   Posted posted_;
   std::thread thread_;

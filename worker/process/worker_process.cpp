@@ -113,7 +113,10 @@ class Session {
     spdlog::info("worker {}: connected to {}", worker_id_, opt_.endpoint);
   }
 
-  msg::Envelope hello() const { return msg::encode(msg::Hello{worker_id_, P::kVersion, 1, host_name()}); }
+  // `cores`: the engine threads this worker's jobs may use (--threads).
+  msg::Envelope hello() const {
+    return msg::encode(msg::Hello{worker_id_, P::kVersion, opt_.threads, host_name()});
+  }
 
   void check_liveness() {
     const auto now = steady::now();
@@ -200,7 +203,7 @@ class Session {
                  j.spec.phi, j.spec.rate, blob ? ", resuming from checkpoint" : "",
                  j.note.empty() ? "" : ", " + j.note);
     job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s,
-                                       wake_fd_);
+                                       wake_fd_, opt_.threads);
   }
 
   void on_ack(const msg::Ack& a) {
@@ -404,6 +407,10 @@ int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobE
   }
   if (!(options.checkpoint_interval_s > 0)) {
     spdlog::error("--checkpoint-interval: must be > 0 seconds (got {})", options.checkpoint_interval_s);
+    return 2;
+  }
+  if (options.threads < 1 || options.threads > kMaxEngineThreads) {
+    spdlog::error("--threads: must be in [1, {}] (got {})", kMaxEngineThreads, options.threads);
     return 2;
   }
   try {

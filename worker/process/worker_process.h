@@ -39,7 +39,9 @@ struct WorkerOptions {
   std::string spool_dir;               // optional: pending results survive a worker restart
   int max_jobs = 0;                    // exit after this many jobs (0: no limit)
   double shutdown_grace_s = 10.0;      // on stop, wait at most this long for acks
+  int threads = 1;                     // engine threads per job (--threads), reported as hello's cores
 };
+constexpr int kMaxEngineThreads = 1024;  // as engine::Simulation::kMaxThreads
 
 // The job runner, a seam for tests; run_job by default.
 using JobExecutor = std::function<Result(const JobSpec&, const RunHooks&, const Blob*)>;

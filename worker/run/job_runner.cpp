@@ -125,6 +125,10 @@ class Runner {
       // Up to the next event: a sample, a health check, the end of the budget.
       std::int64_t until = std::min(budget_steps_, (counters_.steps / kHealthInterval + 1) * kHealthInterval);
       if (counters_.next_sample_step > counters_.steps) until = std::min(until, counters_.next_sample_step);
+      if (hooks_.threads) {
+        const int t = hooks_.threads();
+        if (t != sim_->threads()) sim_->set_threads(t);
+      }
       sim_->run(until - counters_.steps);
       counters_.steps = until;
       const bool sample_now = counters_.steps == counters_.next_sample_step;
@@ -393,6 +397,8 @@ class Runner {
   Result finish(Status status, const std::string& reason) {
     result_.status = status;
     result_.reason = reason;
+    result_.provenance.simd = engine::to_string(sim_->simd_path());
+    result_.provenance.threads = sim_->threads();
     result_.strain = sim_->strain();
     result_.steps = counters_.steps;
     result_.wall_s = counters_.wall_s + seconds_since(start_);

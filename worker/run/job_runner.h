@@ -44,6 +44,9 @@ struct RunHooks {
   // At the end of a job that asked for the "snapshot" group: its last
   // analysed configuration (write it with write_snapshot, microstructure.h).
   std::function<void(const Configuration&)> on_snapshot;
+  // Engine threads, asked before every stretch of steps (so a caller can
+  // give a running job more cores; the bits do not depend on it). Unset: 1.
+  std::function<int()> threads;
 };
 // on_checkpoint also receives the final state when a job ends converged or
 // budget_exhausted, so that it can be extended later (resume it with a job

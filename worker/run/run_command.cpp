@@ -77,6 +77,8 @@ int run_command(const RunCommandOptions& o) {
   std::signal(SIGTERM, on_signal);
   RunHooks hooks;
   hooks.should_stop = [] { return g_stop.load(); };
+  const int threads = o.threads;
+  hooks.threads = [threads] { return threads; };
   bool checkpoint_failed = false;
   if (!o.checkpoint_path.empty()) {
     hooks.checkpoint_interval_s = o.checkpoint_every_s;

@@ -23,6 +23,7 @@ struct RunCommandOptions {
   // .svg; empty: RESULT.snapshot beside --out (minus .json), else
   // ./snapshot.
   std::string snapshot_prefix;
+  int threads = 1;                    // engine threads (--threads); the bits do not depend on it
 };
 
 int run_command(const RunCommandOptions& o);
