@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include <sys/eventfd.h>
@@ -21,6 +22,7 @@
 #include "worker/process/curve_keys.h"
 #include "worker/process/job_thread.h"
 #include "worker/process/wire.h"
+#include "worker/engine/simd_path.h"
 
 namespace rheo {
 
@@ -411,6 +413,14 @@ int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobE
   }
   if (options.threads < 1 || options.threads > kMaxEngineThreads) {
     spdlog::error("--threads: must be in [1, {}] (got {})", kMaxEngineThreads, options.threads);
+    return 2;
+  }
+  try {
+    // Checked before connecting: a bad RHEO_SIMD would otherwise make every
+    // job this worker takes come back invalid.
+    (void)engine::default_simd_path();
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}", e.what());
     return 2;
   }
   try {

@@ -8,9 +8,11 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <stdexcept>
 
 #include "common/job_json.h"
 #include "common/result_json.h"
+#include "worker/engine/simd_path.h"
 #include "worker/run/job_runner.h"
 #include "worker/run/microstructure.h"
 #include "worker/run/result_table.h"
@@ -53,6 +55,12 @@ int validate_command(const std::string& job_path, const std::vector<std::string>
 int run_command(const RunCommandOptions& o) {
   if (o.format != "json" && o.format != "table") {
     std::cerr << "--format: must be json or table (got " << o.format << ")\n";
+    return 2;
+  }
+  try {
+    (void)engine::default_simd_path();  // a bad RHEO_SIMD is bad input, refused before the job runs
+  } catch (const std::invalid_argument& e) {
+    std::cerr << e.what() << "\n";
     return 2;
   }
   JobSpec job;
