@@ -128,7 +128,7 @@ class RunLock {
   int fd_ = -1;
 };
 
-pid_t spawn_worker(const std::string& binary, const std::string& endpoint, const RunOptions& o, int k,
+pid_t spawn_worker(const std::string& binary, const std::string& endpoint, const RunOptions& o, int k, int threads,
                    const fs::path& log) {
   // --parent-pid: the worker dies with us (PR_SET_PDEATHSIG); and should
   // that miss, --exit-on-silence ends it once the broker has been quiet for
@@ -138,7 +138,7 @@ pid_t spawn_worker(const std::string& binary, const std::string& endpoint, const
                                    "run-" + std::to_string(getpid()) + "-" + std::to_string(k), "--parent-pid",
                                    std::to_string(getpid()), "--exit-on-silence", "20",
                                    // Beside the DB, where `rheosweep report` looks (docs/report.md).
-                                   "--snapshot-dir", o.db + ".snapshots"};
+                                   "--snapshot-dir", o.db + ".snapshots", "--threads", std::to_string(threads)};
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -216,12 +216,19 @@ int run_embedded(const RunOptions& o) {
     std::cerr << e.what() << "\n";
     return 2;
   }
+  if (o.threads_per_job < 0 || o.threads_per_job > 1024) {
+    std::cerr << "--threads-per-job: must be in [0, 1024] (0: the cores divided among the workers) (got "
+              << o.threads_per_job << ")\n";
+    return 2;
+  }
   const std::string binary = find_worker_binary(o.worker_binary);
   if (binary.empty()) {
     std::cerr << "rheosweep-worker not found next to rheosweep or in ../worker/ (give --worker-binary PATH)\n";
     return 1;
   }
-  const int k = o.workers > 0 ? o.workers : std::max(1u, std::thread::hardware_concurrency());
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  const int k = o.workers > 0 ? o.workers : cores;
+  const int threads = o.threads_per_job > 0 ? o.threads_per_job : std::max(1, cores / k);
 
   RunLock lock(o.db);
   if (!lock.error().empty()) {
@@ -318,7 +325,7 @@ int run_embedded(const RunOptions& o) {
     Teardown teardown{pids, broker_stop, broker_thread};
     for (int w = 0; w < k; ++w)
       pids.push_back(
-          spawn_worker(binary, broker->endpoint(), o, w, dir.path / ("worker-" + std::to_string(w) + ".log")));
+          spawn_worker(binary, broker->endpoint(), o, w, threads, dir.path / ("worker-" + std::to_string(w) + ".log")));
 
     ProgressView view(std::cout, o.tty ? *o.tty : isatty(STDOUT_FILENO) == 1);
     // The ETA is the cost model's (scheduler/plan.h): what is left, predicted

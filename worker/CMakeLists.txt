@@ -18,9 +18,10 @@ function(rheo_folder_library name folder)
   endif()
 endfunction()
 
-rheo_folder_library(rheo_engine engine Eigen3::Eigen)
+rheo_folder_library(rheo_engine engine Eigen3::Eigen Threads::Threads)
 # The integrator's closing kick is vectorised through `#pragma omp simd` (no
-# OpenMP runtime: -fopenmp-simd only reads the pragmas).
+# OpenMP runtime: -fopenmp-simd only reads the pragmas). Threads within a job
+# are the engine's own team (worker/engine/thread_team.h).
 target_compile_options(rheo_engine PRIVATE -fopenmp-simd)
 rheo_folder_library(rheo_analysis analysis Eigen3::Eigen)
 rheo_folder_library(rheo_io io rheo_analysis rheo_common PkgConfig::CAIRO)

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--checkpoint", run.checkpoint_path, "write checkpoints to this file");
   run_cmd->add_option("--checkpoint-every", run.checkpoint_every_s, "seconds between checkpoints (default 60)");
   run_cmd->add_option("--resume", run.resume_path, "continue from this checkpoint");
+  run_cmd->add_option("--threads", run.threads, "engine threads for the job, 1 .. 1024 (same bits for every count)")
+      ->check(CLI::Range(1, 1024));
   run_cmd->add_option("--snapshot", run.snapshot_prefix,
                       "prefix of the snapshot files of a job asking for \"snapshot\" (default: beside --out)");
 
@@ -47,6 +49,8 @@ int main(int argc, char** argv) {
                  "exit (code 1) when the scheduler has said nothing for this many seconds (default: never)");
   app.add_option("--parent-pid", connect.parent_pid,
                  "exit when this process dies (rheosweep run passes its own pid)");
+  app.add_option("--threads", connect.threads,
+                 "engine threads per job, 1 .. 1024, reported to the scheduler as this worker's cores (default 1)");
 
   // analyze: microstructure groups on one XYZ file (worker/run/analyze_command.h).
   rheo::AnalyzeOptions analyze;

@@ -7,6 +7,7 @@
 #include <memory>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <thread>
 
 #include <sys/eventfd.h>
@@ -24,6 +25,7 @@
 #include "worker/process/job_thread.h"
 #include "worker/process/wire.h"
 #include "worker/run/microstructure.h"
+#include "worker/engine/simd_path.h"
 
 namespace rheo {
 
@@ -118,7 +120,10 @@ class Session {
     spdlog::info("worker {}: connected to {}", worker_id_, opt_.endpoint);
   }
 
-  msg::Envelope hello() const { return msg::encode(msg::Hello{worker_id_, P::kVersion, 1, host_name()}); }
+  // `cores`: the engine threads this worker's jobs may use (--threads).
+  msg::Envelope hello() const {
+    return msg::encode(msg::Hello{worker_id_, P::kVersion, opt_.threads, host_name()});
+  }
 
   void check_liveness() {
     const auto now = steady::now();
@@ -225,7 +230,7 @@ class Session {
                  j.spec.phi, j.spec.rate, blob ? ", resuming from checkpoint" : "",
                  j.note.empty() ? "" : ", " + log_escape(j.note));
     job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s,
-                                       wake_fd_, snapshot_writer(j.ref.job_id));
+                                       wake_fd_, opt_.threads, snapshot_writer(j.ref.job_id));
   }
 
   // With --snapshot-dir, a job's snapshot goes to DIR/JOB_ID.snapshot.* (the
@@ -507,6 +512,18 @@ int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobE
       spdlog::error("--parent-pid {}: that process is gone; exiting", options.parent_pid);
       return 1;
     }
+  }
+  if (options.threads < 1 || options.threads > kMaxEngineThreads) {
+    spdlog::error("--threads: must be in [1, {}] (got {})", kMaxEngineThreads, options.threads);
+    return 2;
+  }
+  try {
+    // Checked before connecting: a bad RHEO_SIMD would otherwise make every
+    // job this worker takes come back invalid.
+    (void)engine::default_simd_path();
+  } catch (const std::invalid_argument& e) {
+    spdlog::error("{}", e.what());
+    return 2;
   }
   try {
     Session s(options, stop, std::move(executor));

@@ -54,7 +54,9 @@ struct WorkerOptions {
   // sends this worker SIGTERM (PR_SET_PDEATHSIG), and the worker, seeing
   // getppid() change, exits at once with code 1: the broker died with it.
   int parent_pid = 0;
+  int threads = 1;                     // engine threads per job (--threads), reported as hello's cores
 };
+constexpr int kMaxEngineThreads = 1024;  // as engine::Simulation::kMaxThreads
 
 // The job runner, a seam for tests; run_job by default.
 using JobExecutor = std::function<Result(const JobSpec&, const RunHooks&, const Blob*)>;

@@ -8,9 +8,11 @@
 #include <fstream>
 #include <iostream>
 #include <iterator>
+#include <stdexcept>
 
 #include "common/job_json.h"
 #include "common/result_json.h"
+#include "worker/engine/simd_path.h"
 #include "worker/run/job_runner.h"
 #include "worker/run/microstructure.h"
 #include "worker/run/result_table.h"
@@ -55,6 +57,12 @@ int run_command(const RunCommandOptions& o) {
     std::cerr << "--format: must be json or table (got " << o.format << ")\n";
     return 2;
   }
+  try {
+    (void)engine::default_simd_path();  // a bad RHEO_SIMD is bad input, refused before the job runs
+  } catch (const std::invalid_argument& e) {
+    std::cerr << e.what() << "\n";
+    return 2;
+  }
   JobSpec job;
   try {
     job = load_job(o.job_path, o.sets);
@@ -77,6 +85,8 @@ int run_command(const RunCommandOptions& o) {
   std::signal(SIGTERM, on_signal);
   RunHooks hooks;
   hooks.should_stop = [] { return g_stop.load(); };
+  const int threads = o.threads;
+  hooks.threads = [threads] { return threads; };
   bool checkpoint_failed = false;
   if (!o.checkpoint_path.empty()) {
     hooks.checkpoint_interval_s = o.checkpoint_every_s;
