@@ -116,7 +116,7 @@ TEST_CASE("messages from a stale attempt are refused and change nothing", "[serv
   CHECK(store.checkpoint(old.ref.job_id)->blob == msg::Blob{9, 9, 9});
 }
 
-TEST_CASE("garbage, invalid and oversized messages are dropped with a log line; the broker keeps serving",
+TEST_CASE("garbage, invalid and oversized messages are dropped with a log line, the broker keeps serving",
           "[service][broker]") {
   LogCapture log;
   TempDir dir;

@@ -101,7 +101,7 @@ TEST_CASE("a worker runs queued jobs, its checkpoints and results are stored, an
   }
 }
 
-TEST_CASE("a stop request checkpoints the running job, hands it back and exits; the next worker resumes it",
+TEST_CASE("a stop request checkpoints the running job, hands it back and exits, the next worker resumes it",
           "[service][worker]") {
   TempDir dir;
   Store store(dir / "s.db");

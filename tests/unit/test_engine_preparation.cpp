@@ -16,7 +16,7 @@ using namespace rheo;
 using namespace rheo::engine;
 using namespace rheo::engine::testing;
 
-TEST_CASE("uniform01 maps 64-bit draws into [0, 1) with 53-bit resolution", "[engine][preparation]") {
+TEST_CASE("uniform01 maps 64-bit draws into 0 <= u < 1 with 53-bit resolution", "[engine][preparation]") {
   std::mt19937_64 rng(1);
   double lo = 1, hi = 0, sum = 0;
   for (int k = 0; k < 100000; ++k) {
@@ -77,7 +77,7 @@ TEST_CASE("above jamming FIRE reaches force balance", "[engine][preparation]") {
   CHECK(sim.measure().n_contacts > 100);  // jammed: z well above 2
 }
 
-TEST_CASE("the same seed gives the same initial state bit for bit; another seed does not", "[engine][preparation]") {
+TEST_CASE("the same seed gives the same initial state bit for bit, another seed does not", "[engine][preparation]") {
   const JobSpec job = small_job(200, 0.82, 1e-3);
   const auto a = Simulation::prepare(job).save();
   const auto b = Simulation::prepare(job).save();

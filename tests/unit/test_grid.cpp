@@ -85,7 +85,7 @@ TEST_CASE("command-line grid: phi-major specs with --set applied", "[grid]") {
   for (const json& s : r.specs) CHECK_NOTHROW(job_from_json(s));
 }
 
-TEST_CASE("a grid file means the same as the flags; flags override it", "[grid]") {
+TEST_CASE("a grid file means the same as the flags, flags override it", "[grid]") {
   rheo::test::TempDir dir;
   const std::string path = dir.file("grid.json");
   std::ofstream(path) << R"({"sweep": "file-sweep", "phi": "0.78:0.79:0.01", "rate": [1e-5, 1e-4],

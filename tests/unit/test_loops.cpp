@@ -122,7 +122,7 @@ TEST_CASE("a lattice sheared across the Lees-Edwards boundary keeps its loops") 
   CHECK(s.euler_defect() == 0);
 }
 
-TEST_CASE("a chain around the torus bounds no loop; an island has one loop and a defect") {
+TEST_CASE("a chain around the torus bounds no loop, an island has one loop and a defect") {
   // Chain: 10 particles in one row of a box of 10, each touching two.
   Configuration chain;
   chain.L = 10;

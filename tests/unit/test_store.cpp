@@ -316,7 +316,7 @@ TEST_CASE("an unstable result fails the job with its reason, final", "[store]") 
   CHECK_FALSE(s.lease_next("w1", 30.0));
 }
 
-TEST_CASE("fail is final and keeps its reason; release puts the job back", "[store]") {
+TEST_CASE("fail is final and keeps its reason, release puts the job back", "[store]") {
   TempDir dir;
   ManualClock clock(1000.0);
   Store s(dir.file("s.db"), &clock);
@@ -334,7 +334,7 @@ TEST_CASE("fail is final and keeps its reason; release puts the job back", "[sto
   CHECK(again->attempt == 2);
 }
 
-TEST_CASE("cancel stops queued and running jobs; a cancelled job's result is refused", "[store]") {
+TEST_CASE("cancel stops queued and running jobs, a cancelled job's result is refused", "[store]") {
   TempDir dir;
   ManualClock clock(1000.0);
   Store s(dir.file("s.db"), &clock);

@@ -18,7 +18,7 @@ std::int64_t count(const Db& db) {
 }
 }  // namespace
 
-TEST_CASE("an uncommitted transaction rolls back; a committed one stays", "[store][sqlite]") {
+TEST_CASE("an uncommitted transaction rolls back, a committed one stays", "[store][sqlite]") {
   TempDir dir;
   Db db(dir.file("t.db"));
   db.exec("CREATE TABLE t (x INTEGER)");

@@ -92,7 +92,7 @@ TEST_CASE("the top of every chain never waits: chains at other phi go on in para
   CHECK(rate_of(c) == 1e-3);
 }
 
-TEST_CASE("a higher-rate job that failed or was cancelled holds nobody back; with no usable state the job starts cold",
+TEST_CASE("a higher-rate job that failed or was cancelled holds nobody back, with no usable state the job starts cold",
           "[warm_start]") {
   TempDir dir;
   Store s(dir.file("s.db"));
