@@ -28,6 +28,7 @@
 #include "worker/analysis/steady_state.h"
 #include "worker/engine/simulation.h"
 #include "worker/io/xyz.h"
+#include "worker/run/checkpoint_pacing.h"
 #include "worker/run/microstructure.h"
 #include "worker/run/runner_checkpoint.h"
 #include "worker/run/scalar_series.h"
@@ -378,9 +379,12 @@ class Runner {
     progress(ph, ph != last_phase_);
     last_phase_ = ph;
     if (hooks_.on_checkpoint && hooks_.checkpoint_interval_s > 0.0 &&
-        seconds_since(last_checkpoint_) >= hooks_.checkpoint_interval_s) {
+        seconds_since(last_checkpoint_) >=
+            checkpoint_interval(seconds_since(loop_start_), last_checkpoint_cost_s_, hooks_.checkpoint_interval_s)) {
+      const auto t0 = Clock::now();
       hooks_.on_checkpoint(checkpoint_now(), current_progress());
       last_checkpoint_ = Clock::now();
+      last_checkpoint_cost_s_ = std::chrono::duration<double>(last_checkpoint_ - t0).count();
     }
   }
 
@@ -453,6 +457,7 @@ class Runner {
   Progress good_progress_;
 
   Clock::time_point start_, loop_start_, last_progress_, last_checkpoint_;
+  double last_checkpoint_cost_s_ = 0.0;  // wall time the previous checkpoint took (checkpoint_pacing.h)
   std::int64_t loop_steps0_ = 0, session_steps_ = 0;
   Phase last_phase_ = Phase::preparing;
 };

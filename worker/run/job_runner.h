@@ -34,8 +34,9 @@ struct RunHooks {
   // Called about every progress_interval_s of wall time (and at phase changes).
   std::function<void(const Progress&)> on_progress;
   double progress_interval_s = 1.0;
-  // Called with a full checkpoint about every checkpoint_interval_s of wall
-  // time; <= 0 disables. The blob restores bit-identically (runner_checkpoint.h).
+  // Called with a full checkpoint at wall-time intervals of at most
+  // checkpoint_interval_s, shorter early in a session (checkpoint_pacing.h);
+  // <= 0 disables. The blob restores bit-identically (runner_checkpoint.h).
   std::function<void(const Blob&, const Progress&)> on_checkpoint;
   double checkpoint_interval_s = 0.0;
   // Polled between steps; true makes the runner checkpoint (on_checkpoint) and

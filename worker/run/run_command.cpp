@@ -5,10 +5,13 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <iterator>
 
+#include "common/atomic_file.h"
 #include "common/job_json.h"
 #include "common/result_json.h"
 #include "worker/run/job_runner.h"
@@ -16,6 +19,8 @@
 #include "worker/run/result_table.h"
 
 namespace rheo {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -28,14 +33,50 @@ JobSpec load_job(const std::string& path, const std::vector<std::string>& sets) 
   return job_from_json(j);
 }
 
-// Written to PATH.tmp and renamed, so a crash never leaves half a file.
-bool write_atomically(const std::string& path, const char* data, std::size_t size) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out.write(data, static_cast<std::streamsize>(size))) return false;
+bool write_atomically(const std::string& path, const void* data, std::size_t size, std::string* why = nullptr) {
+  return write_file_atomically(path, data, size, why);
+}
+
+// Checkpoints guard against a kill, not a power loss, and come every few
+// seconds: no fsync, whose cost would stretch their interval
+// (checkpoint_pacing.h counts what a checkpoint costs).
+bool write_checkpoint(const std::string& path, const Blob& b, std::string* why) {
+  return write_file_atomically(path, b.data(), b.size(), why, /*durable=*/false);
+}
+
+// Refuses, before any work, an output whose directory is missing or not
+// writable: "--out /x/r.json: directory /x does not exist".
+bool output_location_ok(const char* flag, const std::string& path) {
+  if (path.empty()) return true;
+  const fs::path p(path);
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  std::error_code ec;
+  const char* why = nullptr;
+  if (!fs::is_directory(dir, ec))
+    why = "does not exist";
+  else if (::access(dir.c_str(), W_OK | X_OK) != 0)
+    why = "is not writable";
+  if (!why) return true;
+  std::cerr << flag << " " << path << ": directory " << dir.string() << " " << why << "\n";
+  return false;
+}
+
+// The result could not go where it was asked for: it goes to a spool file
+// in $TMPDIR (or /tmp), else to stdout, and stderr says where.
+void keep_result(const std::string& out_path, const std::string& why, const std::string& text) {
+  const char* tmpdir = std::getenv("TMPDIR");
+  const fs::path spool = fs::path(tmpdir && *tmpdir ? tmpdir : "/tmp") /
+                         ("rheosweep-result-" + std::to_string(::getpid()) + ".json");
+  std::string spool_why;
+  if (write_atomically(spool.string(), text.data(), text.size(), &spool_why)) {
+    std::cerr << "--out " << out_path << ": cannot write result (" << why << "); the result is in " << spool.string()
+              << "\n";
+    return;
   }
-  return std::rename(tmp.c_str(), path.c_str()) == 0;
+  std::cout << text;
+  std::cout.flush();
+  std::cerr << "--out " << out_path << ": cannot write result (" << why << "), nor " << spool.string() << " ("
+            << spool_why << "); the result JSON is on stdout\n";
 }
 
 }  // namespace
@@ -62,6 +103,10 @@ int run_command(const RunCommandOptions& o) {
     std::cerr << e.what() << "\n";
     return 2;
   }
+  // Where the outputs go is checked before the job starts, not after it ran.
+  if (!output_location_ok("--out", o.out_path) || !output_location_ok("--checkpoint", o.checkpoint_path) ||
+      !output_location_ok("--snapshot", o.snapshot_prefix))
+    return 2;
   Blob resume;
   if (!o.resume_path.empty()) {
     std::ifstream in(o.resume_path, std::ios::binary);
@@ -78,11 +123,11 @@ int run_command(const RunCommandOptions& o) {
   RunHooks hooks;
   hooks.should_stop = [] { return g_stop.load(); };
   bool checkpoint_failed = false;
+  std::string checkpoint_error;
   if (!o.checkpoint_path.empty()) {
-    hooks.checkpoint_interval_s = o.checkpoint_every_s;
+    hooks.checkpoint_interval_s = o.checkpoint_interval_s;
     hooks.on_checkpoint = [&](const Blob& b, const Progress&) {
-      if (!write_atomically(o.checkpoint_path, reinterpret_cast<const char*>(b.data()), b.size()))
-        checkpoint_failed = true;
+      if (!write_checkpoint(o.checkpoint_path, b, &checkpoint_error)) checkpoint_failed = true;
     };
   }
   if (isatty(STDERR_FILENO)) {
@@ -114,8 +159,9 @@ int run_command(const RunCommandOptions& o) {
   const Result r = run_job(job, hooks, o.resume_path.empty() ? nullptr : &resume);
   const std::string text = result_to_json(r).dump(2) + "\n";
   if (!o.out_path.empty()) {
-    if (!write_atomically(o.out_path, text.data(), text.size())) {
-      std::cerr << o.out_path << ": cannot write result\n";
+    std::string why;
+    if (!write_atomically(o.out_path, text.data(), text.size(), &why)) {
+      keep_result(o.out_path, why, text);
       return 3;
     }
   }
@@ -129,7 +175,7 @@ int run_command(const RunCommandOptions& o) {
     return 3;
   }
   if (checkpoint_failed) {
-    std::cerr << o.checkpoint_path << ": cannot write checkpoint\n";
+    std::cerr << "--checkpoint " << o.checkpoint_path << ": cannot write checkpoint (" << checkpoint_error << ")\n";
     return 3;
   }
   return (r.status == Status::converged || r.status == Status::budget_exhausted) ? 0 : 1;

@@ -17,7 +17,7 @@ struct RunCommandOptions {
   std::vector<std::string> sets;      // --set key=value, applied in order
   std::string format = "json";        // json | table
   std::string checkpoint_path;        // empty: no checkpoints
-  double checkpoint_every_s = 60.0;
+  double checkpoint_interval_s = 60.0;
   std::string resume_path;            // empty: fresh start
   // Where a job asking for "snapshot" writes PREFIX.xyz, .contacts.dat, .png,
   // .svg; empty: RESULT.snapshot beside --out (minus .json), else

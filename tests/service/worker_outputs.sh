@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# rheosweep-worker run never loses a computed result, and a kill loses little:
+#  1. the --out directory vanishes while the job runs: the result goes to a
+#     spool file in $TMPDIR, stderr says where, exit 3;
+#  2. the spool cannot be written either: the result JSON goes to stdout;
+#  3. SIGKILL 4 s into a long job: checkpoints kept coming, the last one
+#     well under the 4 s before the kill (the interval adapts: worker/run/
+#     checkpoint_pacing.h, 0.5 s this early), where the old fixed 60 s lost
+#     everything, and resuming from it finishes the job.
+# Args: $1 source dir, $2 build dir.
+set -euo pipefail
+build=$(cd "${2:?build dir}" && pwd)
+source "$(dirname "$0")/service_lib.bash"
+
+# A few seconds of shearing at n = 64 (0.25 s per strain 40 on an idle core).
+cat >"$base/job.json" <<'JSON'
+{"phi": 0.8, "rate": 1e-2, "n": 64, "seed": 5, "run": {"strain_max": 300, "strain_transient_min": 1, "rel_error": 1e-6}}
+JSON
+
+check_result() {  # check_result FILE: a whole result of this job
+  python3 - "$1" <<'PY' || fail "$1 is not a whole result"
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["status"] == "budget_exhausted" and r["job"]["phi"] == 0.8 and "sigma" in r["observables"], r
+PY
+}
+
+# 1. The output directory goes away mid-run.
+mkdir -p "$base/out1" "$base/spool"
+TMPDIR=$base/spool start run1 "$worker" run "$base/job.json" --out "$base/out1/r.json"
+pid=$last_pid
+sleep 0.5
+rm -rf "$base/out1"
+rc=0; wait "$pid" || rc=$?
+[[ $rc == 3 ]] || fail "run 1 exited $rc, want 3"
+spool=$(ls "$base"/spool/rheosweep-result-*.json)
+grep -qF -- "--out $base/out1/r.json: cannot write result (open: No such file or directory); the result is in $spool" \
+  "$base/run1.log" || fail "run 1: no message saying where the result is: $(cat "$base/run1.log")"
+check_result "$spool"
+
+# 2. Neither --out nor the spool can be written: stdout gets the JSON.
+mkdir -p "$base/out2"
+rc=0
+(sleep 0.5; rm -rf "$base/out2") &
+TMPDIR=$base/no-such-spool "$worker" run "$base/job.json" --out "$base/out2/r.json" >"$base/run2.json" 2>"$base/run2.log" || rc=$?
+wait
+[[ $rc == 3 ]] || fail "run 2 exited $rc, want 3"
+grep -q "the result JSON is on stdout" "$base/run2.log" || fail "run 2: $(cat "$base/run2.log")"
+check_result "$base/run2.json"
+
+# 3. A SIGKILL loses at most about a second of a few seconds' work.
+long=(--set run.strain_max=1000)
+start run3 "$worker" run "$base/job.json" "${long[@]}" --checkpoint "$base/cp.bin"
+pid=$last_pid
+wait_for 30 "the first checkpoint" test -s "$base/cp.bin"
+mtime() { python3 -c "import os,sys; print(os.stat(sys.argv[1]).st_mtime)" "$base/cp.bin"; }
+first=$(mtime)
+sleep 4
+kill -9 "$pid"
+killed_at=$(date +%s.%N)
+wait "$pid" 2>/dev/null || true
+last=$(mtime)
+# Interval 0.5 s here; 2 s of slack for a machine running many builds at once.
+python3 -c "import sys; f, l, k = map(float, sys.argv[1:]); sys.exit(0 if l - f > 2 and k - l < 2.5 else 1)" \
+  "$first" "$last" "$killed_at" ||
+  fail "checkpoints not kept up: first $first, last $last, killed at $killed_at (want the last < 2.5 s before)"
+"$worker" run "$base/job.json" --resume "$base/cp.bin" --set run.strain_max=1001 --out "$base/resumed.json" 2>/dev/null ||
+  fail "resuming from the checkpoint failed"
+echo ok
