@@ -7,7 +7,9 @@
 #include <spdlog/spdlog.h>
 #include <zmq.hpp>
 
+#include "common/endpoint.h"
 #include "scheduler/broker.h"
+#include "scheduler/store_commands.h"
 #include "scheduler/store.h"
 #include "worker/process/curve_keys.h"
 #include "worker/process/worker_process.h"
@@ -20,11 +22,12 @@ int serve_command(const ServeOptions& o) {
     return 2;
   }
   BrokerOptions b;
-  b.bind = o.bind;
   b.policy.lease_s = o.lease_s;
   if (!o.curve_secret.empty() || !o.authorized_keys.empty())
     b.curve = CurveServerConfig{o.curve_secret, o.authorized_keys};
   try {
+    check_db_location(o.db);
+    b.bind = checked_endpoint("--bind", o.bind, EndpointUse::bind);
     check_bind_security(b.bind, b.curve ? &*b.curve : nullptr);
     // Checked before the store is opened: a refused start writes nothing.
     if (b.curve) curve::read_key_file(b.curve->secret_key_file);
@@ -43,6 +46,7 @@ int serve_command(const ServeOptions& o) {
     zmq::context_t ctx;
     Broker broker(store, ctx, b);
     spdlog::info("serve: store {} ({} queued)", o.db, store.queued_count());
+    if (b.bind != o.bind) spdlog::info("serve: --bind {} is {}", o.bind, b.bind);
     broker.run(stop);
     const auto& c = broker.counters();
     spdlog::info("serve: stopping on signal; dispatched {}, results {}, checkpoints {}, expired {}, dropped {}",

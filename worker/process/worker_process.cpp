@@ -110,7 +110,10 @@ class Session {
     wire::send(*sock_, hello());
     // Whatever was in flight on the old connection goes again.
     for (auto& p : outbox_) p.sent = false;
-    spdlog::info("worker {}: connected to {}", worker_id_, opt_.endpoint);
+    // ZeroMQ connects in the background: nothing is known until the
+    // scheduler answers (poll_socket logs that).
+    answered_ = false;
+    spdlog::info("worker {}: connecting to {} (waiting for the scheduler to answer)", worker_id_, opt_.endpoint);
   }
 
   msg::Envelope hello() const { return msg::encode(msg::Hello{worker_id_, P::kVersion, 1, host_name()}); }
@@ -150,6 +153,8 @@ class Session {
       }
       last_heard_ = steady::now();
       backoff_ = P::kReconnectInitial;
+      if (!answered_) spdlog::info("worker {}: connected to {}: the scheduler answered", worker_id_, opt_.endpoint);
+      answered_ = true;
       try {
         handle(std::get<wire::Received>(*got).envelope);
       } catch (const std::exception& e) {
@@ -382,6 +387,7 @@ class Session {
   int wake_fd_;
   std::string worker_id_, server_key_, public_key_, secret_key_;
   steady::time_point last_heard_, next_beat_, reconnect_at_, idle_since_, stop_deadline_, linger_until_;
+  bool answered_ = false;  // the scheduler has answered on this connection
   std::chrono::milliseconds backoff_ = P::kReconnectInitial;
   bool waiting_ = false, stopping_ = false, discard_ = false;
   std::unique_ptr<JobThread> job_;
