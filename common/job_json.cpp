@@ -297,9 +297,16 @@ void apply_overrides(json& job, const std::vector<std::string>& assignments) {
 json read_json_file(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw JobError(path + ": cannot open");
-  json j = json::parse(in, nullptr, /*allow_exceptions=*/false);
-  if (j.is_discarded()) throw JobError(path + ": not valid JSON");
-  return j;
+  try {
+    return json::parse(in);
+  } catch (const json::parse_error& e) {
+    // "parse error at line 3, column 12: syntax error ..." without the
+    // library's "[json.exception.parse_error.101] " tag.
+    std::string what = e.what();
+    const auto tag_end = what.find("] ");
+    if (what.rfind("[json.exception.", 0) == 0 && tag_end != std::string::npos) what = what.substr(tag_end + 2);
+    throw JobError(path + ": not valid JSON: " + what);
+  }
 }
 
 }  // namespace rheo

@@ -1,4 +1,5 @@
-// `rheosweep`: the command researchers use (PRODUCT.md). One short block per
+// `rheosweep`: the command researchers use (docs/cli.md is generated from
+// these definitions: `rheosweep --help-markdown`). One short block per
 // subcommand: it declares the options and calls one function that does the
 // work (store_commands.h, serve.h, run_embedded.h, ...). Exit codes: 0 done,
 // 2 bad input (a one-line reason on stderr, nothing written), 1 failure.
@@ -10,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/cli_support.h"
 #include "scheduler/grid.h"
 #include "scheduler/keygen.h"
 #include "scheduler/report.h"
@@ -84,18 +86,25 @@ void add_submit(CLI::App& app, int& rc) {
 // ---- status --------------------------------------------------------------
 void add_status(CLI::App& app, int& rc) {
   struct Args {
-    std::string db = "rheosweep.db", sweep;
+    std::string db = "rheosweep.db", sweep, format = "text";
     std::size_t limit = 50;
+    bool json = false;
   };
   auto a = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("status", "Counts by state, running jobs with their progress, throughput and ETA");
+  auto* cmd = app.add_subcommand(
+      "status", "Counts by state, running jobs with their progress (a silent worker marked), throughput and ETA");
   add_db(cmd, a->db);
   auto* sweep = cmd->add_option("--sweep", a->sweep, "only this sweep");
   cmd->add_option("--running", a->limit, "list at most this many running jobs")->capture_default_str();
+  cmd->add_option("--format", a->format, "text, or json for scripts")
+      ->check(CLI::IsMember({"text", "json"}))
+      ->capture_default_str();
+  cmd->add_flag("--json", a->json, "the same as --format json");
   cmd->callback([a, &rc, sweep] {
     rheo::StatusOptions o;
     o.sweep = given(sweep, a->sweep);
     o.running_limit = a->limit;
+    o.format = (a->json || a->format == "json") ? rheo::OutputFormat::json : rheo::OutputFormat::text;
     rc = rheo::status_command(a->db, o);
   });
 }
@@ -103,22 +112,27 @@ void add_status(CLI::App& app, int& rc) {
 // ---- results -------------------------------------------------------------
 void add_results(CLI::App& app, int& rc) {
   struct Args {
-    std::string db = "rheosweep.db", sweep, phi, rate, state, format = "table";
+    std::string db = "rheosweep.db", sweep, phi, rate, state, columns, format = "table";
   };
   auto a = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("results", "Jobs and their results, every figure with its error");
+  auto* cmd = app.add_subcommand(
+      "results", "Jobs and their results: every observable with its error and n_eff, N, seed, mu, provenance");
   add_db(cmd, a->db);
   auto* sweep = cmd->add_option("--sweep", a->sweep, "only this sweep");
-  auto* phi = cmd->add_option("--phi", a->phi, "only this packing fraction");
-  auto* rate = cmd->add_option("--rate", a->rate, "only this shear rate");
+  auto* phi = cmd->add_option("--phi", a->phi, "only this packing fraction, as printed (0.8), or a range LO:HI");
+  auto* rate = cmd->add_option("--rate", a->rate,
+                               "only this shear rate, as printed (relative 5e-4: 0.0003162), or a range 1e-4:1e-3");
   auto* state = cmd->add_option("--state", a->state, "only jobs in this state: queued, running, done, failed, cancelled");
+  auto* columns = cmd->add_option("--columns", a->columns,
+                                  "these columns in this order, e.g. phi,rate,sigma,sigma_err (names: the csv header)");
   cmd->add_option("--format", a->format, "table, csv or json")->capture_default_str();
-  cmd->callback([a, &rc, sweep, phi, rate, state] {
+  cmd->callback([a, &rc, sweep, phi, rate, state, columns] {
     rheo::ResultsOptions o;
     o.sweep = given(sweep, a->sweep);
     o.phi = given(phi, a->phi);
     o.rate = given(rate, a->rate);
     o.state = given(state, a->state);
+    o.columns = given(columns, a->columns);
     o.format = a->format;
     rc = rheo::results_command(a->db, o);
   });
@@ -143,12 +157,14 @@ void add_resume(CLI::App& app, int& rc) {
 void add_cancel(CLI::App& app, int& rc) {
   struct Args {
     std::string db = "rheosweep.db", sweep;
+    std::vector<std::string> ids;
   };
   auto a = std::make_shared<Args>();
-  auto* cmd = app.add_subcommand("cancel", "Stop a sweep's queued and running jobs");
+  auto* cmd = app.add_subcommand("cancel", "Stop a sweep's queued and running jobs, or single jobs by id");
   add_db(cmd, a->db);
-  cmd->add_option("--sweep", a->sweep, "sweep name")->required();
-  cmd->callback([a, &rc] { rc = rheo::cancel_command(a->db, a->sweep); });
+  auto* sweep = cmd->add_option("--sweep", a->sweep, "every queued and running job of this sweep");
+  cmd->add_option("--id", a->ids, "a job id (or a unique prefix of 6+ digits); repeatable");
+  cmd->callback([a, &rc, sweep] { rc = rheo::cancel_command(a->db, given(sweep, a->sweep), a->ids); });
 }
 
 // ---- extend --------------------------------------------------------------
@@ -200,11 +216,21 @@ void add_run(CLI::App& app, int& rc) {
   add_grid_flags(cmd, a->grid, "grid");
   add_db(cmd, a->run.db);
   cmd->add_option("--workers", a->run.workers, "worker processes (0: one per core)")->capture_default_str();
-  cmd->add_option("--checkpoint-interval", a->run.checkpoint_interval_s, "seconds between checkpoints")
+  cmd->add_option("--checkpoint-interval", a->run.checkpoint_interval_s,
+                  "at most this many seconds between checkpoints (shorter early in a job: docs/result.md)")
       ->capture_default_str();
   cmd->add_option("--worker-binary", a->run.worker_binary, "rheosweep-worker to spawn (default: next to rheosweep)");
   add_warm_start_flag(cmd, a->run.warm_start);
-  cmd->callback([a, &rc] { rc = rheo::run_command(a->grid.read(), a->run); });
+  cmd->callback([a, &rc] {
+    try {
+      rheo::check_db_location(a->run.db);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "rheosweep: " << e.what() << "\n";
+      rc = 2;
+      return;
+    }
+    rc = rheo::run_command(a->grid.read(), a->run);
+  });
 }
 
 // ---- keygen (scheduler/keygen.h) ------------------------------------------------
@@ -250,7 +276,7 @@ void add_report(CLI::App& app, int& rc) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"rheosweep: flow-curve sweeps of dense frictional suspensions (phi x shear rate)"};
+  CLI::App app{"flow-curve sweeps of dense frictional suspensions (phi x shear rate)"};
   app.require_subcommand(1);
   int rc = 0;
   add_submit(app, rc);
@@ -263,14 +289,16 @@ int main(int argc, char** argv) {
   add_run(app, rc);
   add_keygen(app, rc);
   add_report(app, rc);
+  if (argc == 2 && std::string(argv[1]) == "--help-markdown") {
+    std::cout << rheo::cli_markdown(app, "rheosweep");
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // --help prints and exits 0; a malformed command line exits 2 with one
-    // line (CLI11's own message, without its second "Run with --help" line).
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << "rheosweep: " << e.what() << " (see --help)\n";
-    return 2;
+    // line, suggesting the closest subcommand or option to a misspelt one.
+    return rheo::report_parse_error(app, e, "rheosweep", argc, argv);
   }
   return rc;
 }

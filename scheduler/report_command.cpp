@@ -4,6 +4,7 @@
 
 #include "scheduler/report.h"
 #include "scheduler/store.h"
+#include "scheduler/store_commands.h"
 
 namespace rheo::report {
 
@@ -22,8 +23,10 @@ int run_report_command(const std::string& db_path, const std::string& sweep, con
     std::size_t unreadable = 0;
     {
       Store store(db_path);
-      if (!store.has_sweep(sweep)) {
-        std::cerr << "rheosweep report: --sweep: no sweep named '" << sweep << "' in " << db_path << "\n";
+      try {
+        require_sweep(store, sweep);  // the one wording (store_commands.h)
+      } catch (const StoreError& e) {
+        std::cerr << "rheosweep report: " << e.what() << "\n";
         return 2;
       }
       points = load_points(store, sweep, &unreadable);

@@ -8,11 +8,12 @@
 
 #include "common/result_json.h"
 #include "scheduler/store.h"
+#include "scheduler/store_commands.h"
 
 namespace rheo::report {
 
 std::vector<Point> load_points(const Store& store, const std::string& sweep, std::size_t* unreadable) {
-  if (!store.has_sweep(sweep)) throw StoreError("--sweep: no sweep named '" + sweep + "' in " + store.path());
+  require_sweep(store, sweep);  // the one wording (store_commands.h)
   ResultFilter filter;
   filter.sweep = sweep;
   filter.state = JobState::done;

@@ -22,6 +22,7 @@
 #include "common/job_json.h"
 #include "scheduler/broker.h"
 #include "scheduler/run_progress.h"
+#include "scheduler/store_commands.h"
 #include "scheduler/store.h"
 #include "worker/process/worker_process.h"
 
@@ -158,11 +159,13 @@ int run_embedded(const RunOptions& o) {
   try {
     store.emplace(o.db);
     if (!o.specs.empty()) {
+      refuse_changed_settings(*store, o.sweep, o.specs);
       const auto c = store->submit(o.sweep, o.specs, o.warm_start);
       std::cout << "sweep " << o.sweep << ": " << c.added << " new jobs, " << c.existing << " already in " << o.db
                 << "\n";
     } else if (!store->has_sweep(o.sweep)) {
-      std::cerr << "--sweep " << o.sweep << ": no such sweep in " << o.db << " and no grid given\n";
+      std::cerr << "--sweep: no sweep named \"" << o.sweep << "\" in " << o.db
+                << "; give a grid (--phi and --rate, or a grid file) to create it\n";
       return 2;
     } else if (o.warm_start) {
       store->set_warm_start(o.sweep, true);

@@ -1,13 +1,19 @@
 // rheosweep-worker: one binary, one short block per subcommand; each block
 // only parses its options and calls a function from its own library.
+// docs/cli.md is generated from these definitions (`--help-markdown`).
+#include <iostream>
+
 #include <CLI/CLI.hpp>
+
+#include "common/cli_support.h"
+#include "common/endpoint.h"
 
 #include "worker/process/worker_process.h"
 #include "worker/run/analyze_command.h"
 #include "worker/run/run_command.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"rheosweep-worker: shears a packing of frictional soft disks to steady state"};
+  CLI::App app{"shears a packing of frictional soft disks to steady state"};
   app.require_subcommand(0, 1);
 
   // run: one job without a scheduler (worker/run/run_command.h).
@@ -18,7 +24,20 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--set", run.sets, "override a job field, dotted key: --set run.strain_max=3");
   run_cmd->add_option("--format", run.format, "json (default) or table")->check(CLI::IsMember({"json", "table"}));
   run_cmd->add_option("--checkpoint", run.checkpoint_path, "write checkpoints to this file");
-  run_cmd->add_option("--checkpoint-every", run.checkpoint_every_s, "seconds between checkpoints (default 60)");
+  run_cmd
+      ->add_option("--checkpoint-interval", run.checkpoint_interval_s,
+                   "at most this many seconds between checkpoints (shorter early in a job: docs/result.md)")
+      ->capture_default_str();
+  // The old name, kept so that scripts keep working; hidden from --help.
+  run_cmd
+      ->add_option_function<double>(
+          "--checkpoint-every",
+          [&run](double s) {
+            std::cerr << "rheosweep-worker run: --checkpoint-every is deprecated; use --checkpoint-interval\n";
+            run.checkpoint_interval_s = s;
+          },
+          "deprecated name of --checkpoint-interval")
+      ->group("");
   run_cmd->add_option("--resume", run.resume_path, "continue from this checkpoint");
   run_cmd->add_option("--snapshot", run.snapshot_prefix,
                       "prefix of the snapshot files of a job asking for \"snapshot\" (default: beside --out)");
@@ -34,7 +53,9 @@ int main(int argc, char** argv) {
   rheo::WorkerOptions connect;
   double idle_exit = -1;
   app.add_option("--connect", connect.endpoint, "scheduler endpoint: tcp://HOST:PORT or ipc://PATH");
-  app.add_option("--checkpoint-interval", connect.checkpoint_interval_s, "seconds between checkpoints (default 60)");
+  app.add_option("--checkpoint-interval", connect.checkpoint_interval_s,
+                 "at most this many seconds between checkpoints (shorter early in a job: docs/result.md)")
+      ->capture_default_str();
   app.add_option("--idle-exit", idle_exit, "exit after this many seconds with no job (default: never)");
   app.add_option("--server-key", connect.server_key_file, "CURVE: the scheduler's public key file (PREFIX.pub)");
   app.add_option("--key", connect.key_file, "CURVE: this worker's secret key file (PREFIX.key)");
@@ -49,21 +70,29 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   analyze_cmd->add_option("--snapshot-prefix", analyze.snapshot_prefix, "snapshot files PREFIX.{xyz,png,svg}");
 
+  if (argc == 2 && std::string(argv[1]) == "--help-markdown") {
+    std::cout << rheo::cli_markdown(app, "rheosweep-worker");
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     // Usage errors are bad input too: one line, exit 2 (--help exits 0).
-    if (e.get_exit_code() == 0) return app.exit(e);
-    std::cerr << e.what() << "\n";
-    return 2;
+    return rheo::report_parse_error(app, e, "rheosweep-worker", argc, argv);
   }
   if (*run_cmd) return rheo::run_command(run);
   if (*validate_cmd) return rheo::validate_command(validate_path, validate_sets);
   if (*analyze_cmd) return rheo::analyze_command(analyze, std::cout, std::cerr);
   if (!connect.endpoint.empty()) {
     if (idle_exit >= 0) connect.idle_exit_s = idle_exit;
+    try {
+      connect.endpoint = rheo::checked_endpoint("--connect", connect.endpoint, rheo::EndpointUse::connect);
+    } catch (const rheo::EndpointError& e) {
+      std::cerr << "rheosweep-worker: " << e.what() << "\n";
+      return 2;
+    }
     return rheo::connect_command(connect);
   }
-  std::cerr << "rheosweep-worker: give a subcommand (run, validate) or --connect ENDPOINT\n";
+  std::cerr << "rheosweep-worker: give a subcommand (run, validate, analyze) or --connect ENDPOINT (see --help)\n";
   return 2;
 }

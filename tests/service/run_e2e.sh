@@ -45,5 +45,5 @@ second=$(check_rows) || fail "results after the second run"
 rc=0
 "$rheosweep" run --db "$db" --sweep nosuch >"$base/run4.log" 2>&1 || rc=$?
 [[ $rc -eq 2 ]] || fail "run --sweep nosuch exited $rc, expected 2"
-grep -q "^--sweep nosuch: no such sweep" "$base/run4.log" || fail "no one-line reason for an unknown sweep"
+grep -q "^--sweep: no sweep named \"nosuch\"" "$base/run4.log" || fail "no one-line reason for an unknown sweep"
 echo "PASS"
