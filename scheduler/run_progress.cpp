@@ -80,7 +80,9 @@ void ProgressView::finish(const StatusReport& rep) {
 void print_results_table(std::ostream& out, const Store& store, const std::string& sweep) {
   ResultFilter f;
   f.sweep = sweep;
-  write_results_table(out, store.results(f));
+  write_results_table(out, select_columns(results_table(store.results(f)), kSummaryColumns));
+  out << "(every observable, its error and n_eff: rheosweep results --db " << store.path() << " --sweep " << sweep
+      << " --format csv)\n";
 }
 
 }  // namespace rheo

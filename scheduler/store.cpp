@@ -107,6 +107,21 @@ std::int64_t require_sweep(const Db& db, const std::string& name) {
   return *id;
 }
 
+// A job id, or a unique prefix of at least 6 hex digits, to the full id;
+// `what` (the command) starts the message of an unknown or ambiguous one.
+std::string resolve_job_id(const Db& db, const std::string& id, const std::string& what) {
+  bool hex = id.size() >= 6 && id.size() <= 64;
+  for (char c : id) hex = hex && ((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'));
+  if (!hex) throw StoreError(what + ": job id must be 6 to 64 lower-case hex digits (got \"" + id + "\")");
+  auto q = db.prepare("SELECT id FROM jobs WHERE id >= ? AND id < ? LIMIT 2");
+  q.bind(1, id).bind(2, id + "g");  // 'g' sorts after every hex digit: the prefix range
+  std::vector<std::string> hits;
+  while (q.step()) hits.push_back(q.text(0));
+  if (hits.empty()) throw StoreError(what + ": unknown job id " + id);
+  if (hits.size() > 1) throw StoreError(what + ": job id prefix " + id + " is ambiguous");
+  return hits.front();
+}
+
 // The current state and attempt of a job; none if unknown.
 struct Live {
   JobState state;
@@ -494,6 +509,26 @@ std::int64_t Store::cancel(const std::string& sweep, const std::string& reason) 
   return n;
 }
 
+std::int64_t Store::cancel_jobs(const std::vector<std::string>& ids, const std::string& reason) {
+  const double t = now();
+  Transaction tx(*db_);
+  std::set<std::string> targets;
+  for (const std::string& id : ids) targets.insert(resolve_job_id(*db_, id, "cancel"));
+  auto upd = db_->prepare(
+      "UPDATE jobs SET state = 'cancelled', worker = NULL, lease_deadline = NULL, reason = ?, updated = ? "
+      "WHERE id = ? AND state IN ('queued', 'running')");
+  std::int64_t n = 0;
+  for (const std::string& id : targets) {
+    upd.reset();
+    upd.bind(1, reason).bind(2, t).bind(3, id).run();
+    if (db_->changes() == 0) continue;
+    ++n;
+    add_event(*db_, t, id, "cancel", "job cancelled (" + reason + ")");
+  }
+  tx.commit();
+  return n;
+}
+
 std::int64_t Store::extend(const std::optional<std::string>& sweep, const std::vector<std::string>& ids,
                            double rel_error, std::optional<double> strain_max) {
   if (!(std::isfinite(rel_error) && rel_error > 0.0 && rel_error <= 1.0))
@@ -510,18 +545,7 @@ std::int64_t Store::extend(const std::optional<std::string>& sweep, const std::v
     q.bind(1, require_sweep(*db_, *sweep));
     while (q.step()) targets.insert(q.text(0));
   }
-  for (const std::string& id : ids) {
-    bool hex = id.size() >= 6 && id.size() <= 64;
-    for (char c : id) hex = hex && ((c >= '0' && c <= '9') || (c >= 'a' && c <= 'f'));
-    if (!hex) throw StoreError("extend: job id must be 6 to 64 lower-case hex digits (got \"" + id + "\")");
-    auto q = db_->prepare("SELECT id FROM jobs WHERE id >= ? AND id < ? LIMIT 2");
-    q.bind(1, id).bind(2, id + "g");  // 'g' sorts after every hex digit: the prefix range
-    std::vector<std::string> hits;
-    while (q.step()) hits.push_back(q.text(0));
-    if (hits.empty()) throw StoreError("extend: unknown job id " + id);
-    if (hits.size() > 1) throw StoreError("extend: job id prefix " + id + " is ambiguous");
-    targets.insert(hits.front());
-  }
+  for (const std::string& id : ids) targets.insert(resolve_job_id(*db_, id, "extend"));
   auto sel = db_->prepare("SELECT state, spec FROM jobs WHERE id = ?");
   auto upd = db_->prepare("UPDATE jobs SET spec = ?, strain_target = ?, state = 'queued', reason = '', updated = ? "
                           "WHERE id = ?");
@@ -644,7 +668,7 @@ std::vector<ResultRow> Store::results(const ResultFilter& f) const {
   const std::vector<std::string>& names = headline_observables();
   std::string sql =
       "SELECT j.id, s.name, j.phi, j.rate, j.state, j.attempt, j.reason, r.status, r.strain, r.wall_s, r.steps, "
-      "r.target_met";
+      "r.target_met, j.spec, r.json";
   for (const auto& n : names) sql += ", r." + n + ", r." + n + "_err";
   if (f.sweep)
     sql += " FROM sweeps s JOIN sweep_jobs sj ON sj.sweep_id = s.id JOIN jobs j ON j.id = sj.job_id";
@@ -674,13 +698,15 @@ std::vector<ResultRow> Store::results(const ResultFilter& f) const {
     r.attempt = q.int64(5);
     r.reason = q.text(6);
     r.has_result = !q.is_null(7);
+    r.spec_json = q.text(12);
     if (r.has_result) {
+      r.result_json = q.text(13);
       r.status = q.text(7);
       r.strain = q.real(8);
       r.wall_s = q.real(9);
       r.steps = q.int64(10);
       r.target_met = q.int64(11) != 0;
-      int c = 12;
+      int c = 14;
       for (const auto& n : names) {
         if (!q.is_null(c)) r.observables[n] = {q.real(c), q.is_null(c + 1) ? 0.0 : q.real(c + 1)};
         c += 2;

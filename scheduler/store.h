@@ -198,6 +198,8 @@ struct ResultRow {
   std::int64_t steps = 0;
   bool target_met = false;
   std::map<std::string, std::pair<double, double>> observables;  // NAME -> (mean, stderr), headline only
+  std::string spec_json;    // the job as stored (full, defaults filled in)
+  std::string result_json;  // the whole result ("" without one): every observable, n_eff, provenance
 };
 
 struct ResultFilter {
@@ -288,6 +290,10 @@ class Store {
   // messages are stale. Returns how many were cancelled. Throws StoreError for
   // an unknown sweep.
   std::int64_t cancel(const std::string& sweep, const std::string& reason = "cancelled by user");
+  // The same for single jobs: each id (or a unique prefix of 6+ digits) that
+  // is queued or running -> cancelled; others stay. Throws StoreError for an
+  // unknown or ambiguous id, with nothing changed.
+  std::int64_t cancel_jobs(const std::vector<std::string>& ids, const std::string& reason = "cancelled by user");
 
   // Done jobs of `sweep` (or the listed ids) whose run.rel_error is above
   // `rel_error` -> queued with run.rel_error = rel_error in their spec. The
