@@ -38,7 +38,7 @@ done
 "$tmp/root/deploy/demo.sh" >"$tmp/demo.out" 2>"$tmp/demo.err"
 [[ $(cat "$tmp/demo.out") == "status converged" ]] || fail "demo stdout is not the result table: $(cat "$tmp/demo.out")"
 head -1 "$tmp/demo.err" | grep -q "^demo: builds rheosweep (first time about 4 min" || fail "demo does not start by saying what it does"
-grep -q "about 30 s" "$tmp/demo.err" || fail "demo does not say how long the job takes"
+grep -q "about 3 s on an idle core" "$tmp/demo.err" || fail "demo does not say how long the job takes"
 grep -qF "[2/2] Linking CXX executable" "$tmp/demo.err" || fail "demo hides the build's progress"
 grep -q "^demo: job done in [0-9]* s" "$tmp/demo.err" || fail "demo does not say when it is done"
 
