@@ -50,5 +50,13 @@ add_subdirectory(common)
 add_subdirectory(worker)
 add_subdirectory(scheduler)
 
+# docs/cli.md from the binaries' option definitions (tests/unit/cli_docs.sh checks it).
+if(TARGET rheosweep AND TARGET rheosweep-worker)
+  add_custom_target(cli_docs
+    COMMAND bash ${CMAKE_SOURCE_DIR}/deploy/cli-docs.sh ${CMAKE_BINARY_DIR} > ${CMAKE_SOURCE_DIR}/docs/cli.md
+    DEPENDS rheosweep rheosweep-worker
+    COMMENT "Writing docs/cli.md")
+endif()
+
 enable_testing()
 add_subdirectory(tests)

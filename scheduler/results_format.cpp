@@ -257,10 +257,11 @@ void write_results_table(std::ostream& out, const ResultsTable& t) {
     std::optional<std::size_t> err;
   };
   std::vector<Col> cols;
-  std::optional<std::size_t> reason, state, target_met;
+  std::optional<std::size_t> reason, state, status, target_met;
   for (std::size_t k = 0; k < t.columns.size(); ++k) {
     const std::string& c = t.columns[k];
     if (c == "state") state = k;
+    if (c == "status") status = k;
     if (c == "target_met") target_met = k;
     if (c == "reason") {
       reason = k;
@@ -286,7 +287,9 @@ void write_results_table(std::ostream& out, const ResultsTable& t) {
     }
     if (reason) {
       std::string note = row[*reason].is_string() ? row[*reason].get<std::string>() : "";
-      const bool unmet = target_met && row[*target_met].is_boolean() && !row[*target_met].get<bool>();
+      // target_met is true exactly for converged (docs/result.md).
+      const bool unmet = (target_met && row[*target_met].is_boolean() && !row[*target_met].get<bool>()) ||
+                         (status && row[*status] == "budget_exhausted");
       if (note.empty() && unmet && (!state || row[*state] == "done")) note = "error target not met";
       line.push_back(note);
     }

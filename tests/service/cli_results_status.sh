@@ -15,6 +15,8 @@ sets=(--set n=64 --set run.strain_max=2 --set run.strain_transient_min=0.5)
 "$rheosweep" run --db "$db" --sweep flow --phi 0.8 --rate 3e-3:3e-2:3log "${sets[@]}" --workers 2 \
   >"$base/run.log" 2>&1 || fail "run exited $?"
 grep -q "every observable, its error and n_eff: rheosweep results" "$base/run.log" || fail "run does not point to results"
+# strain_max 2 ends every job on its budget: the table says the target was not met.
+[[ $(grep -c "budget_exhausted .*error target not met$" "$base/run.log") == 3 ]] || fail "no 'error target not met' notes"
 
 "$rheosweep" results --db "$db" --format json >"$base/r.json"
 "$rheosweep" results --db "$db" --format csv >"$base/r.csv"
@@ -43,8 +45,8 @@ for row, c in zip(rows, table):
         assert float(c[name]) == est["mean"], name  # csv reads back the same double
 PY
 
-# Filters: the middle rate 10^-2 = 0.01 prints as 0.01; 3e-3 * 10^0.5 ... use the
-# table's own text for the smallest rate above 3e-3.
+# Filters: the middle rate 3e-3 * 10^0.5 = 0.0094868... prints as 0.009487,
+# and that text finds it.
 mid=$("$rheosweep" results --db "$db" --columns rate | awk 'NR == 3 {print $1}')
 [[ $mid == 0.009487 ]] || fail "table prints the middle rate as '$mid'"
 n=$("$rheosweep" results --db "$db" --rate "$mid" --format json | python3 -c 'import json,sys; print(len(json.load(sys.stdin)))')
