@@ -18,12 +18,13 @@ bool is_address(const std::string& host) {
   return inet_pton(AF_INET, host.c_str(), buf) == 1;
 }
 
-bool is_port(const std::string& p) {
+// 1-65535; 0 too for a bind (any free port, like "*").
+bool is_port(const std::string& p, bool bind) {
   if (p.empty() || p.size() > 5) return false;
   for (char c : p)
     if (!std::isdigit(static_cast<unsigned char>(c))) return false;
   const long v = std::stol(p);
-  return v >= 1 && v <= 65535;
+  return v >= (bind ? 0 : 1) && v <= 65535;
 }
 
 // The first IPv4 address of `host` (else the first IPv6, in brackets), or
@@ -73,8 +74,9 @@ std::string checked_endpoint(const std::string& flag, const std::string& endpoin
   if (colon == std::string::npos || colon == 0)
     throw EndpointError(head + "a tcp endpoint is tcp://HOST:PORT, e.g. tcp://127.0.0.1:27556");
   const std::string host = rest.substr(0, colon), port = rest.substr(colon + 1);
-  if (!(is_port(port) || (use == EndpointUse::bind && port == "*")))
-    throw EndpointError(head + "port must be 1-65535" + (use == EndpointUse::bind ? " or *" : "") + " (got '" +
+  const bool bind = use == EndpointUse::bind;
+  if (!(is_port(port, bind) || (bind && port == "*")))
+    throw EndpointError(head + "port must be " + (bind ? "0-65535 or * (any free port)" : "1-65535") + " (got '" +
                         port + "')");
   if (is_address(host) || (use == EndpointUse::bind && host == "*")) return endpoint;
   std::string why;

@@ -8,7 +8,8 @@
 //     is kept (ZeroMQ resolves it again on every reconnect) once it resolves;
 //   - a name that does not resolve says to give an address.
 // Accepted: tcp://HOST:PORT (HOST an address, a name, an interface or "*";
-// PORT 1-65535, or "*" for a bind: any free port), ipc://PATH, inproc://NAME.
+// PORT 1-65535, or 0 or "*" for a bind: any free port), ipc://PATH,
+// inproc://NAME.
 
 #include <stdexcept>
 #include <string>

@@ -43,11 +43,14 @@ TEST_CASE("endpoint: a missing scheme is named, with the endpoint written out", 
                     Catch::Contains("port must be 1-65535 (got '70000')"));
   CHECK_THROWS_WITH(checked_endpoint("--connect", "tcp://127.0.0.1:*", EndpointUse::connect),
                     Catch::Contains("port must be 1-65535"));
+  CHECK_THROWS_WITH(checked_endpoint("--bind", "tcp://127.0.0.1:x", EndpointUse::bind),
+                    Catch::Contains("port must be 0-65535 or * (any free port) (got 'x')"));
 }
 
 TEST_CASE("endpoint: addresses pass, host names resolve (to an address for a bind)", "[cli]") {
   CHECK(checked_endpoint("--bind", "tcp://127.0.0.1:27556", EndpointUse::bind) == "tcp://127.0.0.1:27556");
   CHECK(checked_endpoint("--bind", "tcp://*:*", EndpointUse::bind) == "tcp://*:*");
+  CHECK(checked_endpoint("--bind", "tcp://0.0.0.0:0", EndpointUse::bind) == "tcp://0.0.0.0:0");  // any free port
   CHECK(checked_endpoint("--bind", "tcp://[::1]:5", EndpointUse::bind) == "tcp://[::1]:5");
   CHECK(checked_endpoint("--bind", "ipc:///tmp/x.ipc", EndpointUse::bind) == "ipc:///tmp/x.ipc");
   // localhost is in /etc/hosts on every machine this runs on.
