@@ -19,9 +19,10 @@ inline constexpr double kCheckpointLossFraction = 0.02;
 inline constexpr double kCheckpointCostFactor = 100.0;
 inline constexpr double kCheckpointMinIntervalS = 0.5;
 
-// elapsed_s: wall time of this session's shearing so far; last_cost_s: wall
-// time the previous checkpoint took (0 before the first); max_interval_s:
-// the configured maximum (> 0).
+// elapsed_s: wall time of this session's shearing so far; last_cost_s: CPU
+// time of the shearing thread that the previous checkpoint took (0 before the
+// first: wall time would count waiting for a core on a loaded machine);
+// max_interval_s: the configured maximum (> 0).
 inline double checkpoint_interval(double elapsed_s, double last_cost_s, double max_interval_s) {
   const double adaptive = std::max({kCheckpointLossFraction * elapsed_s, kCheckpointCostFactor * last_cost_s,
                                     kCheckpointMinIntervalS});

@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -97,6 +98,13 @@ struct SteadyState {
   std::size_t steady_samples = 0;  // samples from the MSER cut on
   double rel_error = -1.0;
 };
+
+// CPU seconds of the calling thread (the shearing thread), for pacing checkpoints.
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 class Runner {
  public:
@@ -381,10 +389,13 @@ class Runner {
     if (hooks_.on_checkpoint && hooks_.checkpoint_interval_s > 0.0 &&
         seconds_since(last_checkpoint_) >=
             checkpoint_interval(seconds_since(loop_start_), last_checkpoint_cost_s_, hooks_.checkpoint_interval_s)) {
-      const auto t0 = Clock::now();
+      // The cost in CPU time of this thread: on a loaded machine the wall
+      // time of a checkpoint includes waiting for a core, which would
+      // stretch the interval for nothing.
+      const double c0 = thread_cpu_s();
       hooks_.on_checkpoint(checkpoint_now(), current_progress());
       last_checkpoint_ = Clock::now();
-      last_checkpoint_cost_s_ = std::chrono::duration<double>(last_checkpoint_ - t0).count();
+      last_checkpoint_cost_s_ = thread_cpu_s() - c0;
     }
   }
 
@@ -457,7 +468,7 @@ class Runner {
   Progress good_progress_;
 
   Clock::time_point start_, loop_start_, last_progress_, last_checkpoint_;
-  double last_checkpoint_cost_s_ = 0.0;  // wall time the previous checkpoint took (checkpoint_pacing.h)
+  double last_checkpoint_cost_s_ = 0.0;  // CPU time the previous checkpoint took (checkpoint_pacing.h)
   std::int64_t loop_steps0_ = 0, session_steps_ = 0;
   Phase last_phase_ = Phase::preparing;
 };
