@@ -141,7 +141,10 @@ TEST_CASE("garbage, invalid and oversized messages are dropped with a log line, 
     bad.send(msg::Envelope{"checkpoint", R"({"job_id":"j","attempt":1})", std::nullopt});  // blob missing
     bad.send(msg::Envelope{"ready", std::string(protocol::kMaxJsonBytes + 1, ' '), std::nullopt});  // body too big
     bad.send(msg::Envelope{"hello", std::string(1 << 20, '['), std::nullopt});  // would overflow a recursive parser
-    std::this_thread::sleep_for(300ms);
+    // The last two carry 9 MB: on a busy machine they take longer than a
+    // fixed pause to arrive; wait for the last one's log line (at most 10 s).
+    for (int i = 0; i < 100 && !log.contains("body nested deeper than 64 levels"); ++i)
+      std::this_thread::sleep_for(100ms);
   }
   CHECK(log.contains("dropped message from"));
   CHECK(log.contains("unknown command \"launch-missiles\""));
