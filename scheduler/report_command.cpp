@@ -5,6 +5,7 @@
 
 #include "scheduler/report.h"
 #include "scheduler/store.h"
+#include "scheduler/store_commands.h"
 
 namespace rheo::report {
 
@@ -40,8 +41,10 @@ int run_report_command(const CommandArgs& args, const Options& options) {
         return 2;
       }
       Store store(args.db);
-      if (!store.has_sweep(args.sweep)) {
-        std::cerr << "rheosweep report: --sweep: no sweep named '" << args.sweep << "' in " << args.db << "\n";
+      try {
+        require_sweep(store, args.sweep);  // the one wording (store_commands.h)
+      } catch (const StoreError& e) {
+        std::cerr << "rheosweep report: " << e.what() << "\n";
         return 2;
       }
       data = load_store(store, args.sweep, args.snapshots.empty() ? args.db + ".snapshots" : args.snapshots);

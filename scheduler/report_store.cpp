@@ -6,11 +6,12 @@
 
 #include "scheduler/report.h"
 #include "scheduler/store.h"
+#include "scheduler/store_commands.h"
 
 namespace rheo::report {
 
 Dataset load_store(const Store& store, const std::string& sweep, const std::string& snapshot_dir) {
-  if (!store.has_sweep(sweep)) throw StoreError("--sweep: no sweep named '" + sweep + "' in " + store.path());
+  require_sweep(store, sweep);  // the one wording (store_commands.h)
   ResultFilter filter;
   filter.sweep = sweep;
   Dataset data;

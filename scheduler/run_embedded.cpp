@@ -28,6 +28,7 @@
 #include "scheduler/broker.h"
 #include "scheduler/plan.h"
 #include "scheduler/run_progress.h"
+#include "scheduler/store_commands.h"
 #include "scheduler/store.h"
 #include "worker/process/worker_process.h"
 
@@ -258,11 +259,13 @@ int run_embedded(const RunOptions& o) {
   try {
     store.emplace(o.db);
     if (!o.specs.empty()) {
+      refuse_changed_settings(*store, o.sweep, o.specs);
       const auto c = store->submit(o.sweep, o.specs, o.warm_start);
       std::cout << "sweep " << o.sweep << ": " << c.added << " new jobs, " << c.existing << " already in " << o.db
                 << "\n";
     } else if (!store->has_sweep(o.sweep)) {
-      std::cerr << "--sweep " << o.sweep << ": no such sweep in " << o.db << " and no grid given\n";
+      std::cerr << "--sweep: no sweep named \"" << o.sweep << "\" in " << o.db
+                << "; give a grid (--phi and --rate, or a grid file) to create it\n";
       return 2;
     } else if (o.warm_start) {
       store->set_warm_start(o.sweep, true);

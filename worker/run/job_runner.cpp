@@ -21,6 +21,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <limits>
 #include <optional>
 #include <stdexcept>
@@ -28,6 +29,7 @@
 #include "worker/analysis/steady_state.h"
 #include "worker/engine/simulation.h"
 #include "worker/io/xyz.h"
+#include "worker/run/checkpoint_pacing.h"
 #include "worker/run/microstructure.h"
 #include "worker/run/runner_checkpoint.h"
 #include "worker/run/scalar_series.h"
@@ -88,6 +90,13 @@ struct SteadyState {
   std::size_t steady_samples = 0;  // samples from the MSER cut on
   double rel_error = -1.0;
 };
+
+// CPU seconds of the calling thread (the shearing thread), for pacing checkpoints.
+double thread_cpu_s() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 class Runner {
  public:
@@ -387,9 +396,15 @@ class Runner {
     progress(ph, ph != last_phase_);
     last_phase_ = ph;
     if (hooks_.on_checkpoint && hooks_.checkpoint_interval_s > 0.0 &&
-        seconds_since(last_checkpoint_) >= hooks_.checkpoint_interval_s) {
+        seconds_since(last_checkpoint_) >=
+            checkpoint_interval(seconds_since(loop_start_), last_checkpoint_cost_s_, hooks_.checkpoint_interval_s)) {
+      // The cost in CPU time of this thread: on a loaded machine the wall
+      // time of a checkpoint includes waiting for a core, which would
+      // stretch the interval for nothing.
+      const double c0 = thread_cpu_s();
       hooks_.on_checkpoint(checkpoint_now(), current_progress());
       last_checkpoint_ = Clock::now();
+      last_checkpoint_cost_s_ = thread_cpu_s() - c0;
     }
   }
 
@@ -467,6 +482,7 @@ class Runner {
   Progress good_progress_;
 
   Clock::time_point start_, loop_start_, last_progress_, last_checkpoint_;
+  double last_checkpoint_cost_s_ = 0.0;  // CPU time the previous checkpoint took (checkpoint_pacing.h)
   std::int64_t loop_steps0_ = 0, session_steps_ = 0;
   Phase last_phase_ = Phase::preparing;
 };
