@@ -59,6 +59,13 @@ void add_grid_flags(CLI::App* cmd, GridFlags& f, const char* grid_name) {
 
 // Shared by submit and run: a property of the sweep, kept in the store, so
 // `serve` and a later `run --sweep NAME` warm-start its jobs too.
+// Shared by submit and run: a sweep is one set of settings unless asked.
+void add_variant_flag(CLI::App* cmd, bool& flag) {
+  cmd->add_flag("--variant", flag,
+                "add jobs at (phi, rate) points the sweep already has, with other settings (a finite-size check, "
+                "a frictionless reference); without it such a grid is refused");
+}
+
 void add_warm_start_flag(CLI::App* cmd, bool& flag) {
   cmd->add_flag("--warm-start", flag,
                 "the sweep runs each phi from high to low rate, a job waiting for the next higher rate and "
@@ -75,13 +82,15 @@ void add_submit(CLI::App& app, int& rc) {
     std::string db = "rheosweep.db";
     GridFlags grid;
     bool warm_start = false;
+    bool variant = false;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("submit", "Queue a phi x rate grid (jobs already in the store are not added again)");
   add_db(cmd, a->db);
   add_grid_flags(cmd, a->grid, "--grid");
   add_warm_start_flag(cmd, a->warm_start);
-  cmd->callback([a, &rc] { rc = rheo::submit_command(a->db, a->grid.read(), a->warm_start); });
+  add_variant_flag(cmd, a->variant);
+  cmd->callback([a, &rc] { rc = rheo::submit_command(a->db, a->grid.read(), a->warm_start, a->variant); });
 }
 
 // ---- plan (scheduler/plan_command.h) ----------------------------------------
@@ -247,6 +256,7 @@ void add_run(CLI::App& app, int& rc) {
       ->capture_default_str();
   cmd->add_option("--worker-binary", a->run.worker_binary, "rheosweep-worker to spawn (default: next to rheosweep)");
   add_warm_start_flag(cmd, a->run.warm_start);
+  add_variant_flag(cmd, a->run.variant);
   cmd->add_option("--order", a->run.order, "queue order within the sweep: lpt (longest predicted first) or rate")
       ->capture_default_str();
   cmd->callback([a, &rc] {

@@ -259,7 +259,7 @@ int run_embedded(const RunOptions& o) {
   try {
     store.emplace(o.db);
     if (!o.specs.empty()) {
-      refuse_changed_settings(*store, o.sweep, o.specs);
+      if (!o.variant) refuse_changed_settings(*store, o.sweep, o.specs);
       const auto c = store->submit(o.sweep, o.specs, o.warm_start);
       std::cout << "sweep " << o.sweep << ": " << c.added << " new jobs, " << c.existing << " already in " << o.db
                 << "\n";

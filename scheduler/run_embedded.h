@@ -36,6 +36,7 @@ struct RunOptions {
   // Record warm start on the sweep (docs/store.md); a sweep stored with it
   // keeps it without the flag.
   bool warm_start = false;
+  bool variant = false;  // add jobs at (phi, rate) points the sweep has, with other settings
   // Queue order within the sweep (scheduler/schedule.h): lpt or rate.
   std::string order = "lpt";
 };

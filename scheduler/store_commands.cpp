@@ -138,11 +138,11 @@ void refuse_changed_settings(const Store& store, const std::string& sweep, const
     if (it == have.end()) continue;
     throw JobError("sweep " + sweep + " already has a job at phi " + fmt("%g", phi) + ", rate " + fmt("%g", rate) +
                    " with other settings (" + first_difference(json::parse(it->second), id.full) +
-                   "); give these settings another --sweep name");
+                   "); give these settings another --sweep name, or --variant to add them to this sweep on purpose");
   }
 }
 
-int submit_command(const std::string& db, const GridArgs& grid, bool warm_start) {
+int submit_command(const std::string& db, const GridArgs& grid, bool warm_start, bool variant) {
   return guarded([&] {
     const SweepRequest req = build_sweep(grid);
     // Validate every job before the file is even opened, so a bad grid
@@ -150,7 +150,7 @@ int submit_command(const std::string& db, const GridArgs& grid, bool warm_start)
     for (const auto& spec : req.specs) job_from_json(spec);
     check_db_location(db);
     Store store(db);
-    refuse_changed_settings(store, req.sweep, req.specs);
+    if (!variant) refuse_changed_settings(store, req.sweep, req.specs);
     const SubmitCounts c = store.submit(req.sweep, req.specs, warm_start);
     std::cout << "sweep " << req.sweep << ": " << c.added << " added, " << c.existing << " existing ("
               << req.phi.size() << " phi x " << req.rate.size() << " rates"

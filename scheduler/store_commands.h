@@ -32,12 +32,13 @@ void require_sweep(const Store& store, const std::string& sweep);
 // A sweep that already has a job at some (phi, rate) of `specs` with other
 // settings (another --set) is refused with JobError naming the first key
 // that differs: one sweep is one set of settings; new ones need another
-// sweep name. (submit, and `run` with a grid.)
+// sweep name, or `--variant` to keep both in this sweep on purpose (a
+// finite-size check, a frictionless reference). (submit, and `run` with a grid.)
 void refuse_changed_settings(const Store& store, const std::string& sweep, const std::vector<nlohmann::json>& specs);
 
 // warm_start: record on the sweep that its jobs are warm-started (docs/store.md).
-// Refuses changed settings (refuse_changed_settings).
-int submit_command(const std::string& db, const GridArgs& grid, bool warm_start = false);
+// Refuses changed settings (refuse_changed_settings) unless `variant`.
+int submit_command(const std::string& db, const GridArgs& grid, bool warm_start = false, bool variant = false);
 
 enum class OutputFormat { text, json };
 

@@ -33,7 +33,7 @@ else
   rheosweep=$root/build/scheduler/rheosweep; worker=$root/build/worker/rheosweep-worker
 fi
 for grid in "${grids[@]}"; do
-  "$rheosweep" submit --db "$db" --grid "$grid" --warm-start "$@"
+  "$rheosweep" submit --db "$db" --grid "$grid" --warm-start --variant "$@"
 done
 exec "$rheosweep" run --db "$db" --sweep paper --warm-start --workers "${RHEO_WORKERS:-0}" \
   --worker-binary "$worker"

@@ -26,7 +26,7 @@ db=$base/sweep.db
 groups=flow,contacts,dissipation,velocities,correlations,connectivity,loops,snapshot
 run() {
   timeout 180 "$rheosweep" run --db "$db" --sweep tiny --workers 2 \
-    --set run.strain_transient_min=0.2 --set observables=$groups "$@" >>"$base/run.log" 2>&1 ||
+    --variant --set run.strain_transient_min=0.2 --set observables=$groups "$@" >>"$base/run.log" 2>&1 ||
     { tail -n 20 "$base/run.log" >&2; fail "rheosweep run $* failed"; }
 }
 # N = 64 at two phi and two rates, strain 1: budget exhausted (open symbols).

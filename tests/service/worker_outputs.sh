@@ -49,21 +49,38 @@ grep -q "the result JSON is on stdout" "$base/run2.log" || fail "run 2: $(cat "$
 check_result "$base/run2.json"
 
 # 3. A SIGKILL loses at most about a second of a few seconds' work.
-long=(--set run.strain_max=1000)
+# Few samples, so that the checkpoint stays small and its cost floor (100x
+# its CPU time) stays under the 0.5 s floor.
+long=(--set run.strain_max=2000 --set run.sample_strain=2)
 start run3 "$worker" run "$base/job.json" "${long[@]}" --checkpoint "$base/cp.bin"
 pid=$last_pid
 wait_for 30 "the first checkpoint" test -s "$base/cp.bin"
-mtime() { python3 -c "import os,sys; print(os.stat(sys.argv[1]).st_mtime)" "$base/cp.bin"; }
-first=$(mtime)
-sleep 4
-kill -9 "$pid"
-killed_at=$(date +%s.%N)
+# The pacing counts the job's own CPU time (a loaded machine must not stretch
+# the interval in work), so the loss is measured in the worker's CPU time:
+# poll its CPU time and the checkpoint's mtime for 4 s, kill -9, and compare
+# the CPU time at the kill with that when the last checkpoint appeared.
+# Interval 0.5 s of CPU here; 1 s of slack for the poll and the write.
+python3 - "$pid" "$base/cp.bin" <<'PY' || fail "checkpoints not kept up (CPU seconds lost above)"
+import os, signal, sys, time
+pid, path = int(sys.argv[1]), sys.argv[2]
+tick = os.sysconf("SC_CLK_TCK")
+def cpu():
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / tick
+last_m, cpu_at_ckpt, seen = os.stat(path).st_mtime, cpu(), 0
+end = time.time() + 4
+while time.time() < end:
+    m = os.stat(path).st_mtime
+    if m != last_m:
+        last_m, cpu_at_ckpt, seen = m, cpu(), seen + 1
+    time.sleep(0.05)
+lost = cpu() - cpu_at_ckpt
+os.kill(pid, signal.SIGKILL)
+print(f"checkpoints in 4 s: {seen}; CPU seconds since the last one at the kill: {lost:.2f}", file=sys.stderr)
+sys.exit(0 if seen >= 2 and lost < 1.5 else 1)
+PY
 wait "$pid" 2>/dev/null || true
-last=$(mtime)
-# Interval 0.5 s here; 2 s of slack for a machine running many builds at once.
-python3 -c "import sys; f, l, k = map(float, sys.argv[1:]); sys.exit(0 if l - f > 2 and k - l < 2.5 else 1)" \
-  "$first" "$last" "$killed_at" ||
-  fail "checkpoints not kept up: first $first, last $last, killed at $killed_at (want the last < 2.5 s before)"
-"$worker" run "$base/job.json" --resume "$base/cp.bin" --set run.strain_max=1001 --out "$base/resumed.json" 2>/dev/null ||
+"$worker" run "$base/job.json" --resume "$base/cp.bin" --set run.strain_max=2001 --set run.sample_strain=2 --out "$base/resumed.json" 2>/dev/null ||
   fail "resuming from the checkpoint failed"
 echo ok

@@ -34,7 +34,7 @@ std::vector<Task> one_curve() {
 
 }  // namespace
 
-TEST_CASE("schedule: rate order is the queue index's; lpt is longest first after one early point per phi",
+TEST_CASE("schedule: rate order is the queue index's, lpt is longest first after one early point per phi",
           "[schedule]") {
   std::vector<Task> t = one_curve();
   t.push_back(task("e", 0.78, 1e-2, 2));
@@ -66,7 +66,7 @@ TEST_CASE("schedule: list scheduling, by hand, and lpt shortens the makespan", "
   CHECK(schedule::list_schedule(t, schedule::queue_order(t, Order::lpt), 1).makespan == Approx(4113));
 }
 
-TEST_CASE("schedule: warm-start chains run from high to low rate; lpt counts a chain with what waits on it",
+TEST_CASE("schedule: warm-start chains run from high to low rate, lpt counts a chain with what waits on it",
           "[schedule]") {
   std::vector<Task> t = one_curve();            // chain at phi 0.8
   t.push_back(task("x", 0.78, 1e-5, 1500));     // a cold job, longer than any one job of the chain
