@@ -117,7 +117,13 @@ Dataset load_result_files(const std::vector<std::string>& paths) {
     for (std::size_t i = 0; i < texts.size(); ++i) {
       Point p;
       try {
-        p = point_from_result_json(texts[i]);
+        // A file the report wrote is data/JOB_ID.json: that name is the
+        // store's id. A warm-started job's echoed spec names its start file,
+        // so the id computed from the echo would differ from the stored one.
+        const std::string stem = file.stem().string();
+        const bool named_by_id = texts.size() == 1 && stem.size() == 64 &&
+                                 stem.find_first_not_of("0123456789abcdef") == std::string::npos;
+        p = point_from_result_json(texts[i], named_by_id ? stem : std::string());
       } catch (const std::exception& e) {
         throw std::runtime_error("--from-results: " + file.string() +
                                  (texts.size() > 1 ? " (result " + std::to_string(i + 1) + ")" : "") + ": " +

@@ -10,7 +10,8 @@
 # `rheosweep submit` and override the files' values, e.g. a slice:
 #   examples/paper/run.sh slice.db --grids 1_high_rates --phi 0.80 --rate 1e-2,3e-3
 # Environment: RHEO_BIN (folder with rheosweep and rheosweep-worker; default
-# build/scheduler and build/worker), RHEO_WORKERS (default 0: one per core).
+# the build: RHEO_BUILD_DIR, default build/), RHEO_WORKERS (default 0: one
+# per core).
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
@@ -30,7 +31,8 @@ fi
 if [[ -n "${RHEO_BIN:-}" ]]; then
   rheosweep=$RHEO_BIN/rheosweep; worker=$RHEO_BIN/rheosweep-worker
 else
-  rheosweep=$root/build/scheduler/rheosweep; worker=$root/build/worker/rheosweep-worker
+  build=${RHEO_BUILD_DIR:-$root/build}
+  rheosweep=$build/scheduler/rheosweep; worker=$build/worker/rheosweep-worker
 fi
 for grid in "${grids[@]}"; do
   "$rheosweep" submit --db "$db" --grid "$grid" --warm-start --variant "$@"
