@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The repository stands on its own: no file points at the starting brief
-# outside it (MODEL.md, PRODUCT.md, STYLE.md, ENVIRONMENT.md, ../shared) and no
-# comment cites a tracker's issue number, which a reader of a clone cannot
-# open. docs/model.md states the model; README.md "Promises" the guarantees.
+# outside it (its four contract documents, or the shared folder beside the
+# clone) and no comment cites a tracker's issue number, which a reader of a
+# clone cannot open. docs/model.md states the model; README.md "Promises" the guarantees.
 #   tests/unit/self_contained.sh SOURCE_DIR [BUILD_DIR]
 set -euo pipefail
 src=${1:?source dir}
