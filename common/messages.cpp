@@ -21,6 +21,7 @@ namespace {
 // Bounds that keep garbage out of the store and the logs.
 constexpr std::int64_t kMaxAttempt = 1000000;
 constexpr std::size_t kMaxIdChars = 128;
+constexpr std::int64_t kMaxThreads = 1024;  // as engine::Simulation::kMaxThreads
 constexpr std::size_t kMaxReasonChars = 4096;
 const std::set<std::string> kPhases = {"preparing", "transient", "measuring", "done"};
 const std::set<std::string> kAckable = {"checkpoint", "result", "failed", "released", "heartbeat"};
@@ -233,6 +234,11 @@ json to_json(const Cancel& m) {
   put_ref(j, m.ref, false);
   return j;
 }
+json to_json(const Threads& m) {
+  json j = {{"threads", m.threads}};
+  put_ref(j, m.ref, false);
+  return j;
+}
 json to_json(const Ack& m) {
   json j = {{"of", m.of}};
   put_ref(j, m.ref, false);
@@ -264,6 +270,7 @@ Envelope encode(const ResultMsg& m) { return envelope(protocol::kResult, to_json
 Envelope encode(const Failed& m) { return envelope(protocol::kFailed, to_json(m)); }
 Envelope encode(const Released& m) { return envelope(protocol::kReleased, to_json(m)); }
 Envelope encode(const Cancel& m) { return envelope(protocol::kCancel, to_json(m)); }
+Envelope encode(const Threads& m) { return envelope(protocol::kThreads, to_json(m)); }
 Envelope encode(const Ack& m) { return envelope(protocol::kAck, to_json(m)); }
 Envelope encode(const Nack& m) { return envelope(protocol::kNack, to_json(m)); }
 
@@ -359,6 +366,15 @@ Cancel decode_cancel(const json& body) {
   Cancel m;
   m.ref = take_ref(f, Token::forbidden);
   m.reason = f.text("reason", false, kMaxReasonChars);
+  f.finish();
+  return m;
+}
+
+Threads decode_threads(const json& body) {
+  Fields f(body, "threads");
+  Threads m;
+  m.ref = take_ref(f, Token::forbidden);
+  m.threads = static_cast<int>(f.integer("threads", true, 1, kMaxThreads));
   f.finish();
   return m;
 }
@@ -474,6 +490,7 @@ void validate(const Envelope& e) {
   else if (c == protocol::kFailed) decode_failed(j);
   else if (c == protocol::kReleased) decode_released(j);
   else if (c == protocol::kCancel) decode_cancel(j);
+  else if (c == protocol::kThreads) decode_threads(j);
   else if (c == protocol::kAck) decode_ack(j);
   else if (c == protocol::kNack) decode_nack(j);
   else throw MessageError("unknown command \"" + c.substr(0, 32) + "\"");

@@ -105,6 +105,14 @@ struct Cancel {
   std::string reason;
 };
 
+// Scheduler -> worker: run this job on `threads` engine threads from the
+// next step on (docs/protocol.md, "Threads at the tail of a sweep"). The
+// thread count is an execution setting: the job's bits do not change.
+struct Threads {
+  JobRef ref;
+  int threads = 1;
+};
+
 // Acknowledgement (stored / committed) or refusal of one worker message.
 struct Ack {
   JobRef ref;
@@ -140,6 +148,7 @@ Envelope encode(const ResultMsg& m);
 Envelope encode(const Failed& m);
 Envelope encode(const Released& m);
 Envelope encode(const Cancel& m);
+Envelope encode(const Threads& m);
 Envelope encode(const Ack& m);
 Envelope encode(const Nack& m);
 
@@ -152,6 +161,7 @@ nlohmann::json to_json(const ResultMsg& m);
 nlohmann::json to_json(const Failed& m);
 nlohmann::json to_json(const Released& m);
 nlohmann::json to_json(const Cancel& m);
+nlohmann::json to_json(const Threads& m);
 nlohmann::json to_json(const Ack& m);
 nlohmann::json to_json(const Nack& m);
 
@@ -165,6 +175,7 @@ ResultMsg decode_result(const nlohmann::json& body);
 Failed decode_failed(const nlohmann::json& body);
 Released decode_released(const nlohmann::json& body);
 Cancel decode_cancel(const nlohmann::json& body);
+Threads decode_threads(const nlohmann::json& body);
 Ack decode_ack(const nlohmann::json& body);
 Nack decode_nack(const nlohmann::json& body);
 

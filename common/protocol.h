@@ -28,6 +28,7 @@ inline constexpr const char* kReleased = "released";      // hand the job back (
 // Scheduler -> worker.
 inline constexpr const char* kJob = "job";          // + blob frame when resuming
 inline constexpr const char* kCancel = "cancel";    // stop this job, discard it
+inline constexpr const char* kThreads = "threads";  // run this job on N engine threads from now on
 inline constexpr const char* kAck = "ack";          // stored / committed
 inline constexpr const char* kNack = "nack";        // refused (stale attempt, invalid)
 // Both ways: kHeartbeat (the scheduler beats idle and busy workers alike).

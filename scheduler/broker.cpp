@@ -10,6 +10,7 @@
 #include "scheduler/lease_checks.h"
 #include "scheduler/store.h"
 #include "scheduler/lease_order.h"
+#include "scheduler/thread_grants.h"
 #include "scheduler/warm_start_dispatch.h"
 #include "worker/process/wire.h"
 
@@ -17,6 +18,9 @@ namespace rheo {
 
 using nlohmann::json;
 namespace P = protocol;
+
+// The most engine threads one job is granted (as engine::Simulation::kMaxThreads).
+constexpr int kMaxThreadGrant = 1024;
 
 Broker::Broker(Store& store, zmq::context_t& ctx, BrokerOptions options)
     : store_(store), options_(std::move(options)), router_(ctx, zmq::socket_type::router) {
@@ -110,6 +114,7 @@ void Broker::step(std::chrono::milliseconds max_wait) {
       beat_and_purge();
     }
     if (!waiting_.empty() && t >= next_queue_look_) dispatch();
+    grant_idle_cores();
   } catch (const StoreError& e) {
     spdlog::error("broker: store error: {}", e.what());
     next_queue_look_ = t + options_.policy.queue_poll_interval;
@@ -244,7 +249,9 @@ void Broker::on_hello(const Peer& peer, const json& body) {
   w.identity = identity;
   w.key = peer.key;
   w.worker_id = h.worker_id;
+  w.host = h.host;
   w.cores = h.cores;
+  w.threads = h.cores;
   w.last_seen = steady::now();
   spdlog::info("broker: hello from worker {} on {} ({} cores)", log_escape(h.worker_id, 128), log_escape(h.host, 256),
                h.cores);
@@ -255,6 +262,7 @@ void Broker::on_ready(const Peer& peer, const json& body) {
   msg::decode_ready(body);
   auto it = workers_.find(identity);
   if (it == workers_.end()) throw msg::MessageError("ready before hello");
+  it->second.job.reset();
   if (!it->second.waiting) {
     it->second.waiting = true;
     waiting_.push_back(identity);
@@ -267,6 +275,13 @@ void Broker::on_heartbeat(const Peer& peer, const json& body) {
   const std::string& identity = peer.identity;
   const msg::Heartbeat hb = msg::decode_heartbeat(body);
   ++counters_.heartbeats;
+  if (auto w = workers_.find(identity); w != workers_.end()) {
+    if (!hb.job) w->second.job.reset();
+    else if (!w->second.job || w->second.job->job_id != hb.job->job_id || w->second.job->attempt != hb.job->attempt) {
+      w->second.job = msg::JobRef{hb.job->job_id, hb.job->attempt, {}};
+      w->second.threads = w->second.cores;
+    }
+  }
   if (!hb.job) return;
   if (const std::string no = authorize(peer, *hb.job); !no.empty()) {
     spdlog::warn("broker: refused heartbeat for job {} attempt {} from {}: {}", hb.job->job_id, hb.job->attempt,
@@ -485,6 +500,8 @@ void Broker::dispatch() {
       continue;
     }
     holders_[lease->job_id] = identity;
+    it->second.job = msg::JobRef{lease->job_id, lease->attempt, {}};
+    it->second.threads = it->second.cores;
     const msg::Blob* blob = lease->checkpoint ? &*lease->checkpoint : nullptr;
     if (!wire::send(router_, msg::encode(job, blob), &identity)) {
       spdlog::warn("broker: worker {} vanished before job {} reached it; re-queued", it->second.worker_id,
@@ -496,6 +513,21 @@ void Broker::dispatch() {
     ++counters_.dispatched;
     spdlog::info("broker: job {} attempt {} -> {}{}", lease->job_id, lease->attempt, it->second.worker_id,
                  blob ? " (from checkpoint at strain " + std::to_string(lease->checkpoint_strain) + ")" : "");
+  }
+}
+
+void Broker::grant_idle_cores() {
+  std::vector<WorkerCores> table;
+  table.reserve(workers_.size());
+  for (const auto& [identity, w] : workers_)
+    table.push_back({identity, w.host, w.cores, w.job.has_value(), w.waiting && !w.job});
+  for (const auto& [identity, threads] : grant_threads(table, kMaxThreadGrant)) {
+    Worker& w = workers_.at(identity);
+    if (threads == w.threads) continue;
+    w.threads = threads;
+    spdlog::info("broker: job {} attempt {} on {}: {} engine threads ({} idle cores on {})", w.job->job_id,
+                 w.job->attempt, who(identity), threads, threads - w.cores, log_escape(w.host, 256));
+    reply(identity, msg::encode(msg::Threads{*w.job, threads}));
   }
 }
 

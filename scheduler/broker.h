@@ -99,9 +99,15 @@ class Broker {
     std::string identity;   // routing id of its current connection
     std::string key;        // CURVE public key of that connection ("" in plain text)
     std::string worker_id;  // from hello
+    std::string host;       // from hello
     int cores = 1;
     steady::time_point last_seen;
     bool waiting = false;  // sent ready, has no job from us yet
+    // The job it runs, as its heartbeats say (set at dispatch, cleared by
+    // ready, result, failed, released), and the engine threads that job was
+    // last told to use (its own cores until a thread grant).
+    std::optional<msg::JobRef> job;
+    int threads = 1;
   };
 
   void handle(const Peer& peer, const msg::Envelope& e);
@@ -123,6 +129,9 @@ class Broker {
   void invalid_result(const Peer& peer, const msg::JobRef& ref, const std::string& why);
 
   void dispatch();
+  // Lends idle workers' cores to the jobs still running on their host
+  // (scheduler/thread_grants.h) and sends each changed grant.
+  void grant_idle_cores();
   void sweep_leases();
   void beat_and_purge();
   void reply(const std::string& identity, const msg::Envelope& e);

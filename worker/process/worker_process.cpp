@@ -1,5 +1,6 @@
 #include "worker/process/worker_process.h"
 
+#include <algorithm>
 #include <csignal>
 #include <deque>
 #include <filesystem>
@@ -209,6 +210,18 @@ class Session {
       const auto c = msg::decode_cancel(body);
       spdlog::info("worker {}: job {} cancelled: {}", worker_id_, c.ref.job_id, log_escape(c.reason));
       return abandon(c.ref);
+    }
+    if (e.command == P::kThreads) {
+      // A thread grant for the job we run (the sweep's tail has idle cores
+      // on this host); one for another job or attempt is stale and ignored.
+      // No answer either way (docs/protocol.md, silences): the thread count
+      // changes no bit of the result.
+      const auto t = msg::decode_threads(body);
+      if (!current_ || !same(*current_, t.ref) || !job_) return;
+      const int n = std::min(t.threads, kMaxEngineThreads);
+      spdlog::info("worker {}: job {} now on {} engine threads", worker_id_, t.ref.job_id, n);
+      job_->set_threads(n);
+      return;
     }
     throw msg::MessageError("unexpected command \"" + e.command + "\"");
   }
