@@ -279,6 +279,7 @@ void Broker::on_heartbeat(const Peer& peer, const json& body) {
     if (!hb.job) w->second.job.reset();
     else if (!w->second.job || w->second.job->job_id != hb.job->job_id || w->second.job->attempt != hb.job->attempt) {
       w->second.job = msg::JobRef{hb.job->job_id, hb.job->attempt, {}};
+      w->second.particles = 0;  // a lease taken over by a reconnect: its size is not at hand
       w->second.threads = w->second.cores;
     }
   }
@@ -501,6 +502,7 @@ void Broker::dispatch() {
     }
     holders_[lease->job_id] = identity;
     it->second.job = msg::JobRef{lease->job_id, lease->attempt, {}};
+    it->second.particles = job.spec.n;
     it->second.threads = it->second.cores;
     const msg::Blob* blob = lease->checkpoint ? &*lease->checkpoint : nullptr;
     if (!wire::send(router_, msg::encode(job, blob), &identity)) {
@@ -520,7 +522,7 @@ void Broker::grant_idle_cores() {
   std::vector<WorkerCores> table;
   table.reserve(workers_.size());
   for (const auto& [identity, w] : workers_)
-    table.push_back({identity, w.host, w.cores, w.job.has_value(), w.waiting && !w.job});
+    table.push_back({identity, w.host, w.cores, w.job.has_value(), w.waiting && !w.job, w.particles});
   for (const auto& [identity, threads] : grant_threads(table, kMaxThreadGrant)) {
     Worker& w = workers_.at(identity);
     if (threads == w.threads) continue;

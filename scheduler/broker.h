@@ -107,6 +107,7 @@ class Broker {
     // ready, result, failed, released), and the engine threads that job was
     // last told to use (its own cores until a thread grant).
     std::optional<msg::JobRef> job;
+    int particles = 0;  // N of that job (0: not known here)
     int threads = 1;
   };
 

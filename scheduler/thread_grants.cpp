@@ -18,7 +18,9 @@ std::map<std::string, int> grant_threads(const std::vector<WorkerCores>& workers
     const int n = static_cast<int>(list.size());
     for (int k = 0; k < n; ++k) {
       const int share = extra / n + (k < extra % n ? 1 : 0);
-      grants[list[k]->identity] = std::clamp(list[k]->cores + share, 1, max_threads);
+      const WorkerCores& w = *list[k];
+      const int useful = std::max(w.cores, w.particles / kParticlesPerLentThread);
+      grants[w.identity] = std::clamp(std::min(w.cores + share, useful), 1, max_threads);
     }
   }
   return grants;

@@ -18,12 +18,20 @@ struct WorkerCores {
   int cores = 1;         // from hello: the engine threads the worker was started with
   bool running = false;  // holds a job
   bool idle = false;     // asked for a job and the queue had none for it
+  int particles = 0;     // N of the job it runs (0: unknown, nothing is lent)
 };
+
+// A job is lent threads only up to one per this many particles: below that a
+// step's work per thread (microseconds) is smaller than the cost of waking a
+// teammate, and a small job runs slower on more threads (docs/performance.md,
+// "Vector kernel and threads").
+inline constexpr int kParticlesPerLentThread = 1000;
 
 // Engine threads for every running worker: its own cores plus an equal share
 // of the cores of the idle workers on its host (the remainder to the first
-// running workers in identity order), at most `max_threads`. Workers that
-// neither run nor idle (connected, between jobs) lend nothing.
+// running workers in identity order), at most `max_threads` and never more
+// lent threads than the job's size uses (kParticlesPerLentThread). Workers
+// that neither run nor idle (connected, between jobs) lend nothing.
 std::map<std::string, int> grant_threads(const std::vector<WorkerCores>& workers, int max_threads);
 
 }  // namespace rheo

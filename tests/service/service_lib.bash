@@ -16,7 +16,7 @@ cleanup() {
     echo "--- logs ($base) ---" >&2
     for f in "$base"/*.log; do [[ -f $f ]] && { echo "== $f" >&2; tail -n 30 "$f" >&2; }; done
   fi
-  rm -rf "$base"
+  [[ -n ${KEEP_BASE:-} ]] || rm -rf "$base"
   exit $rc
 }
 trap cleanup EXIT

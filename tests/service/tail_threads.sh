@@ -10,10 +10,11 @@ src="$1"; build="$2"
 source "$src/tests/service/service_lib.bash"
 db="$base/tail.db"
 # The slow job ends on its strain budget (the 1e-4 target is out of reach)
-# after 60 000 steps at N = 300: several seconds, against well under one for
-# the fast one.
-"$rheosweep" run --db "$db" --sweep tail --phi 0.80 --rate 1e-2,1e-3 --set n=300 --set run.rel_error=1e-4 \
-  --set run.strain_max=3 --workers 2 --threads-per-job 1 > "$base/run.log" 2>&1 || { cat "$base/run.log"; fail "run"; }
+# after 30 000 steps at N = 2000 (threads are lent from N = 2000 on,
+# scheduler/thread_grants.h): several seconds, against well under one for the
+# fast one.
+"$rheosweep" run --db "$db" --sweep tail --phi 0.80 --rate 1e-2,1e-3 --set n=2000 --set run.rel_error=1e-4 \
+  --set run.strain_max=1.5 --workers 2 --threads-per-job 1 > "$base/run.log" 2>&1 || { cat "$base/run.log"; fail "run"; }
 "$rheosweep" results --db "$db" --format json > "$base/results.json"
 python3 - "$base" "$db" <<'PY'
 import json, sqlite3, sys

@@ -373,7 +373,9 @@ class Runner {
   Progress current_progress() const {
     Progress p;
     p.phase = sim_ ? phase() : Phase::preparing;
-    p.strain = sim_ ? sim_->strain() : 0.0;
+    // This job's own strain, as the target counts it: a warm-started job's
+    // configuration arrives with its source's strain on the clock.
+    p.strain = sim_ ? strain_done() : 0.0;
     p.strain_target = job_.run.strain_max;
     p.steps = counters_.steps;
     p.rel_error = st_.rel_error;
