@@ -24,13 +24,15 @@ Endpoints are `tcp://HOST:PORT` or `ipc://PATH`. A host name is resolved (a
 bind uses its address); one that does not resolve, or an endpoint without a
 scheme, is refused in one line saying what to write instead.
 
-`rheosweep results` columns, in every format: `job_id sweep phi rate state
+`rheosweep results` columns, in csv and json: `job_id sweep phi rate state
 attempt status reason strain steady_state_strain steps wall_s
 particle_steps_per_s target_met n seed mu`, then `NAME NAME_err NAME_n_eff`
 for every observable (the headline ones always, then every other one a job
 measured, docs/result.md), then `provenance.KEY` for every provenance key.
-`--columns` picks and orders them; the table writes `NAME` with `NAME_err` as
-one "mean ± err" cell and leaves out columns no row has. `--phi` and
+The table shows the headline ones (`job_id sweep phi rate state status strain` and
+the flow-curve observables, as `run` prints at its end). `--columns` picks
+and orders them in every format (`all`: every one); the table writes `NAME`
+with `NAME_err` as one "mean ± err" cell and leaves out columns no row has. `--phi` and
 `--rate` match a value as printed (relative 5e-4) or a range `LO:HI`.
 
 MD

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "common/estimate_format.h"
 #include "common/suggest.h"
 #include "scheduler/sqlite_schema.h"
 
@@ -34,16 +35,6 @@ std::string csv_field(const std::string& s) {
   std::string q = "\"";
   for (char c : s) q += (c == '"') ? std::string("\"\"") : std::string(1, c);
   return q + "\"";
-}
-
-// A mean written down to the error's second significant digit, and the
-// error to two digits: "2.013e-04 ± 4.1e-06".
-std::string with_error(double mean, double err) {
-  if (!(err > 0.0) || mean == 0.0) return fixed("%.4g", mean) + " ± " + fixed("%.2g", err);
-  const int digits = static_cast<int>(std::floor(std::log10(std::abs(mean))) - std::floor(std::log10(err))) + 1;
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*e", std::clamp(digits, 1, 8), mean);
-  return std::string(buf) + " ± " + fixed("%.1e", err);
 }
 
 const std::vector<std::string>& job_columns() {
@@ -183,6 +174,8 @@ ResultsTable results_table(const std::vector<ResultRow>& rows) {
 
 const char* const kSummaryColumns = "job_id,phi,rate,state,status,strain,sigma,sigma_err,p,p_err,eta,eta_err,mu_m,"
                                     "mu_m_err,z,z_err,reason";
+const char* const kTableColumns = "job_id,sweep,phi,rate,state,status,strain,sigma,sigma_err,p,p_err,eta,eta_err,mu_m,"
+                                  "mu_m_err,z,z_err,reason";
 
 ResultsTable select_columns(const ResultsTable& table, const std::string& list) {
   if (list == "all") return table;

@@ -307,8 +307,14 @@ int results_command(const std::string& db, const ResultsOptions& o) {
     for (auto& r : store.results(f))
       if ((!phi || phi->matches(r.phi)) && (!rate || rate->matches(r.rate))) rows.push_back(std::move(r));
     ResultsTable table = results_table(rows);
+    // A terminal table shows the headline columns; csv and json, the file
+    // formats, everything. --columns (or --columns all) overrides both.
+    const bool summary = !o.columns && format == ResultsFormat::table;
     if (o.columns) table = select_columns(table, *o.columns);
+    else if (summary) table = select_columns(table, kTableColumns);
     write_results(std::cout, table, format);
+    if (summary && !table.rows.empty())
+      std::cout << "(every observable, its error and n_eff, N, seed, provenance: --format csv, or --columns all)\n";
     return 0;
   });
 }

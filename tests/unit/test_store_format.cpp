@@ -112,7 +112,7 @@ TEST_CASE("results table: each figure with its error, only measured columns", "[
   CHECK(t.find("sigma") != std::string::npos);
   // sigma = 2e-4 with stderr 2% = 4e-6: the mean to the error's second digit.
   CHECK(t.find("2.000e-04 ± 4.0e-06") != std::string::npos);
-  CHECK(t.find("1.25e-01 ± 1.3e-02") != std::string::npos);  // rattler_fraction 0.125 ± 0.0125
+  CHECK(t.find("0.125 ± 0.013") != std::string::npos);  // rattler_fraction 0.125 ± 0.0125: plain decimals
   CHECK(t.find("closure") == std::string::npos);
   CHECK(t.find("sigma_err") == std::string::npos);  // in the sigma cell
   CHECK_THROWS_WITH(results_format_from_string("xml"), "--format: must be table, csv or json (got \"xml\")");

@@ -11,7 +11,8 @@
 #   OLD_BENCH=/path/to/old/bench_engine worker/bench/speed_side_by_side.sh build "2500 10000 40000"
 #
 # Model and settings as docs/performance.md: phi 0.80, rate 1e-4, dt 0.05, the
-# full model, auto skin. REPEATS, STEPS, WARMUP, THREADS, PATHS override.
+# full model, auto skin. REPEATS, STEPS, WARMUP, THREADS, PATHS override;
+# LAMMPS=0 leaves LAMMPS out.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="${1:-build}"
@@ -45,7 +46,7 @@ for n in $sizes; do
     "$OLD_BENCH" --n "$n" --repeats "$repeats" --steps "$steps" --warmup "$warmup" > "$tmp/old" 2>&1
     awk '$2 == "off" { print $1, "engine-old", 1, $3, $5 }' "$tmp/old" >> "$rows"
   fi
-  if command -v lmp > /dev/null && [ -f "$tmp/packing$n.data" ]; then
+  if [ "${LAMMPS:-1}" != 0 ] && command -v lmp > /dev/null && [ -f "$tmp/packing$n.data" ]; then
     for s in 0.05 0.1 0.2; do
       lmp -in "$here/lammps/in.shear" -var data "$tmp/packing$n.data" -var steps 6000 -var warm 2000 \
           -var skin $s -log none > "$tmp/lmp" 2>&1 || { echo "# lammps skin $s failed"; continue; }

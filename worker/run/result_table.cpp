@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "common/estimate_format.h"
+
 namespace rheo {
 
 namespace {
@@ -46,12 +48,14 @@ void write_result_table(std::ostream& out, const Result& r) {
   } else {
     out << "\n";
     char head[128];
-    std::snprintf(head, sizeof head, "%-18s %14s   %-10s %8s\n", "observable", "mean", "stderr", "n_eff");
+    std::snprintf(head, sizeof head, "%-18s %26s %9s\n", "observable", "mean ± stderr", "n_eff");
     out << head;
     std::set<std::string> shown;
     auto row = [&](const std::string& name, const Estimate& e) {
       char line[160];
-      std::snprintf(line, sizeof line, "%-18s %14.6g ± %-10.3g %8.1f\n", name.c_str(), e.mean, e.stderr_, e.n_eff);
+      // "%26s" counts bytes: both lines hold one two-byte "±", so they align.
+      std::snprintf(line, sizeof line, "%-18s %26s %8.1f\n", name.c_str(), with_error(e.mean, e.stderr_).c_str(),
+                    e.n_eff);
       out << line;
       shown.insert(name);
     };
