@@ -78,8 +78,12 @@ Result result_from_json(const json& j) {
     if (j.contains("notes")) r.notes = j.at("notes").get<std::map<std::string, std::string>>();
     r.job = job_from_json(j.at("job"));
     const json& p = j.at("provenance");
-    r.provenance = {p.value("version", ""), p.value("git_commit", ""), p.value("compiler", ""),
-                    p.value("flags", ""),   p.value("build_type", ""), p.value("host", "")};
+    r.provenance.version = p.value("version", "");
+    r.provenance.git_commit = p.value("git_commit", "");
+    r.provenance.compiler = p.value("compiler", "");
+    r.provenance.flags = p.value("flags", "");
+    r.provenance.build_type = p.value("build_type", "");
+    r.provenance.host = p.value("host", "");
     r.provenance.simd = p.value("simd", "");
     r.provenance.threads = p.value("threads", 0);
   } catch (const json::exception& e) {

@@ -250,12 +250,13 @@ int status_command(const std::string& db, const StatusOptions& o) {
       std::cout << "nothing left to run\n";
     } else if (all_silent) {
       std::cout << "ETA unknown for " << jobs(remaining) << ": every running job's worker is silent\n";
-    } else if (eta) {
-      std::cout << "ETA " << duration(eta->seconds) << " for " << remaining << " jobs: "
-                << fmt("%.3g", eta->particle_steps_left) << " particle-steps predicted on " << eta->workers
-                << " workers at " << fmt("%.3g", eta->particle_steps_per_s) << " particle-steps/s each ("
-                << (eta->measured_speed ? "as reported" : "prior, no worker has reported yet") << "; model from "
-                << eta->observations << " finished jobs)\n";
+    } else if (eta.has_value()) {
+      const Eta e = eta.value();  // a copy: GCC 12 misreads the optional's storage here (-Wmaybe-uninitialized)
+      std::cout << "ETA " << duration(e.seconds) << " for " << remaining << " jobs: "
+                << fmt("%.3g", e.particle_steps_left) << " particle-steps predicted on " << e.workers
+                << " workers at " << fmt("%.3g", e.particle_steps_per_s) << " particle-steps/s each ("
+                << (e.measured_speed ? "as reported" : "prior, no worker has reported yet") << "; model from "
+                << e.observations << " finished jobs)\n";
     } else {
       std::cout << "ETA unknown for " << jobs(remaining) << ": nothing is running (is a scheduler serving " << db
                 << "?)\n";

@@ -34,7 +34,7 @@ std::vector<std::filesystem::path> corpus(const char* verdict) {
 }  // namespace
 
 TEST_CASE("each message decodes to what was encoded", "[messages]") {
-  const JobRef ref{"abc123", 4};
+  const JobRef ref{"abc123", 4, {}};
   Progress p{"measuring", 1.5, 5.0, 3000, 0.025, 2.0e6};
 
   auto hb = decode_heartbeat(parse_body(encode(Heartbeat{ref, p})));
@@ -75,7 +75,7 @@ TEST_CASE("each message decodes to what was encoded", "[messages]") {
   CHECK(cp.progress.strain_target == 5.0);
   const auto a = decode_ack(parse_body(encode(Ack{ref, "result"})));
   CHECK(a.of == "result");
-  const auto n = decode_nack(parse_body(encode(Nack{ref, "checkpoint", "stale"})));
+  const auto n = decode_nack(parse_body(encode(Nack{ref, "checkpoint", "stale", {}})));
   CHECK(n.reason == "stale");
   CHECK(decode_failed(parse_body(encode(Failed{ref, "boom"}))).reason == "boom");
   CHECK(decode_released(parse_body(encode(Released{ref}))).ref.attempt == 4);
@@ -92,7 +92,7 @@ TEST_CASE("the lease token travels with the job and in the worker's messages, ne
                             encode(Failed{ref, "boom"}), encode(Released{ref})})
     CHECK(parse_body(e).at("lease_token") == token);
   // The scheduler's answers name the job only.
-  for (const Envelope& e : {encode(Ack{ref, "result"}), encode(Nack{ref, "result", "no"}), encode(Cancel{ref, "x"})})
+  for (const Envelope& e : {encode(Ack{ref, "result"}), encode(Nack{ref, "result", "no", {}}), encode(Cancel{ref, "x"})})
     CHECK_FALSE(parse_body(e).contains("lease_token"));
   // A nack need not name a job; the answer to hello names the versions.
   const Nack v = decode_nack(parse_body(encode(Nack{{}, "hello", "hello.version: ...", {1}})));
