@@ -47,6 +47,7 @@ endif()
 configure_file(common/build_info.h.in ${CMAKE_BINARY_DIR}/generated/build_info.h @ONLY)
 
 add_subdirectory(common)
+add_subdirectory(net)
 add_subdirectory(worker)
 add_subdirectory(scheduler)
 

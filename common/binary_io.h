@@ -12,6 +12,8 @@
 #include <type_traits>
 #include <vector>
 
+#include "common/blob.h"
+
 namespace rheo {
 
 inline std::uint64_t fnv1a64(const std::uint8_t* data, std::size_t n) {
@@ -43,20 +45,20 @@ class BlobWriter {
     bytes_.insert(bytes_.end(), s.begin(), s.end());
   }
   // Appends the checksum of everything so far and hands the bytes over.
-  std::vector<std::uint8_t> finish() {
+  Blob finish() {
     const std::uint64_t h = fnv1a64(bytes_.data(), bytes_.size());
     put(h);
     return std::move(bytes_);
   }
 
  private:
-  std::vector<std::uint8_t> bytes_;
+  Blob bytes_;
 };
 
 class BlobReader {
  public:
   // Verifies the trailing checksum; throws std::runtime_error if it fails.
-  explicit BlobReader(const std::vector<std::uint8_t>& blob) : data_(blob) {
+  explicit BlobReader(const Blob& blob) : data_(blob) {
     if (data_.size() < sizeof(std::uint64_t)) throw std::runtime_error("checkpoint: truncated blob");
     end_ = data_.size() - sizeof(std::uint64_t);
     std::uint64_t stored;
@@ -94,7 +96,7 @@ class BlobReader {
   void need(std::size_t n) const {
     if (n > end_ - pos_) throw std::runtime_error("checkpoint: truncated blob");
   }
-  const std::vector<std::uint8_t>& data_;
+  const Blob& data_;
   std::size_t pos_ = 0, end_ = 0;
 };
 

@@ -9,6 +9,7 @@
 #include <sys/random.h>
 
 #include "common/job_json.h"
+#include "common/json_fields.h"
 #include "common/protocol.h"
 #include "common/result_json.h"
 
@@ -22,95 +23,16 @@ namespace {
 constexpr std::int64_t kMaxAttempt = 1000000;
 constexpr std::size_t kMaxIdChars = 128;
 constexpr std::size_t kMaxReasonChars = 4096;
-const std::set<std::string> kPhases = {"preparing", "transient", "measuring", "done"};
 const std::set<std::string> kAckable = {"checkpoint", "result", "failed", "released", "heartbeat"};
 const std::set<std::string> kWorkerCommands = {"hello",  "ready",  "heartbeat", "checkpoint",
                                                "result", "failed", "released"};
 constexpr std::size_t kTokenChars = 32;
 
+using Fields = JsonFields<MessageError>;
+
 [[noreturn]] void fail(const std::string& path, const std::string& what, const json& got) {
-  std::string g = got.dump();
-  if (g.size() > 60) g = g.substr(0, 57) + "...";
-  throw MessageError(path + ": " + what + " (got " + g + ")");
+  Fields::fail(path, what, got);
 }
-
-// Walks one JSON object: takes known keys, rejects the rest at finish().
-class Fields {
- public:
-  Fields(const json& obj, std::string path) : obj_(obj), path_(std::move(path)) {
-    if (!obj_.is_object()) fail(path_, "must be an object", obj_);
-  }
-
-  const json* take(const char* key, bool required) {
-    taken_.insert(key);
-    auto it = obj_.find(key);
-    if (it == obj_.end()) {
-      if (required) throw MessageError(sub(key) + ": required");
-      return nullptr;
-    }
-    return &*it;
-  }
-
-  std::string text(const char* key, bool required, std::size_t max_chars, bool nonempty = false) {
-    const json* v = take(key, required);
-    if (!v) return {};
-    if (!v->is_string()) fail(sub(key), "must be a string", *v);
-    auto s = v->get<std::string>();
-    if (s.size() > max_chars)
-      fail(sub(key), "must be at most " + std::to_string(max_chars) + " characters", *v);
-    if (nonempty && s.empty()) fail(sub(key), "must not be empty", *v);
-    return s;
-  }
-
-  std::int64_t integer(const char* key, bool required, std::int64_t lo, std::int64_t hi,
-                       std::int64_t dflt = 0) {
-    const json* v = take(key, required);
-    if (!v) return dflt;
-    const std::string range = " in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
-    if (!v->is_number_integer()) fail(sub(key), "must be an integer" + range, *v);
-    if (v->is_number_unsigned() && v->get<std::uint64_t>() > static_cast<std::uint64_t>(hi))
-      fail(sub(key), "must be an integer" + range, *v);
-    const auto x = v->get<std::int64_t>();
-    if (x < lo || x > hi) fail(sub(key), "must be an integer" + range, *v);
-    return x;
-  }
-
-  double real(const char* key, bool required, double lo, double dflt = 0.0) {
-    const json* v = take(key, required);
-    if (!v) return dflt;
-    if (!v->is_number() || !std::isfinite(v->get<double>()) || v->get<double>() < lo)
-      fail(sub(key), "must be a finite number >= " + std::to_string(lo), *v);
-    return v->get<double>();
-  }
-
-  bool boolean(const char* key, bool dflt) {
-    const json* v = take(key, false);
-    if (!v) return dflt;
-    if (!v->is_boolean()) fail(sub(key), "must be true or false", *v);
-    return v->get<bool>();
-  }
-
-  // A string of printable ASCII only (0x20..0x7e): what ends up in log
-  // lines and the store's worker column cannot carry newlines or escapes.
-  std::string printable(const char* key, bool required, std::size_t max_chars, bool nonempty = false) {
-    std::string s = text(key, required, max_chars, nonempty);
-    for (const unsigned char c : s)
-      if (c < 0x20 || c > 0x7e) fail(sub(key), "must be printable ASCII (0x20 to 0x7e)", obj_.at(key));
-    return s;
-  }
-
-  std::string sub(const std::string& key) const { return path_ + "." + key; }
-
-  void finish() const {
-    for (auto it = obj_.begin(); it != obj_.end(); ++it)
-      if (!taken_.count(it.key())) fail(sub(it.key()), "unknown key", it.value());
-  }
-
- private:
-  const json& obj_;
-  std::string path_;
-  std::set<std::string> taken_;
-};
 
 enum class Token { forbidden, optional, required };
 
@@ -172,7 +94,7 @@ constexpr std::size_t kMaxNesting = 64;  // a result (functions inside observabl
 }  // namespace
 
 json to_json(const Progress& p) {
-  json j = {{"phase", p.phase}, {"strain", p.strain}, {"strain_target", p.strain_target},
+  json j = {{"phase", to_string(p.phase)}, {"strain", p.strain}, {"strain_target", p.strain_target},
             {"steps", p.steps}, {"particle_steps_per_s", p.particle_steps_per_s}};
   if (p.rel_error) j["rel_error"] = *p.rel_error;
   return j;
@@ -181,9 +103,9 @@ json to_json(const Progress& p) {
 Progress progress_from_json(const json& j, const std::string& path) {
   Fields f(j, path);
   Progress p;
-  p.phase = f.text("phase", true, 16);
-  if (!kPhases.count(p.phase))
-    fail(f.sub("phase"), "must be one of preparing, transient, measuring, done", j.at("phase"));
+  const auto phase = phase_from_string(f.text("phase", true, 16));
+  if (!phase) fail(f.sub("phase"), "must be one of preparing, transient, measuring, done", j.at("phase"));
+  p.phase = *phase;
   p.strain = f.real("strain", true, 0.0);
   p.strain_target = f.real("strain_target", false, 0.0);
   p.steps = f.integer("steps", false, 0, std::numeric_limits<std::int64_t>::max());

@@ -17,15 +17,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/blob.h"
 #include "common/job_spec.h"
+#include "common/progress.h"
 
 namespace rheo::msg {
 
 struct MessageError : std::invalid_argument {
   using std::invalid_argument::invalid_argument;
 };
-
-using Blob = std::vector<std::uint8_t>;
 
 // Which attempt of which job a message is about. The attempt is the lease
 // epoch: it grows every time the job is handed out, so a message from an
@@ -40,16 +40,6 @@ struct JobRef {
   std::string job_id;
   std::int64_t attempt = 0;
   std::string token;
-};
-
-// Progress of the running job, as the runner reports it.
-struct Progress {
-  std::string phase = "preparing";  // preparing, transient, measuring, done
-  double strain = 0.0;
-  double strain_target = 0.0;
-  std::int64_t steps = 0;
-  std::optional<double> rel_error;  // unset while unknown
-  double particle_steps_per_s = 0.0;
 };
 
 struct Hello {

@@ -7,16 +7,25 @@
 #include "common/job_json.h"
 #include "common/log_escape.h"
 #include "common/protocol.h"
+#include "net/wire.h"
 #include "scheduler/lease_checks.h"
-#include "scheduler/store.h"
 #include "scheduler/lease_order.h"
+#include "scheduler/store.h"
 #include "scheduler/warm_start_dispatch.h"
-#include "worker/process/wire.h"
 
 namespace rheo {
 
 using nlohmann::json;
 namespace P = protocol;
+
+namespace {
+
+// A worker's report as the store keeps it (its row has no speed column).
+JobProgress stored_progress(const Progress& p) {
+  return {to_string(p.phase), p.strain, p.strain_target, p.rel_error.value_or(-1.0), p.steps};
+}
+
+}  // namespace
 
 Broker::Broker(Store& store, zmq::context_t& ctx, BrokerOptions options)
     : store_(store), options_(std::move(options)), router_(ctx, zmq::socket_type::router) {
@@ -244,7 +253,6 @@ void Broker::on_hello(const Peer& peer, const json& body) {
   w.identity = identity;
   w.key = peer.key;
   w.worker_id = h.worker_id;
-  w.cores = h.cores;
   w.last_seen = steady::now();
   spdlog::info("broker: hello from worker {} on {} ({} cores)", log_escape(h.worker_id, 128), log_escape(h.host, 256),
                h.cores);
@@ -273,19 +281,12 @@ void Broker::on_heartbeat(const Peer& peer, const json& body) {
                  who(identity), no);
     return nack(identity, *hb.job, P::kHeartbeat, no);
   }
-  JobProgress p;
-  if (hb.progress) {
-    p.phase = hb.progress->phase;
-    p.strain = hb.progress->strain;
-    p.strain_target = hb.progress->strain_target;
-    p.rel_error = hb.progress->rel_error.value_or(-1.0);
-    p.steps = hb.progress->steps;
-  }
+  const JobProgress p = hb.progress ? stored_progress(*hb.progress) : JobProgress{};
   const Verdict v = store_.renew(hb.job->job_id, hb.job->attempt, p, options_.policy.lease_s);
   if (!v) refuse(identity, *hb.job, P::kHeartbeat, v.reason);
 }
 
-void Broker::on_checkpoint(const Peer& peer, const json& body, const msg::Blob& blob) {
+void Broker::on_checkpoint(const Peer& peer, const json& body, const Blob& blob) {
   const std::string& identity = peer.identity;
   const msg::Checkpoint m = msg::decode_checkpoint(body);
   if (const std::string no = authorize(peer, m.ref); !no.empty()) {
@@ -313,9 +314,7 @@ void Broker::on_checkpoint(const Peer& peer, const json& body, const msg::Blob& 
   // scheduler crash.
   const Verdict v = store_.store_checkpoint(m.ref.job_id, m.ref.attempt, m.progress.strain, blob);
   if (!v) return refuse(identity, m.ref, P::kCheckpoint, v.reason);
-  JobProgress p{m.progress.phase, m.progress.strain, m.progress.strain_target,
-                m.progress.rel_error.value_or(-1.0), m.progress.steps};
-  store_.renew(m.ref.job_id, m.ref.attempt, p, options_.policy.lease_s);
+  store_.renew(m.ref.job_id, m.ref.attempt, stored_progress(m.progress), options_.policy.lease_s);
   ++counters_.checkpoints_stored;
   ack(identity, m.ref, P::kCheckpoint);
 }
@@ -485,7 +484,7 @@ void Broker::dispatch() {
       continue;
     }
     holders_[lease->job_id] = identity;
-    const msg::Blob* blob = lease->checkpoint ? &*lease->checkpoint : nullptr;
+    const Blob* blob = lease->checkpoint ? &*lease->checkpoint : nullptr;
     if (!wire::send(router_, msg::encode(job, blob), &identity)) {
       spdlog::warn("broker: worker {} vanished before job {} reached it; re-queued", it->second.worker_id,
                    lease->job_id);

@@ -84,7 +84,6 @@ class Broker {
   void step(std::chrono::milliseconds max_wait);
 
   const BrokerCounters& counters() const { return counters_; }
-  std::size_t connected_workers() const { return workers_.size(); }
 
  private:
   using steady = std::chrono::steady_clock;
@@ -99,7 +98,6 @@ class Broker {
     std::string identity;   // routing id of its current connection
     std::string key;        // CURVE public key of that connection ("" in plain text)
     std::string worker_id;  // from hello
-    int cores = 1;
     steady::time_point last_seen;
     bool waiting = false;  // sent ready, has no job from us yet
   };
@@ -108,7 +106,7 @@ class Broker {
   void on_hello(const Peer& peer, const nlohmann::json& body);
   void on_ready(const Peer& peer, const nlohmann::json& body);
   void on_heartbeat(const Peer& peer, const nlohmann::json& body);
-  void on_checkpoint(const Peer& peer, const nlohmann::json& body, const msg::Blob& blob);
+  void on_checkpoint(const Peer& peer, const nlohmann::json& body, const Blob& blob);
   void on_result(const Peer& peer, const nlohmann::json& body);
   void on_failed(const Peer& peer, const nlohmann::json& body);
   void on_released(const Peer& peer, const nlohmann::json& body);

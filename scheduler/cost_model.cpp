@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "worker/run/stopping_rule.h"
+#include "common/stopping_rule.h"
 
 namespace rheo::cost {
 

@@ -7,7 +7,7 @@
 //
 // A job runs its transient, then measures until the relative stderr of sigma
 // reaches run.rel_error and the stopping rule's floor is met
-// (worker/run/stopping_rule.h: n_eff >= 100 and 256 steady samples), or a
+// (common/stopping_rule.h: n_eff >= 100 and 256 steady samples), or a
 // budget ends it first. The model predicts:
 //   transient strain  T = run.strain_transient_min + the MSER cut past it
 //   error strain      K = measured strain x (relative stderr)^2, the strain

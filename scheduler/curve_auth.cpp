@@ -7,7 +7,7 @@
 #include <spdlog/spdlog.h>
 #include <zmq_addon.hpp>
 
-#include "worker/process/curve_keys.h"
+#include "net/curve_keys.h"
 
 namespace rheo {
 

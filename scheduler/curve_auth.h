@@ -2,7 +2,7 @@
 // CURVE on the scheduler side: the server key pair, the bind policy (plain
 // text only on loopback or ipc) and a ZAP handler that admits only workers
 // whose public key is in a directory of authorised keys (one Z85 key per
-// file, worker/process/curve_keys.h). ZeroMQ RFC 27 (ZAP): the handler is a
+// file, net/curve_keys.h). ZeroMQ RFC 27 (ZAP): the handler is a
 // REP socket on inproc://zeromq.zap.01 in the same context as the server.
 
 #include <atomic>

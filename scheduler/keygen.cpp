@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "worker/process/curve_keys.h"
+#include "net/curve_keys.h"
 
 namespace rheo {
 

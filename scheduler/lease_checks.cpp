@@ -32,7 +32,7 @@ std::string first_difference(const json& a, const json& b, const std::string& pa
 
 }  // namespace
 
-std::string checkpoint_problem(const JobSpec& leased, const std::vector<std::uint8_t>& blob) {
+std::string checkpoint_problem(const JobSpec& leased, const Blob& blob) {
   try {
     (void)decode_checkpoint(leased, blob);
     return "";

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/blob.h"
 #include "common/job_spec.h"
 
 namespace rheo {
@@ -18,7 +19,7 @@ namespace rheo {
 // the leased job's), and counters that agree with each other. The runner's
 // own decoder does the reading (worker/run/runner_checkpoint.h), so what is
 // accepted here is exactly what a worker can resume.
-std::string checkpoint_problem(const JobSpec& leased, const std::vector<std::uint8_t>& blob);
+std::string checkpoint_problem(const JobSpec& leased, const Blob& blob);
 
 // A result (already valid against schemas/result.schema.json): its echoed
 // job must be the leased spec (both canonicalised: parsed and written back

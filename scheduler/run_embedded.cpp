@@ -25,12 +25,12 @@
 #include <zmq.hpp>
 
 #include "common/job_json.h"
+#include "common/stop_signals.h"
 #include "scheduler/broker.h"
 #include "scheduler/plan.h"
 #include "scheduler/run_progress.h"
-#include "scheduler/store_commands.h"
 #include "scheduler/store.h"
-#include "worker/process/worker_process.h"
+#include "scheduler/store_commands.h"
 
 extern char** environ;
 

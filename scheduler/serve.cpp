@@ -8,11 +8,11 @@
 #include <zmq.hpp>
 
 #include "common/endpoint.h"
+#include "common/stop_signals.h"
+#include "net/curve_keys.h"
 #include "scheduler/broker.h"
-#include "scheduler/store_commands.h"
 #include "scheduler/store.h"
-#include "worker/process/curve_keys.h"
-#include "worker/process/worker_process.h"
+#include "scheduler/store_commands.h"
 
 namespace rheo {
 

@@ -9,7 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "scheduler/store.h"
+#include "common/blob.h"
+#include "scheduler/store_error.h"
 
 struct sqlite3;
 struct sqlite3_stmt;

@@ -32,15 +32,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/blob.h"
 #include "common/job_spec.h"
+#include "scheduler/store_error.h"
 
 namespace rheo {
 
 namespace cost {
 struct Observation;  // scheduler/cost_model.h
 }
-
-using Blob = std::vector<std::uint8_t>;
 
 // ---- time seam -------------------------------------------------------------
 
@@ -73,13 +73,6 @@ enum class JobState { queued, running, done, failed, cancelled };
 const char* to_string(JobState s);
 // Throws StoreError naming the allowed states.
 JobState job_state_from_string(const std::string& s);
-
-// Store failures that are not a refusal: the file cannot be opened, SQLite
-// reports an error, an argument is malformed (an unknown sweep, ...). The
-// message is one line.
-struct StoreError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
 
 // The answer to a state change that may be refused: accepted or not, and why
 // (for the log line). A refusal has changed nothing.

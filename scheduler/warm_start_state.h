@@ -3,14 +3,14 @@
 // job, read back from the final checkpoint the store keeps (the runner passes
 // its final state to on_checkpoint when a job ends in a steady state), and
 // written as the extended XYZ file the next job reads as init.from_file.
-// Header-only so that both the scheduler and worker/bench/bench_warm_start
+// Header-only so that both the scheduler and scheduler/bench/bench_warm_start
 // use the same two steps.
 
 #include <string>
 
 #include "common/job_spec.h"
-#include "worker/analysis/configuration.h"
 #include "worker/engine/simulation.h"
+#include "worker/geometry/configuration.h"
 #include "worker/io/xyz.h"
 #include "worker/run/runner_checkpoint.h"
 

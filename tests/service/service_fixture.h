@@ -23,9 +23,9 @@
 #include "common/messages.h"
 #include "common/protocol.h"
 #include "common/result_json.h"
+#include "net/wire.h"
 #include "scheduler/broker.h"
 #include "scheduler/store.h"
-#include "worker/process/wire.h"
 #include "worker/process/worker_process.h"
 #include "worker/run/runner_checkpoint.h"
 
@@ -166,7 +166,7 @@ inline nlohmann::json fake_result_json(const nlohmann::json& spec, Status status
 // version, job identity and counters check out; worker/run/runner_checkpoint.h)
 // without any physics: `tag` fills the engine part, so that tests can tell
 // two blobs apart.
-inline msg::Blob test_checkpoint(const nlohmann::json& spec, std::uint8_t tag) {
+inline Blob test_checkpoint(const nlohmann::json& spec, std::uint8_t tag) {
   RunnerCheckpoint c;
   c.counters.dt = 0.01;
   c.counters.sample_spacing = 0.01;

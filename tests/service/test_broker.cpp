@@ -45,8 +45,8 @@ TEST_CASE("a checkpoint is stored before its ack and a result is committed befor
   CHECK_FALSE(job.has_checkpoint);
   CHECK(job.spec.n == 64);
 
-  const msg::Blob blob = test_checkpoint(small_job(0.8, 0.01), 5);
-  w.send(msg::encode(msg::Checkpoint{job.ref, msg::Progress{"transient", 0.02, 0.05, 5, std::nullopt, 0}}, blob));
+  const Blob blob = test_checkpoint(small_job(0.8, 0.01), 5);
+  w.send(msg::encode(msg::Checkpoint{job.ref, Progress{Phase::transient, 0.02, 0.05, 5, std::nullopt, 0}}, blob));
   auto ack = w.expect(protocol::kAck);
   REQUIRE(ack);
   CHECK(msg::decode_ack(msg::parse_body(*ack)).of == "checkpoint");
@@ -81,8 +81,8 @@ TEST_CASE("messages from a stale attempt are refused and change nothing", "[serv
   auto e = first.expect(protocol::kJob);
   REQUIRE(e);
   const msg::Job old = decode_job(*e);
-  const msg::Blob nine = test_checkpoint(small_job(0.8, 0.01), 9);
-  first.send(msg::encode(msg::Checkpoint{old.ref, msg::Progress{"transient", 0.01, 0.05, 2, std::nullopt, 0}}, nine));
+  const Blob nine = test_checkpoint(small_job(0.8, 0.01), 9);
+  first.send(msg::encode(msg::Checkpoint{old.ref, Progress{Phase::transient, 0.01, 0.05, 2, std::nullopt, 0}}, nine));
   REQUIRE(first.expect(protocol::kAck));
 
   RawWorker second(broker.endpoint(), "second");
@@ -98,11 +98,11 @@ TEST_CASE("messages from a stale attempt are refused and change nothing", "[serv
   CHECK(*e->blob == nine);
 
   // The old attempt speaks up: heartbeat, checkpoint and result all refused.
-  first.send(msg::encode(msg::Heartbeat{old.ref, msg::Progress{}}));
+  first.send(msg::encode(msg::Heartbeat{old.ref, Progress{}}));
   auto n = first.expect(protocol::kNack);
   REQUIRE(n);
   CHECK(msg::decode_nack(msg::parse_body(*n)).of == "heartbeat");
-  first.send(msg::encode(msg::Checkpoint{old.ref, msg::Progress{}}, test_checkpoint(small_job(0.8, 0.01), 6)));
+  first.send(msg::encode(msg::Checkpoint{old.ref, Progress{}}, test_checkpoint(small_job(0.8, 0.01), 6)));
   REQUIRE(first.expect(protocol::kNack));
   first.send(msg::encode(msg::ResultMsg{old.ref, fake_result_json(small_job(0.8, 0.01))}));
   n = first.expect(protocol::kNack);
@@ -137,7 +137,7 @@ TEST_CASE("garbage, invalid and oversized messages are dropped with a log line, 
     bad.send(msg::Envelope{"hello", "{not json", std::nullopt});              // not JSON
     bad.send(msg::Envelope{"hello", R"({"worker_id":"x","version":1,"cores":0})", std::nullopt});  // out of range
     bad.send(msg::Envelope{"checkpoint", R"({"job_id":"j","attempt":1,"progress":{"phase":"x","strain":0}})",
-                           msg::Blob{1}});                                    // bad phase
+                           Blob{1}});                                    // bad phase
     bad.send(msg::Envelope{"checkpoint", R"({"job_id":"j","attempt":1})", std::nullopt});  // blob missing
     bad.send(msg::Envelope{"ready", std::string(protocol::kMaxJsonBytes + 1, ' '), std::nullopt});  // body too big
     bad.send(msg::Envelope{"hello", std::string(1 << 20, '['), std::nullopt});  // would overflow a recursive parser
@@ -160,7 +160,7 @@ TEST_CASE("garbage, invalid and oversized messages are dropped with a log line, 
     RawWorker huge(broker.endpoint(), "huge");
     huge.send(msg::encode(msg::Hello{"huge", protocol::kVersion, 1, "test"}));
     huge.send(msg::Envelope{"checkpoint", R"({"job_id":"j","attempt":1,"progress":{"phase":"transient","strain":0}})",
-                            msg::Blob(17 << 20, 7)});
+                            Blob(17 << 20, 7)});
     std::this_thread::sleep_for(300ms);
   }
 
@@ -227,7 +227,7 @@ TEST_CASE("an unstable job with numerics.retry_halve_dt is retried once with dt 
   auto job = decode_job(*e);
   CHECK(job.spec.numerics.dt == 0.04);
   // The runner hands over its last good state before reporting the blow-up.
-  w.send(msg::encode(msg::Checkpoint{job.ref, msg::Progress{"transient", 0.01, 0.05, 2, std::nullopt, 0}},
+  w.send(msg::encode(msg::Checkpoint{job.ref, Progress{Phase::transient, 0.01, 0.05, 2, std::nullopt, 0}},
                      test_checkpoint(spec, 4)));
   REQUIRE(w.expect(protocol::kAck));
   w.send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(spec, Status::unstable)}));

@@ -5,9 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "net/curve_keys.h"
 #include "scheduler/keygen.h"
 #include "tests/service/service_fixture.h"
-#include "worker/process/curve_keys.h"
 
 using namespace rheo;
 using namespace rheo::test;
@@ -103,7 +103,7 @@ TEST_CASE("under CURVE a lease is bound to the key that took it: its token does 
   const double deadline = store.job(job.ref.job_id)->lease_deadline;
   // Another authorised key, even with the lease token (leaked, say), is refused.
   auto other = dial("two", two);
-  other->send(msg::encode(msg::Heartbeat{job.ref, msg::Progress{}}));
+  other->send(msg::encode(msg::Heartbeat{job.ref, Progress{}}));
   auto n = other->expect(protocol::kNack);
   REQUIRE(n);
   CHECK(msg::decode_nack(msg::parse_body(*n)).reason == "lease held by another CURVE key");

@@ -35,14 +35,14 @@ std::vector<std::filesystem::path> corpus(const char* verdict) {
 
 TEST_CASE("each message decodes to what was encoded", "[messages]") {
   const JobRef ref{"abc123", 4};
-  Progress p{"measuring", 1.5, 5.0, 3000, 0.025, 2.0e6};
+  Progress p{Phase::measuring, 1.5, 5.0, 3000, 0.025, 2.0e6};
 
   auto hb = decode_heartbeat(parse_body(encode(Heartbeat{ref, p})));
   REQUIRE(hb.job);
   CHECK(hb.job->job_id == "abc123");
   CHECK(hb.job->attempt == 4);
   REQUIRE(hb.progress);
-  CHECK(hb.progress->phase == "measuring");
+  CHECK(hb.progress->phase == Phase::measuring);
   CHECK(hb.progress->strain == 1.5);
   CHECK(hb.progress->rel_error == 0.025);
   CHECK(hb.progress->steps == 3000);

@@ -34,7 +34,7 @@ struct FakeRunner {
       auto last_cp = std::chrono::steady_clock::now();
       const int steps = static_cast<int>(duration.count() / 10);
       for (; step < steps; ++step) {
-        Progress p{Phase::transient, spec.run.strain_max * step / steps, spec.run.strain_max, step, -1.0, 0.0};
+        Progress p{Phase::transient, spec.run.strain_max * step / steps, spec.run.strain_max, step, std::nullopt, 0.0};
         if (hooks.should_stop && hooks.should_stop()) {
           hooks.on_checkpoint(test_checkpoint(job_to_json(spec), static_cast<std::uint8_t>(step)), p);
           Result r = fake_result(spec, Status::budget_exhausted);

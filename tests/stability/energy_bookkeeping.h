@@ -8,7 +8,7 @@
 #include <cmath>
 
 #include "common/job_spec.h"
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace stability {
 

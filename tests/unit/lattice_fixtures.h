@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::test {
 

@@ -2,8 +2,8 @@
 #include <catch2/catch.hpp>
 
 #include "worker/analysis/connectivity.h"
-#include "worker/analysis/minimum_image.h"
 #include "worker/bench/disordered_packing.h"
+#include "worker/geometry/lees_edwards.h"
 
 using namespace rheo;
 using namespace rheo::analysis;

@@ -5,9 +5,9 @@
 
 #include <catch2/catch.hpp>
 
+#include "common/stopping_rule.h"
 #include "scheduler/cost_model.h"
 #include "test_store_fixture.h"
-#include "worker/run/stopping_rule.h"
 
 using namespace rheo;
 using rheo::test::TempDir;

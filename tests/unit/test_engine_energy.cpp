@@ -10,9 +10,9 @@
 #include <cmath>
 
 #include "tests/unit/test_engine_support.h"
-#include "worker/engine/lees_edwards.h"
 #include "worker/engine/simulation.h"
 #include "worker/engine/simulation_impl.h"
+#include "worker/geometry/lees_edwards.h"
 
 using namespace rheo;
 using namespace rheo::engine;

@@ -12,10 +12,11 @@
 
 #include "tests/unit/test_engine_support.h"
 #include "worker/engine/forces.h"
-#include "worker/engine/lees_edwards.h"
 #include "worker/engine/reference_forces.h"
 #include "worker/engine/simd_path.h"
+#include "worker/geometry/lees_edwards.h"
 
+using rheo::LeesEdwardsBox;
 using namespace rheo::engine;
 using namespace rheo::engine::testing;
 

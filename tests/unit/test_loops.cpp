@@ -8,8 +8,8 @@
 #include "worker/analysis/contact_network.h"
 #include "worker/analysis/loops.h"
 #include "worker/analysis/loops_reference.h"
-#include "worker/analysis/minimum_image.h"
 #include "worker/bench/disordered_packing.h"
+#include "worker/geometry/lees_edwards.h"
 
 using namespace rheo;
 using namespace rheo::analysis;

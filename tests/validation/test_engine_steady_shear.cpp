@@ -17,9 +17,9 @@
 #include <vector>
 
 #include "common/job_spec.h"
-#include "worker/engine/lees_edwards.h"
 #include "worker/engine/simulation.h"
 #include "worker/engine/simulation_impl.h"
+#include "worker/geometry/lees_edwards.h"
 
 using namespace rheo;
 using namespace rheo::engine;

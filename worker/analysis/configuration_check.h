@@ -5,7 +5,7 @@
 // with a one-line reason naming the field, e.g.
 //   "configuration.radius: 9 values for 10 particles".
 
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::analysis {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "worker/analysis/minimum_image.h"
 #include "worker/analysis/pair_search.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::analysis {
 

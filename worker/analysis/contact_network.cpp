@@ -4,8 +4,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "worker/analysis/minimum_image.h"
 #include "worker/analysis/pair_search.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::analysis {
 

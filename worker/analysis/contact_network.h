@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::analysis {
 

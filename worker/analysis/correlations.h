@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "worker/analysis/binned_function.h"
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::analysis {
 

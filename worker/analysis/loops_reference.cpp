@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <vector>
 
-#include "worker/analysis/minimum_image.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::analysis {
 

@@ -9,8 +9,8 @@
 
 #include <array>
 
-#include "worker/analysis/configuration.h"
 #include "worker/analysis/contact_network.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::analysis {
 

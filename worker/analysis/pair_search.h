@@ -13,8 +13,8 @@
 #include <cmath>
 #include <vector>
 
-#include "worker/analysis/configuration.h"
-#include "worker/analysis/minimum_image.h"
+#include "worker/geometry/configuration.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::analysis {
 

@@ -12,8 +12,8 @@
 #include <random>
 #include <vector>
 
-#include "worker/analysis/configuration.h"
 #include "worker/analysis/pair_search.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::bench {
 
@@ -36,7 +36,7 @@ inline Configuration disordered_packing(int n, double phi, std::uint64_t seed, d
     c.x.push_back(uni(rng) * c.L);
     c.y.push_back(uni(rng) * c.L);
   }
-  const analysis::LeesEdwardsBox box = analysis::LeesEdwardsBox::of(c);
+  const LeesEdwardsBox box = LeesEdwardsBox::of(c);
   std::vector<double> fx(n), fy(n);
   for (int s = 0; s < sweeps; ++s) {
     std::fill(fx.begin(), fx.end(), 0.0);

@@ -23,7 +23,7 @@ const char* const kFingerprintNames[] = {"n", "phi", "rate", "model.mu", "model.
 
 }  // namespace
 
-std::vector<std::uint8_t> write_checkpoint(const JobSpec& job, const State& st, const NeighborList& nl,
+Blob write_checkpoint(const JobSpec& job, const State& st, const NeighborList& nl,
                                            double slide_energy, double dt, const std::vector<double>& audit) {
   BlobWriter w;
   w.put(kCheckpointMagic);
@@ -53,7 +53,7 @@ std::vector<std::uint8_t> write_checkpoint(const JobSpec& job, const State& st, 
   return w.finish();
 }
 
-EngineSnapshot read_checkpoint(const JobSpec& job, const std::vector<std::uint8_t>& blob) {
+EngineSnapshot read_checkpoint(const JobSpec& job, const Blob& blob) {
   BlobReader r(blob);  // verifies the checksum
   if (r.get<std::uint64_t>() != kCheckpointMagic) throw std::runtime_error("checkpoint: not an engine checkpoint (bad magic)");
   const auto version = r.get<std::uint32_t>();

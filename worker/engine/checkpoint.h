@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "common/blob.h"
 #include "common/job_spec.h"
 #include "worker/engine/neighbor_list.h"
 #include "worker/engine/state.h"
@@ -25,10 +26,10 @@ struct EngineSnapshot {
   std::vector<double> audit;  // Simulation::Impl::EnergyAudit, field by field
 };
 
-std::vector<std::uint8_t> write_checkpoint(const JobSpec& job, const State& st, const NeighborList& nl,
+Blob write_checkpoint(const JobSpec& job, const State& st, const NeighborList& nl,
                                            double slide_energy, double dt, const std::vector<double>& audit);
 // Throws std::runtime_error naming what is wrong: checksum, magic, version,
 // or a job that does not match (n, phi, rate, model).
-EngineSnapshot read_checkpoint(const JobSpec& job, const std::vector<std::uint8_t>& blob);
+EngineSnapshot read_checkpoint(const JobSpec& job, const Blob& blob);
 
 }  // namespace rheo::engine

@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "worker/engine/forces.h"
-#include "worker/engine/lees_edwards.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
 namespace {

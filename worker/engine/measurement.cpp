@@ -6,8 +6,8 @@
 #include <cmath>
 #include <vector>
 
-#include "worker/engine/lees_edwards.h"
 #include "worker/engine/simulation_impl.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
 namespace {

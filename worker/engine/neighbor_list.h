@@ -13,8 +13,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "worker/engine/lees_edwards.h"
 #include "worker/engine/state.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
 

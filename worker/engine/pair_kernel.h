@@ -16,8 +16,8 @@
 #include <cstdint>
 
 #include "worker/engine/contact_law.h"
-#include "worker/engine/lees_edwards.h"
 #include "worker/engine/simd_path.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
 

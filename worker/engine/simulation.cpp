@@ -9,10 +9,10 @@
 #include <string>
 
 #include "worker/engine/checkpoint.h"
-#include "worker/engine/lees_edwards.h"
 #include "worker/engine/preparation.h"
 #include "worker/engine/simulation_impl.h"
 #include "worker/engine/skin_rule.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
 
@@ -98,7 +98,7 @@ Simulation Simulation::from_configuration(const JobSpec& job, const Configuratio
   return Simulation(std::move(impl));
 }
 
-Simulation Simulation::restore(const JobSpec& job, const std::vector<std::uint8_t>& blob) {
+Simulation Simulation::restore(const JobSpec& job, const Blob& blob) {
   EngineSnapshot snap = read_checkpoint(job, blob);
   auto impl = std::make_unique<Impl>(job, std::move(snap.st));
   impl->nl = std::move(snap.nl);
@@ -116,7 +116,7 @@ Simulation Simulation::restore(const JobSpec& job, const std::vector<std::uint8_
   return Simulation(std::move(impl));
 }
 
-std::vector<std::uint8_t> Simulation::save() const {
+Blob Simulation::save() const {
   const auto& a = impl_->audit;
   return write_checkpoint(impl_->job, impl_->st, impl_->nl, impl_->slide_energy, impl_->dyn.dt,
                           {static_cast<double>(a.samples), a.work, a.dissipation, a.stored_first, a.stored_last,

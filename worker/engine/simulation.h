@@ -26,9 +26,10 @@
 #include <vector>
 
 #include "common/binary_io.h"
+#include "common/blob.h"
 #include "common/job_spec.h"
-#include "worker/analysis/configuration.h"
 #include "worker/engine/simd_path.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::engine {
 
@@ -65,7 +66,7 @@ class Simulation {
   // optional velocities and spins. Histories start at zero.
   static Simulation from_configuration(const JobSpec& job, const Configuration& c);
   // Throws std::runtime_error with the reason on a corrupt or mismatched blob.
-  static Simulation restore(const JobSpec& job, const std::vector<std::uint8_t>& blob);
+  static Simulation restore(const JobSpec& job, const Blob& blob);
 
   Simulation(Simulation&&) noexcept;
   Simulation& operator=(Simulation&&) noexcept;
@@ -81,7 +82,7 @@ class Simulation {
   Health health() const;
   std::string health_detail() const;  // e.g. "max overlap 0.61 R_small at particle 17"
 
-  std::vector<std::uint8_t> save() const;
+  Blob save() const;
   Configuration configuration() const;  // contacts with forces and sliding flags
 
   int n() const;

@@ -10,7 +10,7 @@
 
 #include <string>
 
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::io {
 

@@ -9,7 +9,7 @@
 #include <sstream>
 #include <vector>
 
-#include "worker/analysis/minimum_image.h"
+#include "worker/geometry/lees_edwards.h"
 
 namespace rheo::io {
 
@@ -193,7 +193,7 @@ Configuration read_xyz(std::istream& in, const std::string& name) {
   c.x.resize(n), c.y.resize(n), c.radius.resize(n);
   if (velo) c.ux.resize(n), c.uy.resize(n);
   if (omega) c.omega.resize(n);
-  const auto box = analysis::LeesEdwardsBox::of(c);
+  const auto box = LeesEdwardsBox::of(c);
   std::vector<double> v(width);
   for (long i = 0; i < n; ++i) {
     const long ln = i + 3;

@@ -19,7 +19,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo::io {
 

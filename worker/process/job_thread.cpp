@@ -6,29 +6,6 @@
 
 namespace rheo {
 
-namespace {
-const char* phase_name(Phase p) {
-  switch (p) {
-    case Phase::preparing: return "preparing";
-    case Phase::transient: return "transient";
-    case Phase::measuring: return "measuring";
-    case Phase::done: return "done";
-  }
-  return "preparing";
-}
-}  // namespace
-
-msg::Progress to_message(const Progress& p) {
-  msg::Progress m;
-  m.phase = phase_name(p.phase);
-  m.strain = p.strain;
-  m.strain_target = p.strain_target;
-  m.steps = p.steps;
-  if (p.rel_error >= 0.0) m.rel_error = p.rel_error;
-  m.particle_steps_per_s = p.particle_steps_per_s;
-  return m;
-}
-
 JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
                      double progress_interval_s, int wake_fd, int threads,
                      std::function<void(const Configuration&)> on_snapshot)
@@ -67,13 +44,13 @@ JobThread::~JobThread() {
 
 void JobThread::post_progress(const Progress& p) {
   std::lock_guard<std::mutex> lock(mutex_);
-  posted_.progress = to_message(p);
+  posted_.progress = p;
 }
 
 void JobThread::post_checkpoint(const Blob& b, const Progress& p) {
   std::lock_guard<std::mutex> lock(mutex_);
-  posted_.progress = to_message(p);
-  posted_.checkpoints.emplace_back(b, to_message(p));
+  posted_.progress = p;
+  posted_.checkpoints.emplace_back(b, p);
   wake();
 }
 

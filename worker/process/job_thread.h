@@ -23,8 +23,8 @@ class JobThread {
     std::string error;             // what it threw
   };
   struct Posted {
-    std::optional<msg::Progress> progress;                    // latest only
-    std::vector<std::pair<Blob, msg::Progress>> checkpoints;  // in order
+    std::optional<Progress> progress;                    // latest only
+    std::vector<std::pair<Blob, Progress>> checkpoints;  // in order
     std::optional<Finished> finished;                         // after every checkpoint
   };
 
@@ -43,7 +43,6 @@ class JobThread {
 
   void request_stop() { stop_ = true; }
   void set_threads(int t) { threads_ = t; }
-  bool stop_requested() const { return stop_; }
   // Takes everything posted since the last call.
   Posted take();
   bool done() const { return done_; }
@@ -60,8 +59,5 @@ class JobThread {
   Posted posted_;
   std::thread thread_;
 };
-
-// The runner's progress as the protocol carries it.
-msg::Progress to_message(const Progress& p);
 
 }  // namespace rheo

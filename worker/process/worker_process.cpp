@@ -21,11 +21,11 @@
 #include "common/log_escape.h"
 #include "common/protocol.h"
 #include "common/result_json.h"
-#include "worker/process/curve_keys.h"
-#include "worker/process/job_thread.h"
-#include "worker/process/wire.h"
-#include "worker/run/microstructure.h"
+#include "net/curve_keys.h"
+#include "net/wire.h"
 #include "worker/engine/simd_path.h"
+#include "worker/process/job_thread.h"
+#include "worker/run/microstructure.h"
 
 namespace rheo {
 
@@ -34,9 +34,6 @@ namespace fs = std::filesystem;
 using steady = std::chrono::steady_clock;
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_stop_signal(int) { g_stop = true; }
 
 std::string default_worker_id() {
   char host[256] = {0};
@@ -213,7 +210,7 @@ class Session {
     throw msg::MessageError("unexpected command \"" + e.command + "\"");
   }
 
-  void on_job(const msg::Job& j, const std::optional<msg::Blob>& blob) {
+  void on_job(const msg::Job& j, const std::optional<Blob>& blob) {
     waiting_ = false;
     if (stopping_) {
       // Crossed our exit on the wire: hand it straight back rather than
@@ -283,7 +280,6 @@ class Session {
   void finish_job(const msg::JobRef& ref) {
     if (current_ && same(*current_, ref) && !job_) {
       current_.reset();
-      ++jobs_done_;
       idle_since_ = steady::now();
     }
   }
@@ -429,7 +425,6 @@ class Session {
 
   void ask_for_work() {
     if (!sock_ || waiting_ || job_ || current_ || !outbox_.empty() || stopping_) return;
-    if (opt_.max_jobs > 0 && jobs_done_ >= opt_.max_jobs) return;
     // Hello again first: a scheduler restarted behind the same endpoint
     // (libzmq reconnects silently) then knows this connection at once.
     wire::send(*sock_, hello());
@@ -452,7 +447,6 @@ class Session {
       spdlog::info("worker {}: stop requested{}", worker_id_, job_ ? "; checkpointing and handing the job back" : "");
       begin_stop(now);
     }
-    if (!stopping_ && idle && opt_.max_jobs > 0 && jobs_done_ >= opt_.max_jobs) begin_stop(now);
     if (!stopping_ && idle && opt_.idle_exit_s &&
         now - idle_since_ > std::chrono::milliseconds(static_cast<long>(*opt_.idle_exit_s * 1000))) {
       spdlog::info("worker {}: no job for {} s; exiting", worker_id_, *opt_.idle_exit_s);
@@ -488,9 +482,8 @@ class Session {
   bool waiting_ = false, stopping_ = false, discard_ = false;
   std::unique_ptr<JobThread> job_;
   std::optional<msg::JobRef> current_;
-  std::optional<msg::Progress> progress_;
+  std::optional<Progress> progress_;
   std::deque<Pending> outbox_;
-  int jobs_done_ = 0;
   bool ever_connected_ = false;
   std::optional<int> fatal_;  // exit now with this code
 };
@@ -554,15 +547,6 @@ int connect_command(const WorkerOptions& options) {
       std::make_shared<spdlog::logger>("worker", std::make_shared<spdlog::sinks::stderr_color_sink_mt>()));
   const auto& stop = install_stop_signals();
   return run_worker(options, stop);
-}
-
-const std::atomic<bool>& install_stop_signals() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sigaction(SIGTERM, &sa, nullptr);
-  sigaction(SIGINT, &sa, nullptr);
-  return g_stop;
 }
 
 }  // namespace rheo

@@ -30,6 +30,7 @@
 #include <string>
 
 #include "common/result.h"
+#include "common/stop_signals.h"
 #include "worker/run/job_runner.h"
 
 namespace rheo {
@@ -44,7 +45,6 @@ struct WorkerOptions {
   std::string key_file;                // CURVE: this worker's secret key (PREFIX.key)
   std::string spool_dir;               // optional: pending results survive a worker restart
   std::string snapshot_dir;            // optional: a job asking for "snapshot" writes DIR/JOB_ID.snapshot.{xyz,contacts.dat,png,svg}
-  int max_jobs = 0;                    // exit after this many jobs (0: no limit)
   double shutdown_grace_s = 10.0;      // on stop, wait at most this long for acks
   // Exit (code 1) once the scheduler has sent nothing, heartbeats included,
   // for this long, across reconnects: a worker whose scheduler is gone for
@@ -61,16 +61,13 @@ constexpr int kMaxEngineThreads = 1024;  // as engine::Simulation::kMaxThreads
 // The job runner, a seam for tests; run_job by default.
 using JobExecutor = std::function<Result(const JobSpec&, const RunHooks&, const Blob*)>;
 
-// Runs until stop (then hands back a running job), idle exit or max_jobs.
+// Runs until stop (then hands back a running job) or idle exit.
 // Returns the process exit code: 0 on a clean exit, 1 when the scheduler
 // stayed silent past silence_exit_s, the parent died before the start, or an
 // unexpected error ended the worker (logged), 2 on bad options (with a
 // one-line reason logged), 3 when the scheduler speaks another protocol
 // version.
 int run_worker(const WorkerOptions& options, const std::atomic<bool>& stop, JobExecutor executor = run_job);
-
-// SIGTERM and SIGINT set the returned flag (async-signal-safe).
-const std::atomic<bool>& install_stop_signals();
 
 // `rheosweep-worker --connect ENDPOINT ...`: installs the stop signals, logs
 // to stderr and runs the worker with rheo::run_job.

@@ -26,6 +26,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/stopping_rule.h"
 #include "worker/analysis/steady_state.h"
 #include "worker/engine/simulation.h"
 #include "worker/io/xyz.h"
@@ -33,19 +34,8 @@
 #include "worker/run/microstructure.h"
 #include "worker/run/runner_checkpoint.h"
 #include "worker/run/scalar_series.h"
-#include "worker/run/stopping_rule.h"
 
 namespace rheo {
-
-const char* to_string(Phase p) {
-  switch (p) {
-    case Phase::preparing: return "preparing";
-    case Phase::transient: return "transient";
-    case Phase::measuring: return "measuring";
-    case Phase::done: return "done";
-  }
-  return "done";
-}
 
 namespace {
 
@@ -376,7 +366,7 @@ class Runner {
     p.strain = sim_ ? sim_->strain() : 0.0;
     p.strain_target = job_.run.strain_max;
     p.steps = counters_.steps;
-    p.rel_error = st_.rel_error;
+    if (st_.rel_error >= 0.0) p.rel_error = st_.rel_error;
     const double t = seconds_since(loop_start_);
     p.particle_steps_per_s = t > 0.0 ? static_cast<double>(job_.n) * static_cast<double>(counters_.steps - loop_steps0_) / t : 0.0;
     return p;

@@ -10,25 +10,13 @@
 #include <string>
 #include <vector>
 
+#include "common/blob.h"
 #include "common/job_spec.h"
+#include "common/progress.h"
 #include "common/result.h"
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo {
-
-enum class Phase { preparing, transient, measuring, done };
-const char* to_string(Phase p);
-
-struct Progress {
-  Phase phase = Phase::preparing;
-  double strain = 0.0;         // strain done
-  double strain_target = 0.0;  // job.run.strain_max
-  std::int64_t steps = 0;
-  double rel_error = -1.0;     // current relative stderr of sigma; < 0 while unknown
-  double particle_steps_per_s = 0.0;
-};
-
-using Blob = std::vector<std::uint8_t>;
 
 struct RunHooks {
   // Called about every progress_interval_s of wall time (and at phase changes).

@@ -21,7 +21,7 @@
 #include "common/binary_io.h"
 #include "common/job_spec.h"
 #include "common/result.h"
-#include "worker/analysis/configuration.h"
+#include "worker/geometry/configuration.h"
 
 namespace rheo {
 

@@ -145,7 +145,7 @@ int run_command(const RunCommandOptions& o) {
     hooks.on_progress = [](const Progress& p) {
       std::fprintf(stderr, "\r%-9s strain %.3f / %.3g  steps %lld  rel.err %s  %.3g p-steps/s   ", to_string(p.phase),
                    p.strain, p.strain_target, static_cast<long long>(p.steps),
-                   p.rel_error < 0 ? "-" : std::to_string(p.rel_error).substr(0, 6).c_str(), p.particle_steps_per_s);
+                   p.rel_error ? std::to_string(*p.rel_error).substr(0, 6).c_str() : "-", p.particle_steps_per_s);
       if (p.phase == Phase::done) std::fprintf(stderr, "\n");
     };
   }

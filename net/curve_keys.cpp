@@ -1,4 +1,4 @@
-#include "worker/process/curve_keys.h"
+#include "net/curve_keys.h"
 
 #include <fstream>
 

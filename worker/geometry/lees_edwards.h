@@ -4,12 +4,15 @@
 // instead of floor(): pairs and particles that cross a boundary are rare, so
 // the branches are well predicted and cheaper than a libm call. The general
 // forms at the end take any separation or position (configurations read from
-// other codes); the analysis uses them through worker/analysis/minimum_image.h,
-// so this file is the one place the geometry is written down.
+// other codes). This file is the one place the geometry is written down: the
+// engine uses the free functions on its own state, the analysis the members
+// on a Configuration (LeesEdwardsBox::of).
 
 #include <cmath>
 
-namespace rheo::engine {
+#include "worker/geometry/configuration.h"
+
+namespace rheo {
 
 struct LeesEdwardsBox {
   double L = 0.0;
@@ -23,6 +26,16 @@ struct LeesEdwardsBox {
   static LeesEdwardsBox of_strain(double L_, double strain) {
     return {L_, (strain - std::floor(strain)) * L_};
   }
+  static LeesEdwardsBox of(const Configuration& c) { return of_strain(c.L, c.strain); }
+
+  // The analysis' forms (below, after the free functions they call):
+  // (dx, dy) = r_a - r_b on entry, any separation; the minimum image on exit.
+  void minimum_image(double& dx, double& dy) const;
+  // The same for two points already in [0, L)^2: no rounding calls, for the
+  // inner loops of the pair searches.
+  void minimum_image_in_box(double& dx, double& dy) const;
+  // Maps any point into the primary box [0, L)^2.
+  void wrap(double& x, double& y) const;
 };
 
 // Turns the raw difference (dx, dy) = r_i - r_j of two particles inside the
@@ -87,4 +100,8 @@ inline void wrap_any(const LeesEdwardsBox& b, double& x, double& y) {
   if (y >= b.L) y = 0.0;
 }
 
-}  // namespace rheo::engine
+inline void LeesEdwardsBox::minimum_image(double& dx, double& dy) const { minimum_image_any(*this, dx, dy); }
+inline void LeesEdwardsBox::minimum_image_in_box(double& dx, double& dy) const { rheo::minimum_image(*this, dx, dy); }
+inline void LeesEdwardsBox::wrap(double& x, double& y) const { wrap_any(*this, x, y); }
+
+}  // namespace rheo

@@ -1,4 +1,4 @@
-#include "worker/process/wire.h"
+#include "net/wire.h"
 
 #include <vector>
 
@@ -43,7 +43,7 @@ std::optional<std::variant<Received, Malformed>> receive(zmq::socket_t& socket, 
   ++k;
   if (k < frames.size()) {
     const auto* p = static_cast<const std::uint8_t*>(frames[k].data());
-    r.envelope.blob = msg::Blob(p, p + frames[k].size());
+    r.envelope.blob = Blob(p, p + frames[k].size());
   }
   return r;
 }

@@ -1,0 +1,43 @@
+#pragma once
+// Progress of a running job: what the runner reports through its hooks
+// (worker/run/job_runner.h) and what heartbeats and checkpoints carry
+// (common/messages.h), one type for both so that the worker passes it on
+// unchanged. The store keeps a row of its own (scheduler/store.h
+// JobProgress): the last report as stored, with the phase as its column
+// text ("" before any report) and no speed.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace rheo {
+
+enum class Phase { preparing, transient, measuring, done };
+
+inline const char* to_string(Phase p) {
+  switch (p) {
+    case Phase::preparing: return "preparing";
+    case Phase::transient: return "transient";
+    case Phase::measuring: return "measuring";
+    case Phase::done: return "done";
+  }
+  return "preparing";
+}
+
+// The phase a name stands for; nullopt for any other text.
+inline std::optional<Phase> phase_from_string(const std::string& s) {
+  for (const Phase p : {Phase::preparing, Phase::transient, Phase::measuring, Phase::done})
+    if (s == to_string(p)) return p;
+  return std::nullopt;
+}
+
+struct Progress {
+  Phase phase = Phase::preparing;
+  double strain = 0.0;         // strain done
+  double strain_target = 0.0;  // job.run.strain_max
+  std::int64_t steps = 0;
+  std::optional<double> rel_error;  // current relative stderr of sigma; unset while unknown
+  double particle_steps_per_s = 0.0;
+};
+
+}  // namespace rheo
