@@ -253,6 +253,7 @@ void Broker::on_hello(const Peer& peer, const json& body) {
   w.identity = identity;
   w.key = peer.key;
   w.worker_id = h.worker_id;
+  w.cores = h.cores;
   w.last_seen = steady::now();
   spdlog::info("broker: hello from worker {} on {} ({} cores)", log_escape(h.worker_id, 128), log_escape(h.host, 256),
                h.cores);

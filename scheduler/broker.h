@@ -98,6 +98,7 @@ class Broker {
     std::string identity;   // routing id of its current connection
     std::string key;        // CURVE public key of that connection ("" in plain text)
     std::string worker_id;  // from hello
+    int cores = 1;
     steady::time_point last_seen;
     bool waiting = false;  // sent ready, has no job from us yet
   };
