@@ -84,7 +84,6 @@ class Broker {
   void step(std::chrono::milliseconds max_wait);
 
   const BrokerCounters& counters() const { return counters_; }
-  std::size_t connected_workers() const { return workers_.size(); }
 
  private:
   using steady = std::chrono::steady_clock;
@@ -115,7 +114,7 @@ class Broker {
   void on_hello(const Peer& peer, const nlohmann::json& body);
   void on_ready(const Peer& peer, const nlohmann::json& body);
   void on_heartbeat(const Peer& peer, const nlohmann::json& body);
-  void on_checkpoint(const Peer& peer, const nlohmann::json& body, const msg::Blob& blob);
+  void on_checkpoint(const Peer& peer, const nlohmann::json& body, const Blob& blob);
   void on_result(const Peer& peer, const nlohmann::json& body);
   void on_failed(const Peer& peer, const nlohmann::json& body);
   void on_released(const Peer& peer, const nlohmann::json& body);

@@ -166,7 +166,10 @@ TEST_CASE("a run that blows up hands over its last healthy state, which continue
   CHECK(at_good.steps >= 1000);
   CHECK(at_good.steps < r.steps);
   REQUIRE(good.series.size() > 0);
-  CHECK(at_good.strain == good.series.strain.back());
+  // Progress counts the job's own strain by its step accounting, the series
+  // the engine's strain clock: for a fresh start the same number up to the
+  // rounding of the two sums.
+  CHECK(at_good.strain == Approx(good.series.strain.back()).epsilon(1e-12));
 
   // Continued at dt 0.4 it runs to the budget, strain 40 at 4e-3 per step.
   const JobSpec halved = at_dt(job, 0.4);
