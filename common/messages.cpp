@@ -206,6 +206,7 @@ json to_json(const Job& m) {
   json j = {{"spec", job_to_json(m.spec)}, {"has_checkpoint", m.has_checkpoint}, {"lease_s", m.lease_s}};
   put_ref(j, m.ref, true);
   if (!m.note.empty()) j["note"] = m.note;
+  if (m.warm_start) j["warm_start"] = {{"source", m.warm_start->source}, {"configuration", m.warm_start->configuration}};
   return j;
 }
 json to_json(const Checkpoint& m) {
@@ -215,6 +216,7 @@ json to_json(const Checkpoint& m) {
 }
 json to_json(const ResultMsg& m) {
   json j = {{"result", m.result}};
+  if (!m.final_state.empty()) j["final_state"] = m.final_state;
   put_ref(j, m.ref, true);
   return j;
 }
@@ -310,6 +312,15 @@ Job decode_job(const json& body) {
   m.has_checkpoint = f.boolean("has_checkpoint", false);
   m.lease_s = f.real("lease_s", true, 0.0);
   m.note = f.text("note", false, kMaxReasonChars);
+  if (const json* w = f.take("warm_start", false)) {
+    if (m.has_checkpoint) throw MessageError("job.warm_start: not allowed with has_checkpoint (the checkpoint is the start)");
+    Fields wf(*w, "job.warm_start");
+    WarmStart ws;
+    ws.source = wf.printable("source", true, kMaxIdChars, true);
+    ws.configuration = wf.text("configuration", true, protocol::kMaxConfigurationBytes, true);
+    wf.finish();
+    m.warm_start = std::move(ws);
+  }
   f.finish();
   return m;
 }
@@ -333,6 +344,7 @@ ResultMsg decode_result(const json& body) {
   } catch (const std::exception& e) {
     throw MessageError(std::string("result.result: ") + e.what());
   }
+  m.final_state = f.text("final_state", false, protocol::kMaxConfigurationBytes, true);
   f.finish();
   return m;
 }

@@ -68,14 +68,24 @@ struct Heartbeat {
   std::optional<Progress> progress;
 };
 
+// A warm start as the job message carries it (docs/protocol.md): the job it
+// comes from and that job's final configuration, extended XYZ text
+// (worker/io/xyz.h). The worker reads it; the scheduler only passes it on.
+struct WarmStart {
+  std::string source;         // the source's job id
+  std::string configuration;  // extended XYZ, not empty
+};
+
 // Scheduler -> worker: run this. When has_checkpoint, the blob frame holds
-// the checkpoint to resume from.
+// the checkpoint to resume from; otherwise warm_start, when set, is the
+// configuration to start from instead of a random preparation.
 struct Job {
   JobRef ref;  // ref.token: the lease token, required in a job
   JobSpec spec;
   bool has_checkpoint = false;
   double lease_s = 0.0;
   std::string note;  // why the spec differs from the stored one (e.g. "retry with dt halved")
+  std::optional<WarmStart> warm_start;
 };
 
 // Worker -> scheduler; the blob frame holds the checkpoint.
@@ -87,6 +97,9 @@ struct Checkpoint {
 struct ResultMsg {
   JobRef ref;
   nlohmann::json result;  // schemas/result.schema.json; checked by result_from_json
+  // The job's final configuration (extended XYZ text) when it ended in a
+  // steady state: what a warm start of its chain starts from. "" for none.
+  std::string final_state;
 };
 
 struct Failed {

@@ -55,5 +55,9 @@ inline constexpr double kDefaultLeaseSeconds = 30.0;
 inline constexpr std::int64_t kMaxFrameBytes = 256ll << 20;
 inline constexpr std::size_t kMaxJsonBytes = 8u << 20;
 inline constexpr std::size_t kMaxFrames = 5;  // identity, "", command, json, blob
+// A configuration in a body (a result's final_state, a job's
+// warm_start.configuration: extended XYZ text, about 220 bytes a particle,
+// so N up to about 19000) leaves room for the rest of the body.
+inline constexpr std::size_t kMaxConfigurationBytes = kMaxJsonBytes / 2;
 
 }  // namespace rheo::protocol

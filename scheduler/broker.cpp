@@ -33,8 +33,6 @@ Broker::Broker(Store& store, zmq::context_t& ctx, BrokerOptions options)
   router_.set(zmq::sockopt::router_mandatory, 1);
   router_.set(zmq::sockopt::linger, 0);
   router_.bind(options_.bind);
-  warm_start_dir_ = options_.warm_start_dir.empty() ? warm_start::default_state_dir(store_.path())
-                                                    : options_.warm_start_dir;
   const auto now = steady::now();
   next_sweep_ = next_beat_ = next_queue_look_ = now;
   spdlog::info("broker: listening on {} (lease {} s, {})", endpoint(), options_.policy.lease_s,
@@ -330,6 +328,7 @@ void Broker::on_result(const Peer& peer, const json& body) {
                  who(identity), no);
     return nack(identity, m.ref, P::kResult, no);
   }
+  const std::optional<WarmStartRecord> warm = store_.warm_start_of(m.ref.job_id);
   // The echo and the fields, against the lease as handed out. Checked for the
   // live attempt only: a duplicate of a stored result is acked as before.
   if (job->state == JobState::running && job->attempt == m.ref.attempt) {
@@ -339,25 +338,25 @@ void Broker::on_result(const Peer& peer, const json& body) {
         leased = json::parse(b->spec);
       } catch (const std::exception&) {
       }
-      if (const std::string problem = result_problem(m.result, leased); !problem.empty())
-        return invalid_result(peer, m.ref, problem);
+      std::string problem = result_problem(m.result, leased, warm.has_value());
+      if (problem.empty() && !m.final_state.empty()) problem = final_state_problem(m.final_state, leased);
+      if (!problem.empty()) return invalid_result(peer, m.ref, problem);
     }
   }
   const bool retry_job = m.result.contains("job") && wants_retry(m.result["job"]);
   std::optional<RetryRecord> retried;
-  if (retry_job) retried = retry_record(store_, m.ref.job_id);
+  if (retry_job) retried = store_.retry_of(m.ref.job_id);
   // A live attempt's blow-up, retried once with dt halved (lease_policy.h)
   // from the job's latest checkpoint: the last good state the runner handed
-  // over just before this result. The event is written first: if we crash
-  // before the release, the lease expires and the job still runs with dt
-  // halved.
+  // over just before this result. The decision and the re-queue are one
+  // transaction (Store::retry), so a crash leaves either a running lease
+  // that expires or a queued job marked for the retry.
   if (job->state == JobState::running && job->attempt == m.ref.attempt &&
       should_retry_halved_dt(m.result, retried.has_value())) {
     const auto cp = store_.checkpoint(m.ref.job_id);
     const std::string why = retry_event_text(m.ref.attempt, m.result.value("reason", std::string("no reason")),
                                              cp ? std::optional<double>(cp->strain) : std::nullopt);
-    store_.log_event(m.ref.job_id, kRetryEvent, why);
-    const Verdict v = store_.release(m.ref.job_id, m.ref.attempt, why);
+    const Verdict v = store_.retry(m.ref.job_id, m.ref.attempt, why);
     if (!v) return refuse(identity, m.ref, P::kResult, v.reason);
     ++counters_.retried;
     spdlog::warn("broker: job {} {}", m.ref.job_id, why);
@@ -365,8 +364,11 @@ void Broker::on_result(const Peer& peer, const json& body) {
     return ack(identity, m.ref, P::kResult);
   }
   if (retried) m.result["notes"]["retry"] = retried->text;
-  // Committed before the ack: an acked result is on disk.
-  const Verdict v = store_.complete(m.ref.job_id, m.ref.attempt, m.result.dump());
+  if (warm) m.result["notes"]["warm_start"] = warm->source_id;  // the job it started from
+  // Committed before the ack: an acked result is on disk, with the final
+  // state a warm start of its chain hands on.
+  const Verdict v = store_.complete(m.ref.job_id, m.ref.attempt, m.result.dump(), nullptr,
+                                    m.final_state.empty() ? nullptr : &m.final_state);
   if (!v) return refuse(identity, m.ref, P::kResult, v.reason);
   if (v.reason != "duplicate") {
     ++counters_.results_stored;
@@ -449,11 +451,15 @@ void Broker::dispatch() {
     json spec = lease->spec;
     // A retried job keeps its checkpoint (lease_policy.h): the runner
     // continues it at the halved dt.
-    if (wants_retry(spec) && retry_record(store_, lease->job_id)) {
+    if (wants_retry(spec) && store_.retry_of(lease->job_id)) {
       spec = halved_dt_spec(spec);
       job.note = "retry with dt halved after an unstable run";
     }
-    if (lease->warm_start) spec = warm_start::warm_start_spec(store_, *lease, spec, warm_start_dir_);
+    std::optional<warm_start::Start> start;
+    if (lease->warm_start) {
+      start = warm_start::start_for(store_, *lease, spec);
+      spec = start->spec;
+    }
     try {
       job.spec = job_from_json(spec);
     } catch (const JobError& e) {
@@ -474,6 +480,10 @@ void Broker::dispatch() {
         lease->checkpoint.reset();
       }
     }
+    // A warm start's configuration goes with a lease that has no checkpoint
+    // to resume from: the first one, and any after its checkpoint was lost.
+    if (start && start->configuration && !lease->checkpoint)
+      job.warm_start = msg::WarmStart{start->source_id, *start->configuration};
     // The lease belongs to this connection (and key); the token lets the
     // same worker reclaim it from a new connection.
     job.ref.token = msg::new_lease_token();
@@ -495,7 +505,8 @@ void Broker::dispatch() {
     }
     ++counters_.dispatched;
     spdlog::info("broker: job {} attempt {} -> {}{}", lease->job_id, lease->attempt, it->second.worker_id,
-                 blob ? " (from checkpoint at strain " + std::to_string(lease->checkpoint_strain) + ")" : "");
+                 blob ? " (from checkpoint at strain " + std::to_string(lease->checkpoint_strain) + ")"
+                      : (job.warm_start ? " (warm start from job " + job.warm_start->source + ")" : ""));
   }
 }
 

@@ -41,10 +41,6 @@ struct BrokerOptions {
   LeasePolicy policy;
   std::optional<CurveServerConfig> curve;  // required for a non-loopback tcp bind
   std::int64_t max_frame_bytes = protocol::kMaxFrameBytes;  // ZMQ_MAXMSGSIZE (tests lower it)
-  // Where the warm-start hand-over XYZ files go (scheduler/warm_start_dispatch.h)
-  // for jobs of sweeps that asked for warm starts; empty: DB.warm/ next to
-  // the store file.
-  std::string warm_start_dir;
 };
 
 // What the broker has done, for tests, `serve` logs and the benchmark.
@@ -142,7 +138,6 @@ class Broker {
   std::map<std::string, std::string> holders_;  // job id -> identity holding its lease
   BrokerCounters counters_;
   steady::time_point next_sweep_, next_beat_, next_queue_look_;
-  std::string warm_start_dir_;  // options_.warm_start_dir or its default
 };
 
 }  // namespace rheo

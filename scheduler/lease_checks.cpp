@@ -41,7 +41,7 @@ std::string checkpoint_problem(const JobSpec& leased, const std::vector<std::uin
   }
 }
 
-std::string result_problem(const json& result, const json& leased_spec) {
+std::string result_problem(const json& result, const json& leased_spec, bool warm_started) {
   const auto echo = result.find("job");
   if (echo == result.end()) return "result.job: required (the job as run)";
   json mine, theirs;
@@ -62,13 +62,13 @@ std::string result_problem(const json& result, const json& leased_spec) {
   if (target_met != (status == "converged"))
     return "result.target_met: " + std::string(target_met ? "true" : "false") + " contradicts status " + status +
            " (true exactly when converged)";
-  // A job started from a configuration file (a warm start, or the user's
+  // A job started from a configuration (a warm start, or the user's
   // init.from_file) reports the simulation's strain, which begins at the
-  // file's; the scheduler does not read the file, so only a job prepared
-  // from scratch has its strain bounded here.
+  // configuration's; the scheduler does not read configurations, so only a
+  // job prepared from scratch has its strain bounded here.
   const auto init = mine.find("init");
   const bool from_file = init != mine.end() && init->is_object() && !init->value("from_file", std::string()).empty();
-  if (from_file) return "";
+  if (from_file || warm_started) return "";
   const double strain = result.value("strain", 0.0);
   const double budget = mine["run"]["strain_max"].get<double>();
   const double rate = mine["rate"].get<double>();
@@ -78,6 +78,20 @@ std::string result_problem(const json& result, const json& leased_spec) {
     std::snprintf(buf, sizeof buf, "result.strain: %.12g exceeds the budget run.strain_max %.12g", strain, budget);
     return buf;
   }
+  return "";
+}
+
+std::string final_state_problem(const std::string& xyz, const json& leased_spec) {
+  // The first line of an extended XYZ file is the particle count; the rest is
+  // the worker's to read when it starts a job from it.
+  const std::string first = xyz.substr(0, xyz.find('\n'));
+  std::int64_t n = -1;
+  if (!first.empty() && first.size() <= 12 && first.find_first_not_of("0123456789") == std::string::npos)
+    n = std::stoll(first);
+  const std::int64_t want = leased_spec.value("n", std::int64_t{-1});
+  if (n != want)
+    return "result.final_state: first line must be the particle count " + std::to_string(want) + " (got \"" +
+           first.substr(0, 40) + "\")";
   return "";
 }
 

@@ -25,8 +25,15 @@ std::string checkpoint_problem(const JobSpec& leased, const std::vector<std::uin
 // with defaults filled in), `target_met` must be true exactly when the status
 // is converged, and its strain must be within the budget (run.strain_max,
 // plus one step of strain: the runner stops at the first step past it) for
-// a job prepared from scratch (one started from init.from_file counts its
-// strain from the file's).
-std::string result_problem(const nlohmann::json& result, const nlohmann::json& leased_spec);
+// a job prepared from scratch (one started from init.from_file, or
+// warm_started from a configuration, counts its strain from the
+// configuration's).
+std::string result_problem(const nlohmann::json& result, const nlohmann::json& leased_spec,
+                           bool warm_started = false);
+
+// A result's final state (extended XYZ text): its first line must be the
+// leased job's particle count. The scheduler reads no further: the worker
+// that starts a job from it checks the rest.
+std::string final_state_problem(const std::string& xyz, const nlohmann::json& leased_spec);
 
 }  // namespace rheo

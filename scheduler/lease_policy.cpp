@@ -2,7 +2,6 @@
 
 #include <cstdio>
 
-#include "scheduler/store.h"
 
 namespace rheo {
 
@@ -30,16 +29,6 @@ std::string retry_event_text(std::int64_t unstable_attempt, const std::string& r
   }
   return "unstable at attempt " + std::to_string(unstable_attempt) + " (" + reason +
          "); retried once with dt halved from " + from;
-}
-
-std::optional<RetryRecord> retry_record(const Store& store, const std::string& job_id) {
-  const auto events = store.job_events(job_id, kRetryEvent);  // indexed by job
-  if (events.empty()) return std::nullopt;
-  RetryRecord r;
-  r.text = events.front().text;
-  long long a = 0;
-  if (std::sscanf(r.text.c_str(), "unstable at attempt %lld", &a) == 1) r.unstable_attempt = a;
-  return r;
 }
 
 nlohmann::json halved_dt_spec(const nlohmann::json& spec) {

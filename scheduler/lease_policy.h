@@ -10,8 +10,9 @@
 //
 // Retry: a job that blows up (result status "unstable") is final, unless its
 // spec says numerics.retry_halve_dt: then it is retried once with dt halved.
-// The retry is recorded in the event log (kind kRetryEvent) before the job is
-// re-queued, and the final result carries notes.retry saying so. It starts
+// The retry is recorded on the job (Store::retry: columns jobs.retry_attempt
+// and retry_text, and an event of kind kRetryEvent) in the transaction that
+// re-queues it, and the final result carries notes.retry saying so. It starts
 // from the job's latest checkpoint, the one stored before the unstable
 // result: the runner hands over its last good state just before reporting a
 // blow-up, and a checkpoint may be continued with another dt
@@ -44,7 +45,7 @@ struct LeasePolicy {
   schedule::Order order = schedule::Order::lpt;
 };
 
-inline constexpr const char* kRetryEvent = "retry-halve-dt";
+inline constexpr const char* kRetryEvent = "retry-halve-dt";  // as Store::retry logs it
 
 // An invalid result from the lease holder (it fails schemas/result.schema.json,
 // its echo is not the leased spec, or its fields contradict each other,
@@ -59,14 +60,6 @@ inline constexpr int kMaxInvalidResults = 3;
 // unstable, the spec asks for it, and it was not retried before.
 bool should_retry_halved_dt(const nlohmann::json& result, bool already_retried);
 
-// A job's earlier retry, from its event history (Store::job_events, kind
-// kRetryEvent, text starting "unstable at attempt N"). Only looked up for
-// jobs whose spec asks for retries.
-struct RetryRecord {
-  std::int64_t unstable_attempt = 0;  // the attempt that blew up
-  std::string text;
-};
-std::optional<RetryRecord> retry_record(const Store& store, const std::string& job_id);
 // "unstable at attempt N (REASON); retried once with dt halved from the
 // checkpoint at strain X" (the strain of the job's latest checkpoint), or
 // "... from the preparation" when it has none.
@@ -74,8 +67,8 @@ std::string retry_event_text(std::int64_t unstable_attempt, const std::string& r
                              std::optional<double> checkpoint_strain);
 
 // The spec a retried job runs with: numerics.dt halved. retry_halve_dt stays
-// set (it marks the job for retry_record); the event record keeps a second
-// blow-up from being retried again.
+// set; the job's recorded retry (Store::retry_of) keeps a second blow-up
+// from being retried again.
 nlohmann::json halved_dt_spec(const nlohmann::json& spec);
 
 // Whether a canonical spec asks for the retry.

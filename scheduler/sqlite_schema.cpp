@@ -136,6 +136,51 @@ CREATE TABLE leases (
   spec     TEXT NOT NULL
 );
 )SQL"},
+      {6, "warm starts and retries as data: final states, warm-start sources, retry decisions", R"SQL(
+-- The final configuration of a finished job, as its worker sent it with the
+-- result (docs/protocol.md, `result.final_state`): extended XYZ text
+-- (worker/io/xyz.h), kept as bytes the scheduler never parses, so a warm
+-- start hands it to a worker on any host. One row per job, the latest.
+CREATE TABLE final_states (
+  job_id  TEXT PRIMARY KEY REFERENCES jobs(id),
+  attempt INTEGER NOT NULL,
+  xyz     BLOB NOT NULL,
+  stored  REAL NOT NULL
+);
+-- A warm-started job's start, fixed at its first lease (docs/store.md, "Warm
+-- start"): the source job and a copy of the source's final state as it was
+-- then, sent again with every lease that has no checkpoint, so the start
+-- never changes. legacy_path: a start an older scheduler chose, written as
+-- an XYZ file and named in the spec's init.from_file ("from ID via PATH"
+-- events); those jobs go on with that file (their checkpoints name it).
+CREATE TABLE warm_starts (
+  job_id      TEXT PRIMARY KEY REFERENCES jobs(id),
+  source_id   TEXT NOT NULL,
+  xyz         BLOB,
+  legacy_path TEXT,
+  chosen      REAL NOT NULL,
+  CHECK (xyz IS NOT NULL OR legacy_path IS NOT NULL)
+);
+INSERT INTO warm_starts (job_id, source_id, legacy_path, chosen)
+  SELECT e.job_id, substr(e.text, 6, instr(e.text, ' via ') - 6), substr(e.text, instr(e.text, ' via ') + 5), e.time
+  FROM events e
+  WHERE e.kind = 'warm-start' AND e.job_id IS NOT NULL AND e.text LIKE 'from % via %'
+    AND instr(e.text, ' via ') > 6
+    AND e.seq = (SELECT max(seq) FROM events l WHERE l.job_id = e.job_id AND l.kind = 'warm-start'
+                 AND l.text LIKE 'from % via %' AND instr(l.text, ' via ') > 6);
+-- The dt-halved retry (scheduler/lease_policy.h): the attempt that blew up
+-- (NULL: never retried) and what the result's notes.retry says. Filled for
+-- older files from their first "retry-halve-dt" event, "unstable at attempt
+-- N (...); retried once ...".
+ALTER TABLE jobs ADD COLUMN retry_attempt INTEGER;
+ALTER TABLE jobs ADD COLUMN retry_text TEXT;
+UPDATE jobs SET
+  retry_text = (SELECT e.text FROM events e WHERE e.job_id = jobs.id AND e.kind = 'retry-halve-dt'
+                ORDER BY e.seq LIMIT 1),
+  retry_attempt = (SELECT CAST(substr(e.text, 21) AS INTEGER) FROM events e
+                   WHERE e.job_id = jobs.id AND e.kind = 'retry-halve-dt' ORDER BY e.seq LIMIT 1)
+  WHERE EXISTS (SELECT 1 FROM events e WHERE e.job_id = jobs.id AND e.kind = 'retry-halve-dt');
+)SQL"},
   };
   return steps;
 }

@@ -11,7 +11,7 @@ namespace rheo {
 
 class Db;
 
-constexpr int kSchemaVersion = 5;
+constexpr int kSchemaVersion = 6;
 
 struct Migration {
   int to_version;

@@ -244,7 +244,7 @@ std::optional<Lease> Store::lease_next(const std::string& worker_id, double leas
     const std::string columns =
         "SELECT j.id, j.spec, EXISTS (SELECT 1 FROM sweep_jobs sj JOIN sweeps s ON s.id = sj.sweep_id "
         "WHERE sj.job_id = j.id AND s.warm_start = 1), EXISTS (SELECT 1 FROM checkpoints c WHERE c.job_id = j.id), "
-        "j.sweep_id FROM jobs j WHERE j.state = 'queued'";
+        "j.sweep_id, EXISTS (SELECT 1 FROM warm_starts w WHERE w.job_id = j.id) FROM jobs j WHERE j.state = 'queued'";
     auto q = db_->prepare(columns + " ORDER BY j.sweep_id, j.rate DESC, j.phi, j.id");
     std::vector<QueuedJob> candidates;
     std::set<std::string> seen;
@@ -257,7 +257,7 @@ std::optional<Lease> Store::lease_next(const std::string& worker_id, double leas
         window_full = true;
         break;
       }
-      QueuedJob job{q.text(0), json::parse(q.text(1)), q.int64(2) != 0, q.int64(3) != 0};
+      QueuedJob job{q.text(0), json::parse(q.text(1)), q.int64(2) != 0, q.int64(3) != 0, q.int64(5) != 0};
       seen.insert(job.job_id);
       if (hold && hold(job)) continue;
       sweep_of_first = q.int64(4);
@@ -269,7 +269,7 @@ std::optional<Lease> Store::lease_next(const std::string& worker_id, double leas
       low.bind(1, *sweep_of_first).bind(2, static_cast<std::int64_t>(kPickWindow));
       while (low.step()) {
         if (seen.count(low.text(0))) break;  // the two ends met
-        QueuedJob job{low.text(0), json::parse(low.text(1)), low.int64(2) != 0, low.int64(3) != 0};
+        QueuedJob job{low.text(0), json::parse(low.text(1)), low.int64(2) != 0, low.int64(3) != 0, low.int64(5) != 0};
         if (hold && hold(job)) continue;
         candidates.push_back(std::move(job));
       }
@@ -384,7 +384,7 @@ Verdict Store::store_checkpoint(const std::string& job_id, std::int64_t attempt,
 }
 
 Verdict Store::complete(const std::string& job_id, std::int64_t attempt, const std::string& result_text,
-                        const Blob* final_checkpoint) {
+                        const Blob* final_checkpoint, const std::string* final_state) {
   // Parse and validate before touching the database.
   const json j = json::parse(result_text, nullptr, /*allow_exceptions=*/false);
   if (j.is_discarded()) return Verdict::refused("result: not valid JSON");
@@ -395,6 +395,7 @@ Verdict Store::complete(const std::string& job_id, std::int64_t attempt, const s
     return Verdict::refused(e.what());
   }
   if (final_checkpoint && final_checkpoint->empty()) return Verdict::refused("final checkpoint: empty blob");
+  if (final_state && final_state->empty()) return Verdict::refused("result.final_state: empty");
 
   const double t = now();
   Transaction tx(*db_);
@@ -444,6 +445,13 @@ Verdict Store::complete(const std::string& job_id, std::int64_t attempt, const s
         .bind(3, r.strain)
         .bind(4, *final_checkpoint)
         .bind(5, t)
+        .run();
+  if (final_state)
+    db_->prepare("INSERT OR REPLACE INTO final_states (job_id, attempt, xyz, stored) VALUES (?, ?, ?, ?)")
+        .bind(1, job_id)
+        .bind(2, attempt)
+        .bind(3, Blob(final_state->begin(), final_state->end()))
+        .bind(4, t)
         .run();
   std::optional<double> rel;
   if (auto s = r.observables.find("sigma"); s != r.observables.end() && s->second.mean != 0.0)
@@ -495,6 +503,77 @@ Verdict Store::release(const std::string& job_id, std::int64_t attempt, const st
   add_event(*db_, t, job_id, "release", "attempt " + std::to_string(attempt) + ": " + reason);
   tx.commit();
   return Verdict::ok();
+}
+
+Verdict Store::record_warm_start(const std::string& job_id, std::int64_t attempt, const std::string& source_id) {
+  const double t = now();
+  Transaction tx(*db_);
+  if (auto why = staleness(live(*db_, job_id), job_id, attempt); !why.empty()) return Verdict::refused(why);
+  {
+    auto q = db_->prepare("SELECT source_id FROM warm_starts WHERE job_id = ?");
+    q.bind(1, job_id);
+    if (q.step()) return Verdict::refused("warm start already recorded (from " + q.text(0) + ")");
+  }
+  auto ins = db_->prepare(
+      "INSERT INTO warm_starts (job_id, source_id, xyz, chosen) SELECT ?, job_id, xyz, ? FROM final_states "
+      "WHERE job_id = ?");
+  ins.bind(1, job_id).bind(2, t).bind(3, source_id).run();
+  if (db_->changes() == 0) return Verdict::refused("source " + source_id + " has no final state");
+  add_event(*db_, t, job_id, "warm-start", "from " + source_id);
+  tx.commit();
+  return Verdict::ok();
+}
+
+Verdict Store::retry(const std::string& job_id, std::int64_t attempt, const std::string& text) {
+  const double t = now();
+  Transaction tx(*db_);
+  if (auto why = staleness(live(*db_, job_id), job_id, attempt); !why.empty()) return Verdict::refused(why);
+  db_->prepare(
+         "UPDATE jobs SET state = 'queued', worker = NULL, lease_deadline = NULL, retry_attempt = ?, retry_text = ?, "
+         "updated = ? WHERE id = ?")
+      .bind(1, attempt)
+      .bind(2, text)
+      .bind(3, t)
+      .bind(4, job_id)
+      .run();
+  add_event(*db_, t, job_id, "retry-halve-dt", text);
+  tx.commit();
+  return Verdict::ok();
+}
+
+std::optional<std::string> Store::final_state(const std::string& job_id) const {
+  auto q = db_->prepare("SELECT xyz FROM final_states WHERE job_id = ?");
+  q.bind(1, job_id);
+  if (!q.step()) return std::nullopt;
+  const Blob b = q.blob(0);
+  return std::string(b.begin(), b.end());
+}
+
+bool Store::has_final_state(const std::string& job_id) const {
+  auto q = db_->prepare("SELECT 1 FROM final_states WHERE job_id = ?");
+  q.bind(1, job_id);
+  return q.step();
+}
+
+std::optional<WarmStartRecord> Store::warm_start_of(const std::string& job_id) const {
+  auto q = db_->prepare("SELECT source_id, xyz, legacy_path FROM warm_starts WHERE job_id = ?");
+  q.bind(1, job_id);
+  if (!q.step()) return std::nullopt;
+  WarmStartRecord r;
+  r.source_id = q.text(0);
+  if (!q.is_null(1)) {
+    const Blob b = q.blob(1);
+    r.xyz = std::string(b.begin(), b.end());
+  }
+  if (!q.is_null(2)) r.legacy_path = q.text(2);
+  return r;
+}
+
+std::optional<RetryRecord> Store::retry_of(const std::string& job_id) const {
+  auto q = db_->prepare("SELECT retry_attempt, retry_text FROM jobs WHERE id = ? AND retry_text IS NOT NULL");
+  q.bind(1, job_id);
+  if (!q.step()) return std::nullopt;
+  return RetryRecord{q.is_null(0) ? 0 : q.int64(0), q.text(1)};
 }
 
 namespace {

@@ -131,6 +131,7 @@ struct QueuedJob {
   nlohmann::json spec;        // canonical full job, as stored
   bool warm_start = false;    // a sweep the job belongs to asked for warm starts
   bool has_checkpoint = false;
+  bool has_warm_start = false;  // its warm start is recorded (record_warm_start)
 };
 
 // Whether lease_next should pass over a queued job for now (it stays queued).
@@ -141,6 +142,22 @@ using HoldBack = std::function<bool(const QueuedJob&)>;
 // oldest sweep that has any, in the index order below) it takes: an index
 // into the list. Same rules as HoldBack. Without one, the first.
 using QueuePick = std::function<std::size_t(const std::vector<QueuedJob>&)>;
+
+// A warm-started job's start, fixed at its first lease (record_warm_start;
+// docs/store.md "Warm start").
+struct WarmStartRecord {
+  std::string source_id;
+  // The source's final state (extended XYZ text) as it was when the start
+  // was chosen; unset for a start an older scheduler chose (legacy_path).
+  std::optional<std::string> xyz;
+  std::string legacy_path;  // that older start's XYZ file, named in init.from_file; "" otherwise
+};
+
+// A job's dt-halved retry (retry(); scheduler/lease_policy.h).
+struct RetryRecord {
+  std::int64_t unstable_attempt = 0;  // the attempt that blew up
+  std::string text;                   // "unstable at attempt N (REASON); retried once ..."
+};
 
 // A job of one packing fraction, for chain look-ups (jobs_above).
 struct PhiJob {
@@ -293,8 +310,23 @@ class Store {
   // so that extend() can continue from the final state. Delivering the same
   // attempt's result again is accepted as "duplicate" and changes nothing; a
   // job never completes twice for one attempt.
+  // `final_state`, when given (extended XYZ text, docs/protocol.md
+  // `result.final_state`), is kept as the job's final state in the same
+  // transaction (final_states): what a warm start of its chain hands on.
   Verdict complete(const std::string& job_id, std::int64_t attempt, const std::string& result_json,
-                   const Blob* final_checkpoint = nullptr);
+                   const Blob* final_checkpoint = nullptr, const std::string* final_state = nullptr);
+
+  // Fixes the start of a running attempt's warm start: `source_id` and a
+  // copy of that job's final state, with a "warm-start" event "from
+  // SOURCE_ID". Kept for every later lease of the job. Refused when stale,
+  // when the source has no final state, or when a start is recorded already.
+  Verdict record_warm_start(const std::string& job_id, std::int64_t attempt, const std::string& source_id);
+
+  // A running attempt blew up and is to run again with dt halved: running ->
+  // queued keeping the checkpoint, with the attempt and `text` recorded as
+  // the job's retry (columns jobs.retry_attempt, retry_text) and an event
+  // "retry-halve-dt" in the same transaction. Refused when stale.
+  Verdict retry(const std::string& job_id, std::int64_t attempt, const std::string& text);
 
   // The worker gave up on a running attempt (bad spec, crash it caught):
   // running -> failed with the reason; final.
@@ -354,6 +386,14 @@ class Store {
     Blob blob;
   };
   std::optional<Checkpoint> checkpoint(const std::string& job_id) const;
+  // The job's final state (extended XYZ text, as its worker sent it); none
+  // when its result came without one (or from a binary before schema 6).
+  std::optional<std::string> final_state(const std::string& job_id) const;
+  bool has_final_state(const std::string& job_id) const;
+  // The job's recorded warm start; none for a cold start.
+  std::optional<WarmStartRecord> warm_start_of(const std::string& job_id) const;
+  // The job's recorded retry; none when it was never retried.
+  std::optional<RetryRecord> retry_of(const std::string& job_id) const;
   // The binding of the job's latest lease; none before its first bind_lease.
   std::optional<LeaseBinding> lease_binding(const std::string& job_id) const;
   StatusReport status(const std::optional<std::string>& sweep, std::size_t running_limit = 50,

@@ -7,8 +7,9 @@
 // This header is the policy only (header-only, so benchmarks use it too): given what the store knows, which finished
 // job is the source, and whether a job should wait for one. It knows nothing
 // of SQLite or ZeroMQ; the broker asks it at dispatch time and hands the
-// source's final configuration to the worker as init.from_file (extended XYZ,
-// worker/io/xyz.h), which Simulation::from_configuration turns into state.
+// source's final configuration (the extended XYZ text its worker sent with
+// the result) to the next worker in the job message's warm_start
+// (scheduler/warm_start_dispatch.h, docs/protocol.md).
 
 #include <cstddef>
 #include <optional>
@@ -51,11 +52,6 @@ std::optional<std::size_t> pick_source(const JobSpec& job, const std::vector<Sto
 // is finished and does not hold anyone back: pick_source then skips it.
 bool waits_for_source(const JobSpec& job, const std::vector<StoredJob>& jobs);
 
-// The job as the worker runs it: `job` with init.from_file pointing at the
-// source's final configuration. The scheduler computes the job's identity
-// from the job as submitted, before this, so warm start never changes it.
-JobSpec with_initial_state(JobSpec job, const std::string& xyz_path);
-
 // ---- definitions ---------------------------------------------------------
 
 
@@ -95,11 +91,6 @@ inline bool waits_for_source(const JobSpec& job, const std::vector<StoredJob>& j
   for (const StoredJob& s : jobs)
     if (!s.finished && same_chain(s.job, job) && s.job.rate > job.rate) return true;
   return false;
-}
-
-inline JobSpec with_initial_state(JobSpec job, const std::string& xyz_path) {
-  job.init.from_file = xyz_path;
-  return job;
 }
 
 }  // namespace rheo::warm_start

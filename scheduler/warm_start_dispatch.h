@@ -7,21 +7,27 @@
 //    queued job of a warm-start sweep waits while a higher-rate job of its
 //    chain is queued or running (waits_for_source). The top of every chain
 //    never waits, so while anything is queued something can be leased.
-// The broker calls warm_start_spec() for every lease of a sweep that asked
-// for warm starts, with the spec it is about to send; the answer is the spec
-// to send instead.
-//  - A fresh lease (no checkpoint of its own) gets init.from_file pointing at
-//    the final state of the chain's nearest higher-rate finished job
-//    (pick_source), written as XYZ under `state_dir`; the choice is recorded
-//    as a "warm-start" event on the job.
-//  - A re-lease of a job that was warm-started (worker lost, lease expired)
-//    gets the same init.from_file again, so its checkpoint (whose identity
-//    includes init) stays valid and the result stays bit-identical.
+// The broker calls start_for() for every lease of a sweep that asked for
+// warm starts, with the spec it is about to send. The start travels as data:
+// the source's final state is the XYZ text its worker sent with the result
+// (Store::final_state), copied on the job at its first lease
+// (Store::record_warm_start) and sent in the job message's `warm_start`
+// (docs/protocol.md), so workers on any host, with no shared filesystem,
+// start from it. The scheduler never reads a configuration.
+//  - A fresh lease (no checkpoint of its own) starts from the final state of
+//    the chain's nearest higher-rate finished job (pick_source).
+//  - A re-lease of a warm-started job (worker lost, lease expired) gets the
+//    same start, so the result stays bit-identical; one with a checkpoint of
+//    its own resumes from that (the broker then sends no configuration).
 //  - A job whose spec already names an init.from_file, or with no source,
-//    goes out unchanged (cold start).
+//    goes out cold.
+//  - A start chosen by an older scheduler (an XYZ file under DB.warm/, the
+//    migration's warm_starts.legacy_path) goes on with that file in
+//    init.from_file, as it began.
 // The job's identity is computed at submit time from the spec as submitted,
 // so warm starting never changes it.
 
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -30,8 +36,6 @@
 
 namespace rheo::warm_start {
 
-inline constexpr const char* kWarmStartEvent = "warm-start";
-
 // Whether lease_next should pass over `job` for now. Only jobs of warm-start
 // sweeps wait, and only before their start is fixed: a job that names its own
 // init.from_file, has a checkpoint of its own (it ran before, cold or warm) or
@@ -39,14 +43,15 @@ inline constexpr const char* kWarmStartEvent = "warm-start";
 // waits either (the broker refuses it on its own terms).
 bool held_back(const Store& store, const QueuedJob& job);
 
-// Where the hand-over XYZ files go when the broker is not told: DB.warm/ next
-// to the store file, as an absolute path, because the path travels to the
-// workers in init.from_file (workers on other hosts need it on a shared
-// filesystem).
-std::string default_state_dir(const std::string& db_path);
+// What a lease of a warm-start sweep goes out with.
+struct Start {
+  nlohmann::json spec;         // the spec to send (init.from_file set only for an older scheduler's start)
+  std::string source_id;       // "" for a cold start
+  std::optional<std::string> configuration;  // the XYZ text for the job's warm_start; unset: none to send
+};
 
 // Never throws for a missing or unusable source: the job then starts cold
-// (and the reason is logged as the event text).
-nlohmann::json warm_start_spec(Store& store, const Lease& lease, nlohmann::json spec, const std::string& state_dir);
+// (and the reason is logged as a "warm-start-skipped" event).
+Start start_for(Store& store, const Lease& lease, nlohmann::json spec);
 
 }  // namespace rheo::warm_start

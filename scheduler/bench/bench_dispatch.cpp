@@ -61,7 +61,7 @@ int main(int argc, char** argv) {
 
   JobExecutor exec = run_job;
   if (stub) {
-    exec = [](const JobSpec& spec, const RunHooks&, const Blob*) {
+    exec = [](const JobSpec& spec, const RunHooks&, const Blob*, const Configuration*) {
       Result r;
       r.status = Status::budget_exhausted;
       r.strain = spec.run.strain_max;

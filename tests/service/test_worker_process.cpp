@@ -24,7 +24,7 @@ struct FakeRunner {
   std::atomic<int> runs{0}, resumed{0};
 
   JobExecutor executor() {
-    return [this](const JobSpec& spec, const RunHooks& hooks, const Blob* resume) {
+    return [this](const JobSpec& spec, const RunHooks& hooks, const Blob* resume, const Configuration*) {
       ++runs;
       int step = 0;
       if (resume) {

@@ -7,8 +7,9 @@
 #  - each lower-rate job is leased only after its higher-rate source's result
 #    is stored (the store's event sequence);
 #  - it starts from that source's final state: one `warm-start` event naming
-#    the source, the result's job echo carries the same init.from_file, and
-#    its strain continues from the source's;
+#    the source, the start it was sent is the source's stored final state,
+#    its result names the source (notes.warm_start), and its strain continues
+#    from the source's;
 #  - every job is done, and neither the broker nor an idle worker spins the
 #    CPU while a job waits (each process's CPU time from /proc).
 # Args: $1 source dir, $2 build dir.
@@ -61,13 +62,17 @@ for pair in "$top $mid" "$mid $low"; do
   [[ $(sql "SELECT count(*) FROM events WHERE job_id = '$job' AND kind = 'lease'") == 1 ]] ||
     fail "job $job was leased more than once"
   ev=$(sql "SELECT text FROM events WHERE job_id = '$job' AND kind = 'warm-start'")
-  [[ $ev == "from $src via "* ]] || fail "job $job should record its source $src, got '$ev'"
+  [[ $ev == "from $src" ]] || fail "job $job should record its source $src, got '$ev'"
+  [[ $(sql "SELECT hex(w.xyz) = hex(f.xyz) FROM warm_starts w, final_states f
+            WHERE w.job_id = '$job' AND f.job_id = '$src'") == 1 ]] ||
+    fail "job $job was not sent its source's final state"
   sql "SELECT json FROM results WHERE job_id = '$src'" >"$base/src.json"
   sql "SELECT json FROM results WHERE job_id = '$job'" >"$base/job.json"
-  python3 - "$base/src.json" "$base/job.json" "${ev#* via }" <<'PY' || fail "job $job's result does not show its warm start"
+  python3 - "$base/src.json" "$base/job.json" "$src" <<'PY' || fail "job $job's result does not show its warm start"
 import json, sys
 src, job = (json.load(open(p)) for p in sys.argv[1:3])
-assert job["job"]["init"]["from_file"] == sys.argv[3], (job["job"]["init"], sys.argv[3])
+assert job["notes"]["warm_start"] == sys.argv[3], job["notes"]
+assert job["job"]["init"]["from_file"] == "", job["job"]["init"]
 assert job["status"] == "budget_exhausted", job["status"]
 # The state carries its accumulated strain over: this job's own budget of 2
 # comes on top of the source's final strain.

@@ -2,8 +2,9 @@
 # Warm start through the real service: `rheosweep run --warm-start`
 # with one worker runs the phi chain from high to low rate (the store's queue
 # order), and the lower-rate job starts from the higher-rate job's final
-# state: one `warm-start` event naming the source, its result's job echo
-# carries init.from_file, and its strain continues from the source's. The
+# state: one `warm-start` event naming the source, its result names the
+# source (notes.warm_start) and its strain continues from the source's, and
+# no hand-over file is written (the start travels in the job message). The
 # same grid without --warm-start starts every job cold. The flag is kept on
 # the sweep (sweeps.warm_start; `status --sweep` says so), so `serve` treats
 # the sweep the same way (tests/service/warm_start_serve.sh).
@@ -26,14 +27,16 @@ timeout 120 "$rs" run --db warm.db --sweep warm "${grid[@]}" --warm-start >warm.
 high=$(sqlite3 warm.db "select id from jobs where rate > 5e-3")
 low=$(sqlite3 warm.db "select id from jobs where rate < 5e-3")
 events=$(sqlite3 warm.db "select text from events where kind = 'warm-start' and job_id = '$low'")
-[[ "$events" == "from $high via "* ]] || fail "the low-rate job should record its source $high, got '$events'"
+[[ "$events" == "from $high" ]] || fail "the low-rate job should record its source $high, got '$events'"
+[[ ! -e warm.db.warm ]] || fail "no hand-over directory should be written"
 [[ $(sqlite3 warm.db "select count(*) from events where kind = 'warm-start' and job_id = '$high'") == 0 ]] ||
   fail "the top of the chain has no source"
 json=$(sqlite3 warm.db "select json from results where job_id = '$low'")
-python3 - "$json" <<'PY' || fail "the low-rate result does not show the warm start"
+python3 - "$json" "$high" <<'PY' || fail "the low-rate result does not show the warm start"
 import json, sys
 r = json.loads(sys.argv[1])
-assert r["job"]["init"]["from_file"].endswith(".xyz"), r["job"]["init"]
+assert r["notes"]["warm_start"] == sys.argv[2], r["notes"]
+assert r["job"]["init"]["from_file"] == "", r["job"]["init"]
 # strain accumulates from the source's final state (strain 1): this job's own
 # budget is 1 more
 assert r["strain"] > 1.9, r["strain"]

@@ -2,13 +2,18 @@
 // version in WAL mode; a file written at version 1 opens, migrates to the
 // current version with its data intact and the new columns backfilled from
 // the stored result JSON; a version-3 file gains the sweep's warm-start flag
-// (off for its sweeps); a file from a newer binary is refused.
+// (off for its sweeps); a version-5 file gains warm-start and retry columns
+// filled from its event text; a file from a newer binary is refused.
 #include <catch2/catch.hpp>
 
 #include "scheduler/job_identity.h"
 #include "scheduler/sqlite_db.h"
 #include "scheduler/sqlite_schema.h"
+#include "scheduler/warm_start_dispatch.h"
 #include "test_store_fixture.h"
+
+#include <algorithm>
+#include <tuple>
 
 using nlohmann::json;
 using namespace rheo;
@@ -131,6 +136,87 @@ TEST_CASE("a version-3 file migrates to 4: its sweeps are cold, and warm start i
   s.set_warm_start("new", false);
   CHECK_FALSE(s.warm_start("new"));
   CHECK_THROWS_WITH(s.warm_start("none"), Catch::Contains("no sweep named \"none\""));
+}
+
+TEST_CASE("a version-5 file migrates to 6: warm starts and retries recorded as events become columns",
+          "[store][schema]") {
+  TempDir dir;
+  const std::string path = dir.file("v5.db");
+  const JobIdentity top = job_identity(small_job(0.80, 1e-2));
+  const JobIdentity warm = job_identity(small_job(0.80, 1e-3));
+  const JobIdentity retried = job_identity(small_job(0.78, 1e-2));
+  const JobIdentity plain = job_identity(small_job(0.78, 1e-3));
+  const std::string legacy = "/data/old.db.warm/" + warm.id + ".xyz";
+  const std::string retry_text =
+      "unstable at attempt 2 (overlap: max overlap 0.61 R_small at particle 17 (limit 0.5) at strain 16); retried "
+      "once with dt halved from the checkpoint at strain 8";
+  {
+    // As a version-5 scheduler left it: a warm-started job queued again
+    // after its worker was lost, a retried job, and the events that were
+    // then the only record of both.
+    Db db(path);
+    migrate(db, 5);
+    REQUIRE(db.user_version() == 5);
+    db.exec("INSERT INTO sweeps (name, created, warm_start) VALUES ('ws', 1.0, 1)");
+    auto job = db.prepare("INSERT INTO jobs (id, sweep_id, phi, rate, spec, state, attempt, created, updated) "
+                          "VALUES (?, 1, ?, ?, ?, ?, ?, 1.0, 2.0)");
+    for (const auto& [id, state, attempt] : {std::tuple{&top, "done", 1}, std::tuple{&warm, "queued", 1},
+                                             std::tuple{&retried, "queued", 2}, std::tuple{&plain, "queued", 0}}) {
+      job.reset();
+      job.bind(1, id->id).bind(2, id->full.at("phi").get<double>()).bind(3, id->full.at("rate").get<double>());
+      job.bind(4, id->full.dump()).bind(5, state).bind(6, attempt).run();
+      db.prepare("INSERT INTO sweep_jobs (sweep_id, job_id) VALUES (1, ?)").bind(1, id->id).run();
+    }
+    auto ev = db.prepare("INSERT INTO events (time, job_id, kind, text) VALUES (?, ?, ?, ?)");
+    const auto event = [&](double t, const std::string& job_id, const std::string& kind, const std::string& text) {
+      ev.reset();
+      ev.bind(1, t);
+      if (job_id.empty()) ev.bind_null(2);
+      else ev.bind(2, job_id);
+      ev.bind(3, kind).bind(4, text).run();
+    };
+    event(1.0, "", "warm-start", "sweep ws: warm start on");  // store-wide, not a job's start
+    event(2.0, warm.id, "warm-start", "from " + top.id + " via " + legacy);
+    event(3.0, retried.id, "retry-halve-dt", retry_text);
+    event(4.0, plain.id, "warm-start-skipped", "cold start: no checkpoint");
+    CHECK_THROWS_AS(db.prepare("SELECT retry_attempt FROM jobs"), StoreError);
+  }
+  ManualClock clock(10.0);
+  Store s(path, &clock);
+  {
+    Db db(path);
+    CHECK(db.user_version() == kSchemaVersion);
+    auto q = db.prepare("SELECT count(*) FROM jobs");
+    REQUIRE(q.step());
+    CHECK(q.int64(0) == 4);  // nothing lost
+  }
+  // The warm start, from its event: the source, and the file the older
+  // scheduler wrote (the job's checkpoints name it, so it goes on with it).
+  const auto w = s.warm_start_of(warm.id);
+  REQUIRE(w);
+  CHECK(w->source_id == top.id);
+  CHECK(w->legacy_path == legacy);
+  CHECK_FALSE(w->xyz);
+  CHECK_FALSE(s.warm_start_of(top.id));
+  CHECK_FALSE(s.warm_start_of(plain.id));
+  // The retry, from its event: the attempt that blew up and the note.
+  const auto r = s.retry_of(retried.id);
+  REQUIRE(r);
+  CHECK(r->unstable_attempt == 2);
+  CHECK(r->text == retry_text);
+  CHECK_FALSE(s.retry_of(warm.id));
+  CHECK_FALSE(s.retry_of(plain.id));
+  // The warm-started job's start is fixed: it is not held back again, and it
+  // goes out with the older scheduler's file as before.
+  std::vector<std::string> leased;
+  while (const auto l = s.lease_next("w", 30.0, [&s](const QueuedJob& q) { return warm_start::held_back(s, q); })) {
+    leased.push_back(l->job_id);
+    if (l->job_id != warm.id) continue;
+    const auto start = warm_start::start_for(s, *l, l->spec);
+    CHECK(start.spec.at("init").at("from_file") == legacy);
+    CHECK_FALSE(start.configuration);
+  }
+  CHECK(std::count(leased.begin(), leased.end(), warm.id) == 1);
 }
 
 TEST_CASE("migrating twice is a no-op, and a newer file is refused", "[store][schema]") {

@@ -104,12 +104,3 @@ TEST_CASE("a chain runs from high to low rate: a job waits while a higher-rate j
   const std::vector<StoredJob> failed = {done("a", 0.80, 1e-2, Status::unstable)};
   CHECK_FALSE(rheo::warm_start::waits_for_source(job_at(0.80, 1e-3), failed));
 }
-
-TEST_CASE("the warm-started job differs from the submitted one only in init.from_file") {
-  JobSpec j = job_at(0.80, 1e-3);
-  JobSpec w = rheo::warm_start::with_initial_state(j, "/tmp/state.xyz");
-  CHECK(w.init.from_file == "/tmp/state.xyz");
-  CHECK(w.phi == j.phi);
-  CHECK(w.rate == j.rate);
-  CHECK(w.seed == j.seed);
-}

@@ -7,12 +7,13 @@
 // anything is queued something is leased: no deadlock.
 #include <catch2/catch.hpp>
 
-#include <filesystem>
+#include <sstream>
 
 #include "common/job_json.h"
 #include "scheduler/warm_start_dispatch.h"
 #include "test_store_fixture.h"
 #include "warm_start_fixture.h"
+#include "worker/io/xyz.h"
 #include "worker/run/job_runner.h"
 
 using nlohmann::json;
@@ -107,8 +108,10 @@ TEST_CASE("a higher-rate job that failed or was cancelled holds nobody back, wit
     REQUIRE(low);
     CHECK(rate_of(low) == 1e-3);
     // pick_source skips a failed job: the spec goes out unchanged, cold.
-    CHECK(warm_start::warm_start_spec(s, *low, low->spec, dir.file("warm")) == low->spec);
-    CHECK(s.job_events(low->job_id, warm_start::kWarmStartEvent).empty());
+    const auto start = warm_start::start_for(s, *low, low->spec);
+    CHECK(start.spec == low->spec);
+    CHECK_FALSE(start.configuration);
+    CHECK(s.job_events(low->job_id, "warm-start").empty());
   }
   SECTION("cancelled: the higher rate belongs to another sweep") {
     // The warm sweep is older, so its job is first in the queue, yet it
@@ -170,14 +173,16 @@ TEST_CASE("a job whose start is already fixed does not wait again", "[warm_start
   s.submit("ws", {small_job(0.80, 1e-3), small_job(0.80, 1e-2)}, true);
   const auto top = lease(s);
   REQUIRE(top);
-  finish(s, *top);
+  const std::string final_state = "64\n(the rest of an XYZ file)\n";
+  REQUIRE(s.complete(top->job_id, top->attempt, result_for(top->spec, 2e-4, Status::converged), nullptr, &final_state));
   auto low = lease(s);
   REQUIRE(low);
   SECTION("it has a checkpoint of its own") {
     REQUIRE(s.store_checkpoint(low->job_id, low->attempt, 0.5, Blob{1, 2, 3}));
   }
   SECTION("its warm start is recorded") {
-    s.log_event(low->job_id, warm_start::kWarmStartEvent, "from " + top->job_id + " via /tmp/x.xyz");
+    REQUIRE(s.record_warm_start(low->job_id, low->attempt, top->job_id));
+    CHECK(s.warm_start_of(low->job_id)->xyz == final_state);
   }
   REQUIRE(s.release(low->job_id, low->attempt, "worker stopping"));
   // Its source runs again (extended to a tighter error): the low job resumes
@@ -199,25 +204,26 @@ TEST_CASE("after waiting, a job starts from its source's final state (real runs)
   const auto top = lease(s);
   REQUIRE(top);
   CHECK_FALSE(lease(s));
-  Blob final_state;
+  std::string final_state;
   RunHooks hooks;
-  hooks.on_checkpoint = [&](const Blob& b, const Progress&) { final_state = b; };
+  hooks.on_final_state = [&](const Configuration& c) {
+    std::ostringstream out;
+    io::write_xyz(out, c);
+    final_state = out.str();
+  };
   const Result r = run_job(job_from_json(top->spec), hooks);
   REQUIRE(r.status == Status::budget_exhausted);
-  REQUIRE(s.complete(top->job_id, top->attempt, result_to_json(r).dump(), &final_state));
+  REQUIRE(s.complete(top->job_id, top->attempt, result_to_json(r).dump(), nullptr, &final_state));
 
   const auto low = lease(s);
   REQUIRE(low);
   REQUIRE(low->warm_start);
-  const json spec = warm_start::warm_start_spec(s, *low, low->spec, dir.file("warm"));
-  const auto events = s.job_events(low->job_id, warm_start::kWarmStartEvent);
+  const auto start = warm_start::start_for(s, *low, low->spec);
+  const auto events = s.job_events(low->job_id, "warm-start");
   REQUIRE(events.size() == 1);
-  CHECK(events[0].text.rfind("from " + top->job_id + " via ", 0) == 0);
-  CHECK(std::filesystem::exists(spec.at("init").at("from_file").get<std::string>()));
-}
-
-TEST_CASE("the default hand-over directory is absolute, next to the store file", "[warm_start]") {
-  const std::string d = warm_start::default_state_dir("sweep.db");
-  CHECK(std::filesystem::path(d).is_absolute());
-  CHECK(std::filesystem::path(d).filename() == "sweep.db.warm");
+  CHECK(events[0].text == "from " + top->job_id);
+  CHECK(start.source_id == top->job_id);
+  REQUIRE(start.configuration);
+  CHECK(*start.configuration == final_state);
+  CHECK(start.spec.at("init").at("from_file") == "");  // nothing on a filesystem
 }

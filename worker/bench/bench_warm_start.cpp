@@ -2,7 +2,8 @@
 // (docs/performance.md "## Warm start"). For each phi, the rates run from high
 // to low; a cold job starts from a random preparation, a warm job from the
 // final state of the job at the next higher rate (scheduler/warm_start.h
-// picks it, scheduler/warm_start_state.h hands it over as init.from_file).
+// picks it; the final state goes over as the extended XYZ text a worker sends
+// with its result and the next job's worker reads, docs/protocol.md).
 // Reported per job: strain integrated by this job (steps * rate * dt), the
 // transient strain (end of the MSER transient minus the start), wall time,
 // and sigma, p, z with errors; at the end the totals and whether warm and
@@ -22,8 +23,8 @@
 #include <vector>
 
 #include "scheduler/warm_start.h"
-#include "scheduler/warm_start_state.h"
 #include "worker/bench/bench_args.h"
+#include "worker/io/xyz.h"
 #include "worker/run/job_runner.h"
 
 namespace {
@@ -32,15 +33,19 @@ using rheo::bench::parse_list;
 
 struct Outcome {
   rheo::Result r;
-  rheo::Blob final_state;
+  std::string final_state;  // extended XYZ, as the result message carries it
   double own_strain = 0, transient = 0, start_strain = 0;
 };
 
-Outcome run(const rheo::JobSpec& job, double start_strain) {
+Outcome run(const rheo::JobSpec& job, double start_strain, const rheo::Configuration* start = nullptr) {
   Outcome o;
   rheo::RunHooks hooks;
-  hooks.on_checkpoint = [&](const rheo::Blob& b, const rheo::Progress&) { o.final_state = b; };
-  o.r = rheo::run_job(job, hooks);
+  hooks.on_final_state = [&](const rheo::Configuration& c) {
+    std::ostringstream out;
+    rheo::io::write_xyz(out, c);
+    o.final_state = out.str();
+  };
+  o.r = rheo::run_job(job, hooks, nullptr, start);
   o.start_strain = start_strain;
   o.own_strain = static_cast<double>(o.r.steps) * job.rate * job.numerics.dt;
   o.transient = o.r.steady_state_strain - start_strain;
@@ -62,7 +67,6 @@ int main(int argc, char** argv) {
   std::string phis_text = "0.78,0.80", rates_text = "1e-2,3e-3,1e-3";
   int n = 250, seeds = 1;
   double rel_error = 0.02, strain_max = 40.0, warm_transient_min = -1.0;
-  std::string tmp_dir = "/tmp";
   app.add_option("--phis", phis_text);
   app.add_option("--rates", rates_text, "any order; chains run high to low");
   app.add_option("--n", n);
@@ -71,7 +75,6 @@ int main(int argc, char** argv) {
   app.add_option("--strain-max", strain_max);
   app.add_option("--warm-transient-min", warm_transient_min,
                  "run.strain_transient_min of warm jobs (< 0: the job default, as cold)");
-  app.add_option("--tmp-dir", tmp_dir, "where the hand-over XYZ files go");
   CLI11_PARSE(app, argc, argv);
   std::vector<double> rates = parse_list(rates_text);
   std::sort(rates.rbegin(), rates.rend());
@@ -83,7 +86,7 @@ int main(int argc, char** argv) {
   for (double phi : parse_list(phis_text))
   for (int seed = 1; seed <= seeds; ++seed) {
     std::vector<rheo::warm_start::StoredJob> done;  // the warm chain's finished jobs, as the store would hold them
-    std::vector<rheo::Blob> states;
+    std::vector<std::string> states;
     for (double rate : rates) {
       rheo::JobSpec job;
       job.phi = phi;
@@ -96,21 +99,17 @@ int main(int argc, char** argv) {
       const Outcome cold = run(job, 0.0);
 
       Outcome warm;
-      rheo::JobSpec ran = job;  // the spec the warm chain's job ran with (its checkpoint's identity)
+      rheo::JobSpec ran = job;  // the spec the warm chain's job ran with
       const auto src = rheo::warm_start::pick_source(job, done);
       if (!src) {
         warm = cold;  // the top of the chain starts cold either way
       } else {
-        const rheo::JobSpec& sj = done[*src].job;
-        const rheo::Configuration c = rheo::warm_start::final_configuration(sj, states[*src]);
-        const std::string path = tmp_dir + "/warm_" + std::to_string(phi) + "_" + std::to_string(rate) + "_" +
-                                 std::to_string(seed) + ".xyz";
-        rheo::warm_start::write_initial_state(path, c);
-        rheo::JobSpec wj = rheo::warm_start::with_initial_state(job, path);
+        std::istringstream in(states[*src]);
+        const rheo::Configuration c = rheo::io::read_xyz(in, "final state");
+        rheo::JobSpec wj = job;
         if (warm_transient_min >= 0) wj.run.strain_transient_min = warm_transient_min;
-        warm = run(wj, c.strain);
+        warm = run(wj, c.strain, &c);
         ran = wj;
-        std::remove(path.c_str());
       }
       rheo::warm_start::StoredJob s;
       s.job_id = std::to_string(rate);

@@ -29,12 +29,13 @@ msg::Progress to_message(const Progress& p) {
   return m;
 }
 
-JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
+JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume,
+                     std::optional<Configuration> start, double checkpoint_interval_s,
                      double progress_interval_s, int wake_fd, int threads,
                      std::function<void(const Configuration&)> on_snapshot)
     : wake_fd_(wake_fd), threads_(threads) {
   thread_ = std::thread([this, executor = std::move(executor), spec = std::move(spec), resume = std::move(resume),
-                         checkpoint_interval_s, progress_interval_s, on_snapshot = std::move(on_snapshot)] {
+                         start = std::move(start), checkpoint_interval_s, progress_interval_s, on_snapshot = std::move(on_snapshot)] {
     RunHooks hooks;
     hooks.on_progress = [this](const Progress& p) { post_progress(p); };
     hooks.progress_interval_s = progress_interval_s;
@@ -44,8 +45,9 @@ JobThread::JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> res
     hooks.on_snapshot = on_snapshot;
     hooks.threads = [this] { return threads_.load(); };
     Finished f;
+    hooks.on_final_state = [&f](const Configuration& c) { f.final_state = c; };
     try {
-      f.result = executor(spec, hooks, resume ? &*resume : nullptr);
+      f.result = executor(spec, hooks, resume ? &*resume : nullptr, start ? &*start : nullptr);
     } catch (const std::exception& e) {
       f.error = e.what();
     } catch (...) {

@@ -21,6 +21,7 @@ class JobThread {
   struct Finished {
     std::optional<Result> result;  // unset when the runner threw
     std::string error;             // what it threw
+    std::optional<Configuration> final_state;  // RunHooks::on_final_state, when the runner gave one
   };
   struct Posted {
     std::optional<msg::Progress> progress;                    // latest only
@@ -33,8 +34,10 @@ class JobThread {
   // `threads`: the engine threads the job starts with (set_threads changes
   // them while it runs; the runner picks the value up between stretches).
   // `on_snapshot` (optional) receives the job's snapshot configuration
-  // (RunHooks::on_snapshot).
-  JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, double checkpoint_interval_s,
+  // (RunHooks::on_snapshot). `start`: a warm start's configuration (a fresh
+  // start only, run_job's `start`).
+  JobThread(JobExecutor executor, JobSpec spec, std::optional<Blob> resume, std::optional<Configuration> start,
+            double checkpoint_interval_s,
             double progress_interval_s, int wake_fd = -1, int threads = 1,
             std::function<void(const Configuration&)> on_snapshot = {});
   ~JobThread();  // asks the runner to stop and waits

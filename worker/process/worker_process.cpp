@@ -24,6 +24,7 @@
 #include "worker/process/curve_keys.h"
 #include "worker/process/job_thread.h"
 #include "worker/process/wire.h"
+#include "worker/io/xyz.h"
 #include "worker/run/microstructure.h"
 #include "worker/engine/simd_path.h"
 
@@ -231,11 +232,39 @@ class Session {
     current_ = j.ref;
     discard_ = false;
     progress_.reset();
+    std::optional<Configuration> start;
+    if (j.warm_start) {
+      // Checked on receipt: a start that does not fit the job fails it now,
+      // with the field named, instead of coming back as an invalid result.
+      try {
+        start = warm_start_configuration(j);
+      } catch (const std::exception& e) {
+        const std::string why = std::string("job.warm_start.configuration: ") + e.what();
+        spdlog::warn("worker {}: job {} attempt {}: {}", worker_id_, j.ref.job_id, j.ref.attempt, log_escape(why));
+        enqueue(msg::encode(msg::Failed{j.ref, why.substr(0, 4000)}), j.ref, P::kFailed);
+        return;
+      }
+    }
     spdlog::info("worker {}: job {} attempt {} (phi {}, rate {}){}{}", worker_id_, j.ref.job_id, j.ref.attempt,
-                 j.spec.phi, j.spec.rate, blob ? ", resuming from checkpoint" : "",
+                 j.spec.phi, j.spec.rate,
+                 blob ? ", resuming from checkpoint"
+                      : (j.warm_start ? ", warm start from job " + log_escape(j.warm_start->source) : ""),
                  j.note.empty() ? "" : ", " + log_escape(j.note));
-    job_ = std::make_unique<JobThread>(exec_, j.spec, blob, opt_.checkpoint_interval_s, opt_.progress_interval_s,
-                                       wake_fd_, opt_.threads, snapshot_writer(j.ref.job_id));
+    job_ = std::make_unique<JobThread>(exec_, j.spec, blob, std::move(start), opt_.checkpoint_interval_s,
+                                       opt_.progress_interval_s, wake_fd_, opt_.threads,
+                                       snapshot_writer(j.ref.job_id));
+  }
+
+  // The configuration a warm-started job begins from: the XYZ text of the
+  // message, which must hold the job's N particles in a box of positive
+  // side. Throws with a one-line reason.
+  static Configuration warm_start_configuration(const msg::Job& j) {
+    std::istringstream in(j.warm_start->configuration);
+    Configuration c = io::read_xyz(in, "<warm start from " + j.warm_start->source + ">");
+    if (c.size() != j.spec.n)
+      throw std::runtime_error(std::to_string(c.size()) + " particles, the job has n = " + std::to_string(j.spec.n));
+    if (!(c.L > 0.0)) throw std::runtime_error("box side must be > 0");
+    return c;
   }
 
   // With --snapshot-dir, a job's snapshot goes to DIR/JOB_ID.snapshot.* (the
@@ -308,13 +337,30 @@ class Session {
       enqueue(msg::encode(msg::Released{ref}), ref, P::kReleased);
     } else {
       try {
-        msg::ResultMsg m{ref, result_to_json(*f.result)};
+        msg::ResultMsg m{ref, result_to_json(*f.result), final_state_text(f)};
         enqueue(msg::encode(m), ref, P::kResult, /*spool=*/true);
       } catch (const std::exception& e) {
         enqueue(msg::encode(msg::Failed{ref, std::string("worker: result not representable: ") + e.what()}), ref,
                 P::kFailed);
       }
     }
+  }
+
+  // The final state as the result carries it (extended XYZ), or "" when the
+  // runner gave none or it would not fit the message bound with the result
+  // (the chain's next job then starts cold; logged).
+  std::string final_state_text(const JobThread::Finished& f) const {
+    if (!f.final_state) return {};
+    std::ostringstream out;
+    io::write_xyz(out, *f.final_state);
+    std::string text = out.str();
+    if (text.size() > P::kMaxConfigurationBytes) {
+      spdlog::warn("worker {}: final state of {} bytes left out of the result (bound {}): a warm start from this "
+                   "job is not possible",
+                   worker_id_, text.size(), P::kMaxConfigurationBytes);
+      return {};
+    }
+    return text;
   }
 
   void enqueue_checkpoint(msg::Envelope e, const msg::JobRef& ref) {

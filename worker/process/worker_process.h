@@ -58,8 +58,8 @@ struct WorkerOptions {
 };
 constexpr int kMaxEngineThreads = 1024;  // as engine::Simulation::kMaxThreads
 
-// The job runner, a seam for tests; run_job by default.
-using JobExecutor = std::function<Result(const JobSpec&, const RunHooks&, const Blob*)>;
+// The job runner, a seam for tests; run_job by default (resume, warm start).
+using JobExecutor = std::function<Result(const JobSpec&, const RunHooks&, const Blob*, const Configuration*)>;
 
 // Runs until stop (then hands back a running job), idle exit or max_jobs.
 // Returns the process exit code: 0 on a clean exit, 1 when the scheduler

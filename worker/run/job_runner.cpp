@@ -110,10 +110,10 @@ class Runner {
     sampling_ = !job.observables.empty();
   }
 
-  Result run(const Blob* resume) {
+  Result run(const Blob* resume, const Configuration* start) {
     start_ = Clock::now();
     progress(Phase::preparing, true);
-    if (!start_state(resume)) return finish_invalid();
+    if (!start_state(resume, start)) return finish_invalid();
     schedule();
     remember_good_state();
     loop_start_ = last_progress_ = last_checkpoint_ = Clock::now();
@@ -163,11 +163,13 @@ class Runner {
     session_steps_ = counters_.steps - loop_steps0_;
     if (status != Status::unstable && reason.empty() && hooks_.on_checkpoint)
       hooks_.on_checkpoint(checkpoint_now(), current_progress());  // the final state, for extending
+    if (status != Status::unstable && reason.empty() && hooks_.on_final_state)
+      hooks_.on_final_state(sim_->configuration());  // the state a warm start of the chain begins from
     return finish(status, reason);
   }
 
  private:
-  bool start_state(const Blob* resume) {
+  bool start_state(const Blob* resume, const Configuration* start) {
     try {
       if (resume) {
         RunnerCheckpoint c = decode_checkpoint(job_, *resume);
@@ -179,7 +181,9 @@ class Runner {
         micro_bytes_ = std::move(c.micro);
         if (counters_.dt != job_.numerics.dt) continue_at_job_dt();
       } else {
-        if (!job_.init.from_file.empty())
+        if (start)
+          sim_.emplace(Simulation::from_configuration(job_, *start));
+        else if (!job_.init.from_file.empty())
           sim_.emplace(Simulation::from_configuration(job_, io::read_xyz_file(job_.init.from_file)));
         else
           sim_.emplace(Simulation::prepare(job_));
@@ -489,9 +493,9 @@ class Runner {
 
 }  // namespace
 
-Result run_job(const JobSpec& job, const RunHooks& hooks, const Blob* resume) {
+Result run_job(const JobSpec& job, const RunHooks& hooks, const Blob* resume, const Configuration* start) {
   Runner runner(job, hooks);
-  return runner.run(resume);
+  return runner.run(resume, start);
 }
 
 }  // namespace rheo

@@ -48,6 +48,11 @@ struct RunHooks {
   // Engine threads, asked before every stretch of steps (so a caller can
   // give a running job more cores; the bits do not depend on it). Unset: 1.
   std::function<int()> threads;
+  // At the end of a job that ended converged or budget_exhausted (not
+  // interrupted): its final configuration, positions, radii, velocities,
+  // spins and strain, which the next job of a warm-start chain starts from
+  // (docs/protocol.md `result.final_state`).
+  std::function<void(const Configuration&)> on_final_state;
 };
 // on_checkpoint also receives the final state when a job ends converged or
 // budget_exhausted, so that it can be extended later (resume it with a job
@@ -62,6 +67,11 @@ struct RunHooks {
 // reason. Never throws for physics trouble: blow-up gives status unstable
 // with the quantity, the strain, and the last good state passed to
 // on_checkpoint (with that state's progress: its strain and steps).
-Result run_job(const JobSpec& job, const RunHooks& hooks = {}, const Blob* resume = nullptr);
+// `start`, for a fresh start only (no `resume`), is the configuration to
+// begin from instead of init.from_file or a random preparation (a warm
+// start, docs/store.md); contact histories begin at zero. One that does not
+// fit the job (another N, a bad box) gives status invalid with the reason.
+Result run_job(const JobSpec& job, const RunHooks& hooks = {}, const Blob* resume = nullptr,
+               const Configuration* start = nullptr);
 
 }  // namespace rheo
