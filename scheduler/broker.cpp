@@ -455,11 +455,10 @@ void Broker::dispatch() {
       spec = halved_dt_spec(spec);
       job.note = "retry with dt halved after an unstable run";
     }
-    std::optional<warm_start::Start> start;
-    if (lease->warm_start) {
-      start = warm_start::start_for(store_, *lease, spec);
-      spec = start->spec;
-    }
+    // Warm start (scheduler/warm_start_dispatch.h): a start chosen now or
+    // at an earlier lease.
+    const warm_start::Start start = warm_start::start_for(store_, *lease, spec);
+    spec = start.spec;
     try {
       job.spec = job_from_json(spec);
     } catch (const JobError& e) {
@@ -482,8 +481,7 @@ void Broker::dispatch() {
     }
     // A warm start's configuration goes with a lease that has no checkpoint
     // to resume from: the first one, and any after its checkpoint was lost.
-    if (start && start->configuration && !lease->checkpoint)
-      job.warm_start = msg::WarmStart{start->source_id, *start->configuration};
+    if (start.configuration && !lease->checkpoint) job.warm_start = msg::WarmStart{start.source_id, *start.configuration};
     // The lease belongs to this connection (and key); the token lets the
     // same worker reclaim it from a new connection.
     job.ref.token = msg::new_lease_token();

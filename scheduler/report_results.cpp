@@ -118,8 +118,9 @@ Dataset load_result_files(const std::vector<std::string>& paths) {
       Point p;
       try {
         // A file the report wrote is data/JOB_ID.json: that name is the
-        // store's id. A warm-started job's echoed spec names its start file,
-        // so the id computed from the echo would differ from the stored one.
+        // store's id. A job warm-started by an older scheduler echoes a spec
+        // naming its start file, so the id computed from the echo would
+        // differ from the stored one.
         const std::string stem = file.stem().string();
         const bool named_by_id = texts.size() == 1 && stem.size() == 64 &&
                                  stem.find_first_not_of("0123456789abcdef") == std::string::npos;

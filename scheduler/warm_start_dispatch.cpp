@@ -52,7 +52,8 @@ Start start_for(Store& store, const Lease& lease, nlohmann::json spec) {
   if (!job.init.from_file.empty()) return {std::move(spec), {}, {}};  // the user chose the start
 
   if (const auto r = store.warm_start_of(lease.job_id)) return recorded(*r, std::move(spec));
-  if (lease.checkpoint) return {std::move(spec), {}, {}};  // started cold earlier: stay cold
+  // Started cold earlier (stay cold), or no sweep of it asks for warm starts.
+  if (lease.checkpoint || !lease.warm_start) return {std::move(spec), {}, {}};
 
   ResultFilter filter;
   filter.phi = job.phi;

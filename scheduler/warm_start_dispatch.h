@@ -7,8 +7,10 @@
 //    queued job of a warm-start sweep waits while a higher-rate job of its
 //    chain is queued or running (waits_for_source). The top of every chain
 //    never waits, so while anything is queued something can be leased.
-// The broker calls start_for() for every lease of a sweep that asked for
-// warm starts, with the spec it is about to send. The start travels as data:
+// The broker calls start_for() for every lease, with the spec it is about to
+// send; only jobs of sweeps that ask for warm starts get a new one, and a job
+// keeps a start it had (also after its sweeps stopped asking). The start
+// travels as data:
 // the source's final state is the XYZ text its worker sent with the result
 // (Store::final_state), copied on the job at its first lease
 // (Store::record_warm_start) and sent in the job message's `warm_start`

@@ -23,9 +23,12 @@ docs/protocol.md ("What the scheduler promises"):
   6. hello with an unsupported version is answered with the versions the
      scheduler speaks; ready before hello is answered too.
 Part B: a Python scheduler against a real `rheosweep-worker`: every message
-the worker sends (hello, ready, heartbeat, checkpoint, result, released)
-validates against schemas/messages.schema.json and carries the lease token;
-a nack of its hello makes it exit with code 3.
+the worker sends (hello, ready, heartbeat, checkpoint, result, released,
+failed) validates against schemas/messages.schema.json and carries the lease
+token; a result carries the job's final state; a job with a warm_start runs
+from that configuration, and one whose configuration does not fit the job is
+failed on receipt with the field named; a nack of its hello makes it exit
+with code 3.
 Every message either side receives, on every socket, is validated against
 the schema as it arrives.
 """
@@ -397,10 +400,50 @@ try:
             check(body.get("lease_token") == token, f"worker {command} echoes the lease token")
             to_worker(ident, "ack", {"job_id": "cxxjob2", "attempt": 1, "of": command})
             if command == "result":
-                result_seen = True
+                result_seen = body
                 p.send_signal(signal.SIGTERM)
     p.wait(20)
     check(result_seen, "B. the C++ worker delivered its result")
+    final_state = (result_seen or {}).get("final_state", "")
+    check(final_state.split("\n", 1)[0] == "64", "B. its result carries the final state, extended XYZ of 64 particles")
+
+    # Warm starts from that final state: a good one runs from it (its strain
+    # begins at the source's), one of another N is failed on receipt, naming
+    # the field.
+    p = spawn("cxx4")
+    lines = final_state.split("\n")
+    bad_state = "\n".join(["3", lines[1]] + lines[2:5]) + "\n" if len(lines) > 5 else "x"  # three of its particles
+    jobs = [("warmgood", final_state), ("warmbad", bad_state)]
+    answers = {}
+    deadline = time.time() + 60
+    while time.time() < deadline and p.poll() is None and len(answers) < 2:
+        msg = from_worker(0.5)
+        if msg is None:
+            continue
+        ident, command, body, blob = msg
+        to_worker(ident, "heartbeat", {})
+        if command == "ready" and jobs:
+            job_id, state = jobs.pop(0)
+            to_worker(ident, "job", {"job_id": job_id, "attempt": 1, "lease_token": token, "spec": short,
+                                     "has_checkpoint": False, "lease_s": 30,
+                                     "warm_start": {"source": "cxxjob2", "configuration": state}})
+        if command in ("checkpoint", "result", "failed"):
+            to_worker(ident, "ack", {"job_id": body["job_id"], "attempt": 1, "of": command})
+            if command != "checkpoint":
+                answers[body["job_id"]] = (command, body)
+    p.send_signal(signal.SIGTERM)
+    p.wait(20)
+    while from_worker(0.3) is not None:  # what it sent before exiting: not for the next worker
+        pass
+    good = answers.get("warmgood", ("", {}))
+    src_strain = result_seen["result"]["strain"] if result_seen else 0
+    check(good[0] == "result" and good[1]["result"]["strain"] > src_strain + 1.9,
+          f"B. a warm-started job runs from the configuration it was sent: {good[0]}, "
+          f"strain {good[1].get('result', {}).get('strain')} after {src_strain}")
+    bad = answers.get("warmbad", ("", {}))
+    check(bad[0] == "failed" and bad[1]["reason"].startswith("job.warm_start.configuration: ") and
+          "the job has n = 64" in bad[1]["reason"],
+          f"B. a warm start that does not fit the job is failed on receipt with the field named: {bad}")
 
     # A scheduler of another protocol version.
     p = spawn("cxx3")
@@ -416,7 +459,7 @@ try:
     check(p.returncode == 3, f"B. the worker exits 3 on a version refusal (rc {p.returncode})")
     log3 = open(os.path.join(tmp, "cxx3.log"), "rb").read()
     check(b"protocol version" in log3 and b"speaks 7" in log3, "B. and logs the versions the scheduler speaks")
-    for command in ("hello", "ready", "heartbeat", "checkpoint", "result", "released"):
+    for command in ("hello", "ready", "heartbeat", "checkpoint", "result", "released", "failed"):
         check(seen.get("worker:" + command, 0) > 0, f"B. the worker's {command} was seen and validated")
     for command in ("job", "ack", "nack", "cancel", "heartbeat"):
         check(seen.get("scheduler:" + command, 0) > 0, f"A. the scheduler's {command} was seen and validated")

@@ -241,6 +241,7 @@ TEST_CASE("released migration steps are never edited", "[store][schema]") {
       "79c47254f222bc0a5d59f631b8f911765709483b6762867643b8c8c8f1bf7aad",  // v3
       "5a721db0fc7f441ab48ffb84bf401fcf3380b627b591b4141e01e04dbd14273c",  // v4
       "24012f16d6a4fc1e193e72dc17bb82a57b18a7b6b7a5bb99a5578ee18286d944",  // v5
+      "add6fd8f095aec199ef966902c70e50e04a699c25c3e5cabae1fd9a3ff26b720",  // v6
   };
   REQUIRE(migrations().size() >= released.size());
   for (std::size_t k = 0; k < released.size(); ++k) {

@@ -48,7 +48,7 @@ rheo::Result run_and_complete(rheo::Store& store, const rheo::Lease& lease, cons
 TEST_CASE("the next job of a phi chain starts from the previous job's final state") {
   rheo::test::TempDir dir;
   rheo::Store store((dir.path / "s.db").string());
-  store.submit("ws", {small_job(1e-2), small_job(1e-3)});
+  store.submit("ws", {small_job(1e-2), small_job(1e-3)}, /*warm_start=*/true);
 
   auto first = store.lease_next("w1", 60.0);  // higher rate first (store queue order)
   REQUIRE(first);
@@ -105,7 +105,7 @@ TEST_CASE("a job whose spec names its own initial state, or that has no neighbou
 TEST_CASE("a source finished without a final state (an older worker) is no source: the job starts cold") {
   rheo::test::TempDir dir;
   rheo::Store store((dir.path / "s.db").string());
-  store.submit("ws", {small_job(1e-2), small_job(1e-3)});
+  store.submit("ws", {small_job(1e-2), small_job(1e-3)}, /*warm_start=*/true);
   auto first = store.lease_next("w1", 60.0);
   REQUIRE(first);
   REQUIRE(store.complete(first->job_id, first->attempt,
