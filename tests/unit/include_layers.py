@@ -41,12 +41,6 @@ LAYERS = {
 # (including file, included folder): edges that break the layering today, each
 # with the reason it is still there.
 EXCEPTIONS = {
-    # scheduler/warm_start_state.h builds the warm start's initial state with
-    # engine code; it is on its way out of the scheduler.
-    ("scheduler/warm_start_state.h", "worker/geometry"),
-    ("scheduler/warm_start_state.h", "worker/engine"),
-    ("scheduler/warm_start_state.h", "worker/io"),
-    ("scheduler/warm_start_state.h", "worker/run"),
     # scheduler/lease_checks.cpp checks a checkpoint blob with the runner's own
     # decoder, so that the broker accepts exactly what a worker can resume; the
     # format lives in worker/run/runner_checkpoint.h until it moves below both.
