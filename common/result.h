@@ -47,6 +47,10 @@ struct Result {
   double wall_s = 0.0;
   double particle_steps_per_s = 0.0;
   bool target_met = false;        // rel. stderr of sigma <= job.run.rel_error
+  // Two-sided coverage of mean +- stderr for every estimate (docs/result.md):
+  // 0.6827 (that of +-1 sd of a Gaussian) from batch means with a Student-t
+  // quantile; 0 when there are no estimates, or in results of older binaries.
+  double stderr_confidence = 0.0;
   std::map<std::string, Estimate> observables;
   std::map<std::string, Function1D> functions;
   // Flags and small facts that are not estimates (e.g. "xi_v_box_bounded").

@@ -34,6 +34,7 @@ json result_to_json(const Result& r) {
   j["wall_s"] = finite(r.wall_s, "wall_s");
   j["particle_steps_per_s"] = finite(r.particle_steps_per_s, "particle_steps_per_s");
   j["target_met"] = r.target_met;
+  if (r.stderr_confidence > 0.0) j["stderr_confidence"] = finite(r.stderr_confidence, "stderr_confidence");
   json obs = json::object();
   for (const auto& [name, e] : r.observables)
     obs[name] = {{"mean", finite(e.mean, name + ".mean")},
@@ -69,6 +70,7 @@ Result result_from_json(const json& j) {
     r.wall_s = j.at("wall_s").get<double>();
     r.particle_steps_per_s = j.at("particle_steps_per_s").get<double>();
     r.target_met = j.value("target_met", false);
+    r.stderr_confidence = j.value("stderr_confidence", 0.0);
     for (const auto& [name, e] : j.at("observables").items())
       r.observables[name] = {e.at("mean").get<double>(), e.at("stderr").get<double>(), e.at("n_eff").get<double>()};
     if (j.contains("functions"))

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "worker/analysis/student_t.h"
+
 namespace rheo::analysis {
 
 namespace {
@@ -108,6 +110,71 @@ BatchMeansResult batch_means(const double* x, std::size_t n, std::size_t batches
   return r;
 }
 
+AutocorrelationTime integrated_autocorrelation_time(const double* x, std::size_t n, std::size_t max_window) {
+  AutocorrelationTime r;
+  if (n < 2) return r;
+  const double m = mean_of(x, n);
+  double c0 = 0.0;
+  for (std::size_t i = 0; i < n; ++i) c0 += (x[i] - m) * (x[i] - m);
+  r.windowed = true;
+  if (!(c0 > 0.0)) return r;  // constant: no correlation to measure
+  // The largest running sum tau(W) over the allowed windows: a stress series
+  // decorrelates in two stages (a fast drop, then a slow tail), and a window
+  // cut where the fast part has died (Sokal's W >= 5 tau(W)) misses the tail
+  // and is optimistic (docs/accuracy.md, "The stopping rule").
+  const std::size_t w_max = std::min(max_window, n - 1);
+  double tau = 0.5, kappa = 0.0;
+  for (std::size_t w = 1; w <= w_max; ++w) {
+    double c = 0.0;
+    for (std::size_t i = 0; i + w < n; ++i) c += (x[i] - m) * (x[i + w] - m);
+    tau += c / c0;
+    kappa += static_cast<double>(w) * c / c0;
+    if (tau > r.tau) {
+      r.tau = tau;
+      r.kappa = std::max(0.0, kappa);
+      r.window = w;
+    }
+  }
+  return r;
+}
+
+TBatchMeansResult batch_means_t(const double* x, std::size_t n, const BatchRule& rule) {
+  TBatchMeansResult r;
+  if (n == 0) return r;
+  r.mean = mean_of(x, n);
+  if (n < 2) return r;
+  // Windows up to the longest batch that still leaves min_batches of them:
+  // a longer correlation could not be resolved anyway.
+  const std::size_t min_b = std::max<std::size_t>(2, rule.min_batches);
+  const AutocorrelationTime a = integrated_autocorrelation_time(x, n, std::max<std::size_t>(1, n / min_b));
+  r.tau = a.tau;
+  const auto len = static_cast<std::size_t>(std::max(1.0, std::ceil(rule.batch_tau * a.tau)));
+  const std::size_t fit = n / len;
+  r.batches = std::max<std::size_t>(2, std::min(rule.max_batches, fit));
+  r.batch_length = n / r.batches;
+  const std::size_t skip = n % r.batches;
+  std::vector<double> b(r.batches);
+  for (std::size_t k = 0; k < r.batches; ++k) b[k] = mean_of(x + skip + k * r.batch_length, r.batch_length);
+  double var_b = variance_of(b.data(), r.batches, mean_of(b.data(), r.batches));
+  if (rule.bias_correction) {
+    // Batch means of length b from a series with autocorrelation rho(t):
+    // var(batch mean) = (2 tau var / b) (1 - kappa / (tau b)) and, the
+    // batch means being nearly independent, E[s^2] / B falls short of the
+    // variance of the mean by the factor 1 - B/(B-1) kappa / (tau b). The
+    // factor is floored at 1/2 (at most sqrt 2 more error).
+    const double B = static_cast<double>(r.batches), len_b = static_cast<double>(r.batch_length);
+    const double f = 1.0 - B / (B - 1.0) * a.kappa / (a.tau * len_b);
+    var_b /= std::max(0.5, f);
+  }
+  r.plain_stderr = std::sqrt(var_b / static_cast<double>(r.batches));
+  const double q = student_t_quantile(0.5 * (1.0 + kErrorConfidence), static_cast<double>(r.batches - 1));
+  r.stderr_ = q * r.plain_stderr;
+  const double var = variance_of(x, n, r.mean);
+  r.n_eff = r.plain_stderr > 0.0 ? var / (r.plain_stderr * r.plain_stderr) : static_cast<double>(n);
+  r.enough = a.windowed && fit >= min_b;
+  return r;
+}
+
 MserResult mser_truncation(const double* x, std::size_t n, std::size_t min_start, std::size_t batch) {
   MserResult r;
   r.start = std::min(min_start, n);
@@ -148,12 +215,12 @@ MserResult mser_truncation(const double* x, std::size_t n, std::size_t min_start
 }
 
 Estimate estimate_mean(const double* x, std::size_t n) {
-  const BlockingResult b = blocking(x, n);
+  const TBatchMeansResult b = batch_means_t(x, n);
   return {b.mean, b.stderr_, b.n_eff};
 }
 
 Estimate estimate_linearized(double value, const std::vector<double>& linearized) {
-  const BlockingResult b = blocking(linearized);
+  const TBatchMeansResult b = batch_means_t(linearized);
   return {value, b.stderr_, b.n_eff};
 }
 

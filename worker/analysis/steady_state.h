@@ -31,6 +31,23 @@
 //    over levels k and k+1. That is the plateau rule.
 //  - n_eff = var(x) / stderr^2: how many independent samples the mean is worth.
 //  - batch_means: the classical cross-check with a fixed number of batches.
+//  - integrated_autocorrelation_time: tau = max over W of the running sum
+//    1/2 + sum_{t=1}^{W} rho(t), W up to a bound the caller sets. Not
+//    Sokal's window (the smallest W >= 5 tau(W)): the shear stress
+//    decorrelates in two stages, a fast drop and a slow tail, and that window
+//    closes after the fast one (at phi 0.80, rate 1e-4, N 2500 it gave tau
+//    3.75 samples where the stress takes 12: docs/accuracy.md). The mean of
+//    n samples is worth n / (2 tau) independent ones.
+//  - batch_means_t: the estimator of every reported error (docs/accuracy.md,
+//    "The stopping rule"). Non-overlapping batch means, the batch length
+//    chosen from the data (BatchRule::batch_tau x tau), between
+//    BatchRule::min_batches and max_batches batches, the batch variance
+//    corrected for its expected shortfall at that batch length, and the
+//    half-width t_{B-1}((1 + kErrorConfidence) / 2) sd(batch means) /
+//    sqrt(B): with B batches the error estimate itself scatters by
+//    ~1/sqrt(2 (B - 1)), and the Student-t quantile pays for that, so that
+//    mean +- stderr covers the true mean with probability kErrorConfidence
+//    also at n_eff of 20-40, where blocking is optimistic.
 
 #include <cstddef>
 #include <vector>
@@ -73,6 +90,53 @@ struct BatchMeansResult {
 // Drops the n % batches oldest samples so every batch has the same length.
 BatchMeansResult batch_means(const double* x, std::size_t n, std::size_t batches = 20);
 
+// The estimator behind every reported stderr (batch_means_t, above).
+// Coverage of mean +- stderr: that of +-1 standard deviation of a Gaussian,
+// erf(1 / sqrt 2), so that for long series stderr is the usual standard error.
+constexpr double kErrorConfidence = 0.68268949213708590;
+
+// The batch rule; the defaults are the ones every result uses, chosen by
+// worker/bench/bench_stopping_rule.cpp (docs/accuracy.md, "The stopping rule").
+struct BatchRule {
+  // Batch length in units of the integrated autocorrelation time tau.
+  double batch_tau = 8.0;
+  // Fewer batches than this: the error is reported (from as many batches as
+  // fit, at least 2) but flagged short, and a run cannot converge on it.
+  std::size_t min_batches = 10;
+  // More would only shorten the batches: the extra precision of the error
+  // bar is small (t_31 is within 2 % of the Gaussian quantile).
+  std::size_t max_batches = 32;
+  // Divide the batch-means variance by 1 - B/(B-1) kappa / (tau b), its
+  // expected shortfall for batches of length b (kappa, tau: the windowed
+  // autocorrelation sums), so that short batches are not optimistic.
+  bool bias_correction = true;
+};
+
+struct AutocorrelationTime {
+  double tau = 0.5;         // in samples; 0.5 for uncorrelated samples
+  double kappa = 0.0;       // sum_{t=1}^{W} t rho(t), in samples^2
+  std::size_t window = 0;   // W
+  bool windowed = false;    // false: n < 2
+};
+AutocorrelationTime integrated_autocorrelation_time(const double* x, std::size_t n, std::size_t max_window);
+
+struct TBatchMeansResult {
+  double mean = 0.0;
+  double stderr_ = 0.0;        // the half-width at kErrorConfidence (Student t)
+  double plain_stderr = 0.0;   // sd(batch means) / sqrt(B)
+  double n_eff = 0.0;          // var(x) / plain_stderr^2
+  double tau = 0.5;            // integrated autocorrelation time, samples
+  std::size_t batches = 0;     // B
+  std::size_t batch_length = 0;
+  bool enough = false;         // B >= rule.min_batches batches of batch_tau tau fit
+};
+// Needs n >= 2 (fewer: batches = 0, stderr 0). The mean is that of all n
+// samples; the batches leave out the n % B oldest so all have one length.
+TBatchMeansResult batch_means_t(const double* x, std::size_t n, const BatchRule& rule = {});
+inline TBatchMeansResult batch_means_t(const std::vector<double>& x, const BatchRule& rule = {}) {
+  return batch_means_t(x.data(), x.size(), rule);
+}
+
 struct MserResult {
   std::size_t start = 0;  // index of the first steady sample
   bool at_limit = false;  // minimum fell at the end of the search window
@@ -82,12 +146,12 @@ struct MserResult {
 // never before min_start.
 MserResult mser_truncation(const double* x, std::size_t n, std::size_t min_start, std::size_t batch = 5);
 
-// Estimate of a plain mean: blocking on x.
+// Estimate of a plain mean: batch_means_t on x.
 Estimate estimate_mean(const double* x, std::size_t n);
 
 // Estimate of a smooth function f of several means (ratios, square roots) by
 // the delta method: `value` = f(means), `linearized` the series
-// sum_k (df/dm_k) (x_k,i - m_k). Its blocking stderr is the stderr of f, with
+// sum_k (df/dm_k) (x_k,i - m_k). Its batch_means_t stderr is the stderr of f, with
 // the correlations between the x_k and in time both accounted for; n_eff is
 // var(linearized) / stderr^2.
 Estimate estimate_linearized(double value, const std::vector<double>& linearized);

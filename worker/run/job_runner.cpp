@@ -3,7 +3,8 @@
 //   -> every sample_strain: measure, append to the series, keep the state as
 //      "last good" (at most every kGoodStateSpacing steps) -> past
 //      strain_transient_min: MSER on sigma for the end of the transient,
-//      blocking for the stderr of its mean -> stop when the target is met,
+//      batch means for the error of its mean, checked at geometrically spaced
+//      sample counts (stopping_rule.h) -> stop when the target is met,
 //      the budget is spent, the state blows up, or the caller asks.
 // Every decision to stop depends only on the sampled series and the step
 // count, never on wall time, so a job gives the same bits however often it is
@@ -62,9 +63,6 @@ constexpr std::int64_t kHealthInterval = 50;
 // about 20 steps' work at N = 10^4, so at high rates (20 steps per sample)
 // keeping every sample would double the run time; this bounds it to ~2 %.
 constexpr std::int64_t kGoodStateSpacing = 1000;
-// The floor of the stopping rule (n_eff and steady samples): stopping_rule.h.
-using stopping::kMinNEff;
-using stopping::kMinSteadySamples;
 
 std::string number(double x) {
   char buf[32];
@@ -86,7 +84,7 @@ std::int64_t steps_for(double strain, double strain_per_step) {
 struct SteadyState {
   bool measurable = false;  // enough samples past strain_transient_min
   analysis::MserResult mser;
-  analysis::BlockingResult sigma;
+  analysis::TBatchMeansResult sigma;
   std::size_t steady_samples = 0;  // samples from the MSER cut on
   double rel_error = -1.0;
 };
@@ -291,13 +289,11 @@ class Runner {
     }
   }
 
-  // The stopping rule is evaluated at every sample while the series is short
-  // and then about 512 times per doubling of its length (O(n) each), so its
-  // cost stays below that of the run. Depends on the sample count only.
+  // The stopping rule is evaluated only at its check points, about 7 per
+  // doubling of the series (stopping_rule.h): a guard against optional
+  // stopping, and cheap. Depends on the sample count only.
   bool evaluate_now() {
-    const std::size_t n = series_.size();
-    const std::size_t stride = std::max<std::size_t>(1, n / 512);
-    if (n % stride != 0) return false;
+    if (!stopping::is_check_point(series_.size())) return false;
     evaluate();
     return true;
   }
@@ -310,14 +306,12 @@ class Runner {
     st_.measurable = true;
     st_.mser = analysis::mser_truncation(sigma.data(), sigma.size(), first);
     st_.steady_samples = sigma.size() - st_.mser.start;
-    st_.sigma = analysis::blocking(sigma.data() + st_.mser.start, st_.steady_samples);
+    st_.sigma = analysis::batch_means_t(sigma.data() + st_.mser.start, st_.steady_samples);
     st_.rel_error = st_.sigma.mean != 0.0 ? st_.sigma.stderr_ / std::fabs(st_.sigma.mean) : -1.0;
   }
 
   bool converged() const {
-    return st_.measurable && !st_.mser.at_limit && st_.sigma.plateau && st_.sigma.n_eff >= kMinNEff &&
-           st_.steady_samples >= kMinSteadySamples &&
-           st_.rel_error >= 0.0 && st_.rel_error <= job_.run.rel_error;
+    return st_.measurable && !st_.mser.at_limit && stopping::target_met(st_.sigma, job_.run.rel_error);
   }
 
   // The steady part is sought from here on: past strain_transient_min, and
@@ -444,7 +438,10 @@ class Runner {
         result_.steady_state_strain = series_.strain[st_.mser.start];
         estimate_observables(series_, st_.mser.start, job_, sim_->box(), result_);
         if (st_.mser.at_limit) result_.notes["transient_at_search_limit"] = "true";
-        if (!st_.sigma.plateau) result_.notes["sigma_stderr_plateau"] = "false";
+        result_.stderr_confidence = analysis::kErrorConfidence;
+        result_.notes["sigma_batches"] = std::to_string(st_.sigma.batches) + " of " +
+                                         std::to_string(st_.sigma.batch_length) + " samples";
+        if (!st_.sigma.enough) result_.notes["sigma_stderr_short"] = "true";
         result_.notes["steady_samples"] = std::to_string(series_.size() - st_.mser.start);
         micro_.finish(result_);
         if (hooks_.on_snapshot && micro_.last_configuration()) hooks_.on_snapshot(*micro_.last_configuration());
