@@ -1,0 +1,116 @@
+// The stopping rule's choices, measured (docs/accuracy.md "The stopping
+// rule"): how often a run stopped by the rule has an error bar that covers the
+// true mean, on series whose truth is known.
+//
+// Each replica is a stationary AR(1) series x_t = mu + s (rho x_{t-1} + ...)
+// with mean mu = 1, relative sd `--sd` and integrated autocorrelation time
+// `--tau` samples (rho = (2 tau - 1) / (2 tau + 1)), grown sample by sample;
+// at every check point of the rule (worker/run/stopping_rule.h) it computes
+// batch_means_t and stops when the target is met. At the stop it records
+// whether |mean - mu| <= stderr (a calibrated rule: kErrorConfidence of the
+// replicas), z^2 = ((mean - mu) / stderr)^2, n_eff and the samples used.
+// Variants: batch length in tau (--batch-tau), the batch floor
+// (--min-batches), the check spacing (--divisor; 0 checks every sample).
+//
+//   bench_stopping_rule --tau 10 --sd 0.25 --targets 0.02,0.05,0.1 --replicas 2000
+#include <CLI/CLI.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "worker/analysis/steady_state.h"
+#include "worker/run/stopping_rule.h"
+
+namespace {
+
+struct Outcome {
+  int stopped = 0, covered = 0;
+  double z2 = 0, n_eff = 0, samples = 0;
+};
+
+Outcome run(double target, double tau, double sd, const rheo::analysis::BatchRule& rule, std::size_t divisor,
+            int replicas, std::size_t n_max, std::uint64_t seed) {
+  const double rho = (2.0 * tau - 1.0) / (2.0 * tau + 1.0);
+  std::mt19937_64 g(seed);
+  std::normal_distribution<double> e;
+  Outcome o;
+  std::vector<double> x;
+  for (int k = 0; k < replicas; ++k) {
+    x.clear();
+    double v = e(g);
+    for (std::size_t n = 1; n <= n_max; ++n) {
+      v = rho * v + std::sqrt(1.0 - rho * rho) * e(g);
+      x.push_back(1.0 + sd * v);
+      const bool check = divisor == 0 ? n >= rheo::stopping::kFirstCheck : rheo::stopping::is_check_point(n, divisor);
+      if (!check) continue;
+      const auto b = rheo::analysis::batch_means_t(x, rule);
+      if (!rheo::stopping::target_met(b, target)) continue;
+      ++o.stopped;
+      const double d = b.mean - 1.0;
+      o.covered += std::fabs(d) <= b.stderr_;
+      o.z2 += d * d / (b.stderr_ * b.stderr_);
+      o.n_eff += b.n_eff;
+      o.samples += static_cast<double>(n);
+      break;
+    }
+  }
+  if (o.stopped > 0) {
+    o.z2 /= o.stopped;
+    o.n_eff /= o.stopped;
+    o.samples /= o.stopped;
+  }
+  return o;
+}
+
+std::vector<double> numbers(const std::string& s) {
+  std::vector<double> v;
+  std::stringstream in(s);
+  for (std::string t; std::getline(in, t, ',');) v.push_back(std::stod(t));
+  return v;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"coverage of error bars at the stop of the error-targeted stopping rule, on AR(1) series"};
+  double tau = 10.0, sd = 0.25;
+  std::string targets = "0.02,0.05,0.1", batch_tau = "4", min_batches = "10", divisors = "10";
+  int replicas = 2000;
+  std::size_t n_max = 1000000;
+  std::uint64_t seed = 7;
+  app.add_option("--tau", tau, "integrated autocorrelation time of the series, samples");
+  app.add_option("--sd", sd, "relative standard deviation of one sample");
+  app.add_option("--targets", targets, "relative error targets, comma list");
+  app.add_option("--batch-tau", batch_tau, "batch lengths in units of tau, comma list");
+  app.add_option("--min-batches", min_batches, "batch floors, comma list");
+  app.add_option("--divisor", divisors, "check spacings (check points grow by 1/divisor; 0: every sample), comma list");
+  app.add_option("--replicas", replicas, "replicas per variant");
+  app.add_option("--n-max", n_max, "samples at most per replica");
+  app.add_option("--seed", seed, "random seed");
+  int correction = 1;
+  app.add_option("--bias-correction", correction, "1: batch variance corrected for its shortfall (BatchRule), 0: plain");
+  CLI11_PARSE(app, argc, argv);
+
+  std::printf("tau %g samples, relative sd %g, %d replicas; calibrated coverage %.3f\n", tau, sd, replicas,
+              rheo::analysis::kErrorConfidence);
+  std::printf("%7s %9s %11s %7s %8s %8s %7s %8s %10s\n", "target", "batch_tau", "min_batches", "divisor", "stopped",
+              "coverage", "<z^2>", "<n_eff>", "<samples>");
+  for (double t : numbers(targets))
+    for (double bt : numbers(batch_tau))
+      for (double mb : numbers(min_batches))
+        for (double dv : numbers(divisors)) {
+          rheo::analysis::BatchRule rule;
+          rule.batch_tau = bt;
+          rule.min_batches = static_cast<std::size_t>(mb);
+          rule.bias_correction = correction != 0;
+          const Outcome o = run(t, tau, sd, rule, static_cast<std::size_t>(dv), replicas, n_max, seed);
+          std::printf("%7.3f %9g %11g %7g %8d %8.3f %7.3f %8.1f %10.0f\n", t, bt, mb, dv, o.stopped,
+                      o.stopped ? double(o.covered) / o.stopped : 0.0, o.z2, o.n_eff, o.samples);
+          std::fflush(stdout);
+        }
+  return 0;
+}
