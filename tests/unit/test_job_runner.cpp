@@ -82,7 +82,7 @@ TEST_CASE("a loose error target is met and stops the run early", "[runner]") {
   const Estimate& s = r.observables.at("sigma");
   CHECK(s.mean > 0.0);  // gdot > 0 shears the packing forward
   CHECK(s.stderr_ <= 0.2 * s.mean);
-  CHECK(s.n_eff >= 20.0);  // the runner's minimum (docs/result.md)
+  CHECK(s.n_eff >= 20.0);  // 10 batches of 8 tau_int: n_eff ~ 40 at the shortest (docs/result.md)
 }
 
 TEST_CASE("an absurd timestep ends unstable with a reason and no garbage numbers", "[runner]") {

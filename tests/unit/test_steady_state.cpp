@@ -218,3 +218,39 @@ TEST_CASE("the chi-square quantile is the tabulated one", "[steady_state]") {
   CHECK(chi2_quantile_99(10) == Approx(23.209).epsilon(0.005));
   CHECK(chi2_quantile_99(20) == Approx(37.566).epsilon(0.005));
 }
+
+TEST_CASE("batch means with a Student-t half-width cover the true mean as claimed at n_eff ~ 40", "[steady_state]") {
+  // AR(1) with tau_int = (1 + rho) / (2 (1 - rho)) = 10 samples, n = 800:
+  // n_eff = n / (2 tau) = 40, 10 batches of 80. Over 1000 replicas the
+  // interval mean +- stderr must cover 0 in kErrorConfidence = 0.683 of them
+  // (binomial sd 0.015: +-0.045 is three of it). (Only about half
+  // of these series would let a run stop: tau, the largest running sum, is
+  // above 10 half the time, and then 10 batches of 8 tau do not fit.)
+  const double rho = 19.0 / 21.0;
+  std::mt19937_64 g(29);
+  int covered = 0;
+  double n_eff = 0.0;
+  for (int k = 0; k < 1000; ++k) {
+    const auto x = ar1(g, rho, 800);
+    const TBatchMeansResult b = batch_means_t(x);
+    covered += std::fabs(b.mean) <= b.stderr_;
+    n_eff += b.n_eff / 1000.0;
+  }
+  CHECK(double(covered) / 1000.0 == Approx(kErrorConfidence).margin(0.045));
+  CHECK(n_eff == Approx(40.0).epsilon(0.35));
+}
+
+TEST_CASE("the integrated autocorrelation time of AR(1) series is (1 + rho) / (2 (1 - rho))", "[steady_state]") {
+  // 100 replicas of 8000 samples at rho = 0.8 (tau = 4.5): the largest
+  // running sum over windows up to 100 (22 tau) lies above tau by the noise
+  // it picks up (the sum's sd at W = 100 is about tau sqrt(4 W / n) = 1.0,
+  // so +35 % is generous), and on average never below tau - 10 %.
+  std::mt19937_64 g(31);
+  double mean_tau = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    const auto x = ar1(g, 0.8, 8000);
+    mean_tau += integrated_autocorrelation_time(x.data(), x.size(), 100).tau / 100.0;
+  }
+  CHECK(mean_tau >= 0.9 * 4.5);
+  CHECK(mean_tau <= 1.35 * 4.5);
+}

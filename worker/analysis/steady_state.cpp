@@ -123,15 +123,13 @@ AutocorrelationTime integrated_autocorrelation_time(const double* x, std::size_t
   // cut where the fast part has died (Sokal's W >= 5 tau(W)) misses the tail
   // and is optimistic (docs/accuracy.md, "The stopping rule").
   const std::size_t w_max = std::min(max_window, n - 1);
-  double tau = 0.5, kappa = 0.0;
+  double tau = 0.5;
   for (std::size_t w = 1; w <= w_max; ++w) {
     double c = 0.0;
     for (std::size_t i = 0; i + w < n; ++i) c += (x[i] - m) * (x[i + w] - m);
     tau += c / c0;
-    kappa += static_cast<double>(w) * c / c0;
     if (tau > r.tau) {
       r.tau = tau;
-      r.kappa = std::max(0.0, kappa);
       r.window = w;
     }
   }
@@ -158,12 +156,15 @@ TBatchMeansResult batch_means_t(const double* x, std::size_t n, const BatchRule&
   double var_b = variance_of(b.data(), r.batches, mean_of(b.data(), r.batches));
   if (rule.bias_correction) {
     // Batch means of length b from a series with autocorrelation rho(t):
-    // var(batch mean) = (2 tau var / b) (1 - kappa / (tau b)) and, the
-    // batch means being nearly independent, E[s^2] / B falls short of the
-    // variance of the mean by the factor 1 - B/(B-1) kappa / (tau b). The
-    // factor is floored at 1/2 (at most sqrt 2 more error).
+    // var(batch mean) = (2 tau var / b) (1 - kappa / (tau b)), kappa =
+    // sum_t t rho(t), and, the batch means being nearly independent, E[s^2]
+    // / B falls short of the variance of the mean by the factor
+    // 1 - B/(B-1) kappa / (tau b). The measured kappa is dominated by the
+    // noise of rho(t) at large t, so kappa = tau^2 is used, its value for an
+    // exponential decay (and more than it for a fast drop with a slow tail:
+    // cautious). The factor is floored at 1/2.
     const double B = static_cast<double>(r.batches), len_b = static_cast<double>(r.batch_length);
-    const double f = 1.0 - B / (B - 1.0) * a.kappa / (a.tau * len_b);
+    const double f = 1.0 - B / (B - 1.0) * a.tau / len_b;
     var_b /= std::max(0.5, f);
   }
   r.plain_stderr = std::sqrt(var_b / static_cast<double>(r.batches));

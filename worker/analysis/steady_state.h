@@ -106,15 +106,15 @@ struct BatchRule {
   // More would only shorten the batches: the extra precision of the error
   // bar is small (t_31 is within 2 % of the Gaussian quantile).
   std::size_t max_batches = 32;
-  // Divide the batch-means variance by 1 - B/(B-1) kappa / (tau b), its
-  // expected shortfall for batches of length b (kappa, tau: the windowed
-  // autocorrelation sums), so that short batches are not optimistic.
+  // Divide the batch-means variance by 1 - B/(B-1) tau / b, its expected
+  // shortfall for batches of length b when the correlation decays
+  // exponentially (steady_state.cpp), so that short batches are not
+  // optimistic.
   bool bias_correction = true;
 };
 
 struct AutocorrelationTime {
   double tau = 0.5;         // in samples; 0.5 for uncorrelated samples
-  double kappa = 0.0;       // sum_{t=1}^{W} t rho(t), in samples^2
   std::size_t window = 0;   // W
   bool windowed = false;    // false: n < 2
 };

@@ -76,7 +76,7 @@ void estimate_observables(const ScalarSeries& s, std::size_t start, const JobSpe
   using analysis::estimate_mean;
   using analysis::estimate_ratio;
   const std::size_t n = s.size() > start ? s.size() - start : 0;
-  // Blocking needs at least 2 * kMinBlocks samples for any error at all.
+  // At least 2 * kMinBlocks (8) samples for any error at all.
   if (n < 2 * analysis::kMinBlocks) return;
   auto put = [&r](const char* name, const Estimate& e) {
     if (usable(e)) r.observables[name] = e;
