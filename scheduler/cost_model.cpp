@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "worker/analysis/student_t.h"
 #include "worker/run/stopping_rule.h"
 
 namespace rheo::cost {
@@ -193,10 +194,22 @@ Prediction Model::predict_running(const JobSpec& job, double strain_done, double
     const double own = measured * rel_error * rel_error;
     p.error_strain = std::exp((w * std::log(own) + std::log(p.error_strain)) / (w + 1.0));
   }
-  const double target = p.error_strain / (job.run.rel_error * job.run.rel_error);
-  const double floor = std::max(stopping::kMinNEff * p.correlation_strain,
-                                static_cast<double>(stopping::kMinSteadySamples) * job.run.sample_strain);
-  p.measure_strain = std::max(target, floor);
+  // The rule (worker/run/stopping_rule.h): batches of batch_tau tau_int =
+  // batch_tau c / 2 of strain, at least min_batches of them (the floor), and
+  // a Student-t half-width, t_{B-1}(q) times the plain stderr, with B the
+  // batches that fit (at most max_batches). The rule is looked at every
+  // 1 / kCheckDivisor growth of the series: it overshoots by half of that on
+  // average.
+  const analysis::BatchRule rule;
+  const double batch_strain = std::max(rule.batch_tau * 0.5 * p.correlation_strain, job.run.sample_strain);
+  const double plain = p.error_strain / (job.run.rel_error * job.run.rel_error);
+  const double fit = std::floor(plain / batch_strain);
+  const double batches = std::clamp(fit, static_cast<double>(rule.min_batches), static_cast<double>(rule.max_batches));
+  const double q = analysis::student_t_quantile(0.5 * (1.0 + analysis::kErrorConfidence), batches - 1.0);
+  const double target = plain * q * q;
+  const double floor = static_cast<double>(rule.min_batches) * batch_strain;
+  const double overshoot = 1.0 + 0.5 / static_cast<double>(stopping::kCheckDivisor);
+  p.measure_strain = std::max(target, floor) * overshoot;
   p.ends_by = target >= floor ? "target" : "floor";
   return finish(job, p);
 }

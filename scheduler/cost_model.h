@@ -5,17 +5,21 @@
 // and the observations: no SQLite, no clock (the store query that feeds it is
 // Store::cost_observations, scheduler/cost_store.cpp).
 //
-// A job runs its transient, then measures until the relative stderr of sigma
-// reaches run.rel_error and the stopping rule's floor is met
-// (worker/run/stopping_rule.h: n_eff >= 100 and 256 steady samples), or a
-// budget ends it first. The model predicts:
+// A job runs its transient, then measures until the error of mean sigma
+// (batch means, a Student-t half-width: worker/run/stopping_rule.h) reaches
+// run.rel_error with at least 10 batches of 8 tau_int each, or a budget ends
+// it first. The model predicts:
 //   transient strain  T = run.strain_transient_min + the MSER cut past it
 //   error strain      K = measured strain x (relative stderr)^2, the strain
 //                         of measurement a relative error of 1 needs; an
 //                         error e needs K / e^2 (stderr ~ 1/sqrt(strain))
 //   correlation strain c = measured strain / n_eff of sigma (= 2 tau_int as a
-//                         strain); the floor needs 100 c
-//   measure strain    M = max(K / rel_error^2, 100 c, 256 sample_strain)
+//                         strain); a batch is b = 8 tau_int = 4 c of strain
+//   measure strain    M = 1.05 max(t_{B-1}(q)^2 K / rel_error^2, 10 b):
+//                         B = the batches that fit in K / rel_error^2,
+//                         clamped to [10, 32], q = (1 + 0.6827) / 2; the
+//                         floor 10 b = 40 c; 1.05 the mean overshoot of a
+//                         rule looked at every 10 % growth of the series
 //   strain            min(T + M, strain_max), steps = strain / (rate dt),
 //                     capped by steps_max and particle_steps_max / n;
 //                     particle-steps = n x steps
@@ -93,7 +97,7 @@ struct Prediction {
   double steps = 0.0;
   double particle_steps = 0.0;
   double seconds = 0.0;             // on one worker of the learned speed
-  // What ends it, by the model: "target", "floor" (n_eff / sample floor),
+  // What ends it, by the model: "target", "floor" (the batch floor),
   // "strain_max", "steps_max", "particle_steps_max", or "integrate_only"
   // (no observables: the strain budget).
   std::string ends_by;

@@ -7,6 +7,7 @@
 
 #include "scheduler/cost_model.h"
 #include "test_store_fixture.h"
+#include "worker/analysis/student_t.h"
 #include "worker/run/stopping_rule.h"
 
 using namespace rheo;
@@ -50,24 +51,39 @@ TEST_CASE("cost model: the prior's prediction, by hand", "[cost]") {
   CHECK(p.error_strain == Approx(pr.k_ref));
   CHECK(p.correlation_strain == Approx(pr.correlation_strain));
   CHECK(p.transient_strain == Approx(j.run.strain_transient_min + pr.transient_extra));
-  // 2 % needs K / 0.02^2 = 10 strain units; the floor n_eff >= 100 needs
-  // 100 x 0.2 = 20: the floor ends it (the "ran to strain 18-22").
-  CHECK(p.measure_strain == Approx(stopping::kMinNEff * pr.correlation_strain));
-  CHECK(p.ends_by == "floor");
-  CHECK(p.strain == Approx(1.25 + 20.0));
-  CHECK(p.steps == Approx(std::ceil(21.25 / (1e-3 * 0.05))));
+  // 2 % needs K / 0.02^2 = 10 strain units of plain stderr; batches are
+  // 8 tau_int = 4 c = 0.8 of strain, 12 of them fit, so the Student-t
+  // half-width costs t_11(0.8413)^2 more (t_11 = 1.0475 by the Cornish-Fisher
+  // series 1 + 1/(2 nu) + 1/(4 nu^2) at z = 1); the floor, 10 batches = 8
+  // strain units, is below; the rule's check spacing adds 5 %.
+  const double q11 = analysis::student_t_quantile(0.5 * (1.0 + analysis::kErrorConfidence), 11.0);
+  CHECK(q11 == Approx(1.0475).epsilon(3e-4));
+  CHECK(p.measure_strain == Approx(10.0 * q11 * q11 * 1.05));
+  CHECK(p.ends_by == "target");
+  CHECK(p.strain == Approx(1.25 + p.measure_strain));
+  CHECK(p.steps == Approx(std::ceil(p.strain / (1e-3 * 0.05))));
   CHECK(p.particle_steps == Approx(p.steps * 1000));
   // Seconds: the particle-steps and the samples (one per 0.01 strain, each
   // worth q(1000) = 240 + 1.5 x 1000 particle-steps) at the prior's speed.
   const double samples = p.steps * 1e-3 * 0.05 / 0.01;
   CHECK(p.seconds == Approx((p.particle_steps + samples * 1740.0) / pr.particle_steps_per_s + pr.overhead_s));
 
-  // 1 % needs 40 strain units: the target ends it.
+  // 1 % needs 40 strain units: 100 batches would fit, 32 are used
+  // (t_31 = 1.0164); the target ends it.
   JobSpec tight = j;
   tight.run.rel_error = 0.01;
   const cost::Prediction t = m.predict(tight);
   CHECK(t.ends_by == "target");
-  CHECK(t.measure_strain == Approx(pr.k_ref / 1e-4));
+  const double q31 = analysis::student_t_quantile(0.5 * (1.0 + analysis::kErrorConfidence), 31.0);
+  CHECK(t.measure_strain == Approx(pr.k_ref / 1e-4 * q31 * q31 * 1.05));
+
+  // 10 % needs 0.4 strain units, less than the floor of 10 batches (8): the
+  // floor ends it (the old floor, n_eff >= 100, cost 20).
+  JobSpec loose = j;
+  loose.run.rel_error = 0.10;
+  const cost::Prediction l = m.predict(loose);
+  CHECK(l.ends_by == "floor");
+  CHECK(l.measure_strain == Approx(10 * 4.0 * pr.correlation_strain * 1.05));
 
   // Rate 1e-5 is (1e-2)^-0.25 = 3.16x harder per strain, at 100x the steps.
   const cost::Prediction slow = m.predict(job_at(0.80, 1e-5, 1000));
