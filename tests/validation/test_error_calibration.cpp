@@ -1,23 +1,30 @@
-// Error-targeted stopping is calibrated: with a 2 % target on the
-// relative stderr of sigma, the runner stops when its estimate says 2 %; over
+// Error-targeted stopping is calibrated: with a target on the relative
+// stderr of sigma, the runner stops when its estimate says so; over
 // independent seeds the actual error of the mean must then be as small as
-// claimed, not smaller only on paper.
+// claimed, not smaller only on paper. Targets of 2 %, 5 % and 10 %: at 5 %
+// and 10 % the runs stop at n_eff of 10-30, where blocking was optimistic and
+// the batch means with Student-t half-widths (worker/analysis/steady_state.h,
+// worker/run/stopping_rule.h) must still be right.
 //
 // The truth is unknown, so each seed is compared with the mean of the others
 // (leave-one-out): d_s = m_s - mean_{k != s} m_k, whose variance, if the
 // reported stderrs e_k are right, is e_s^2 + sum_{k != s} e_k^2 / (K-1)^2.
-// Two checks:
+// Every result states the coverage of mean +- stderr (stderr_confidence,
+// 0.6827: that of +-1 sd of a Gaussian, so the reported stderr stands for
+// one sd). Two checks:
 //  - Share: |d_s| / sigma <= target in at least the share a calibrated
-//    Gaussian estimator gives. A run stopped at e_s <= target has
-//    P(|m_s - truth| <= target) >= P(|Z| <= 1) = 0.683; the leave-one-out
-//    comparison adds the others' error, so the expected share is
-//    P(|Z| <= target / sd(d_s)), computed per seed. The test requires the
-//    observed count to be above the 1st percentile of that binomial.
-//  - Scale: z_s = d_s / sd(d_s); a calibrated estimator gives mean z^2 = 1,
-//    an optimistic one more. sum z_s^2 must be below the 99 % quantile of
-//    chi^2 with K degrees of freedom (the z_s are weakly correlated through
-//    the shared mean, which only lowers sum z^2).
-// N = 100 at phi 0.80, rate 1e-2 so that each seed takes about a second.
+//    estimator gives. A run stopped at e_s <= target has P(|m_s - truth| <=
+//    target) >= the confidence; the leave-one-out comparison adds the
+//    others' error, so the expected share is P(|Z| <= z_c target / sd(d_s)),
+//    z_c the Gaussian quantile of the confidence (1 for 0.6827), per seed.
+//    The observed count must be above the 1st percentile of that binomial.
+//  - Scale: z_s = d_s / sd(d_s); a calibrated estimator gives mean z^2 near 1
+//    (a Student-t half-width from B batches gives (B-1)/(B-3) / t_q^2, 1.05
+//    to 1.15 for B = 10-32), an optimistic one more. sum z_s^2 must be below
+//    the 99 % quantile of chi^2 with K degrees of freedom (the z_s are weakly
+//    correlated through the shared mean, which only lowers sum z^2).
+// N = 100 at phi 0.80, rate 1e-2, so that each seed takes about a second at
+// most (docs/accuracy.md, "Calibration").
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -38,18 +45,25 @@ double binomial_cdf(int k, int n, double p) {
   return c;
 }
 
-}  // namespace
+// The z with P(|Z| <= z) = confidence for a standard Gaussian (bisection).
+double gaussian_half_width(double confidence) {
+  double lo = 0.0, hi = 10.0;
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (std::erf(mid / std::sqrt(2.0)) < confidence ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
 
-TEST_CASE("a 2 % error target gives means that are within 2 % as often as claimed", "[validation]") {
-  const double target = 0.02;
-  const int seeds = 16;
+void check_calibration(double target, int seeds, std::uint64_t first_seed) {
   std::vector<double> m, e;
+  double confidence = 0.0;
   for (int s = 1; s <= seeds; ++s) {
     rheo::JobSpec job;
     job.phi = 0.80;
     job.rate = 1e-2;
     job.n = 100;
-    job.seed = 1000 + s;
+    job.seed = first_seed + s;
     job.run.rel_error = target;
     job.run.strain_max = 400.0;
     job.observables = {"flow"};
@@ -57,13 +71,17 @@ TEST_CASE("a 2 % error target gives means that are within 2 % as often as claime
     INFO("seed " << job.seed << ": " << rheo::to_string(r.status) << " " << r.reason);
     REQUIRE(r.status == rheo::Status::converged);
     REQUIRE(r.target_met);
+    REQUIRE(r.stderr_confidence == rheo::analysis::kErrorConfidence);
+    confidence = r.stderr_confidence;
     const rheo::Estimate sig = r.observables.at("sigma");
     CHECK(sig.stderr_ <= target * sig.mean * (1 + 1e-12));
     m.push_back(sig.mean);
     e.push_back(sig.stderr_);
     std::cout << "seed " << job.seed << ": strain " << r.strain << " (steady from " << r.steady_state_strain
-              << "), sigma " << sig.mean << " +- " << sig.stderr_ << " (n_eff " << sig.n_eff << ")\n";
+              << "), sigma " << sig.mean << " +- " << sig.stderr_ << " (n_eff " << sig.n_eff << ", "
+              << r.notes.at("sigma_batches") << ")\n";
   }
+  const double zc = gaussian_half_width(confidence);
   double sum = 0, sum_e2 = 0;
   for (int s = 0; s < seeds; ++s) {
     sum += m[s];
@@ -76,7 +94,7 @@ TEST_CASE("a 2 % error target gives means that are within 2 % as often as claime
     const double others = (sum - m[s]) / (seeds - 1);
     const double d = m[s] - others;
     const double sd = std::sqrt(e[s] * e[s] + (sum_e2 - e[s] * e[s]) / ((seeds - 1.0) * (seeds - 1.0)));
-    const double p = std::erf(target * grand / sd / std::sqrt(2.0));  // P(|d| <= target sigma) if calibrated
+    const double p = std::erf(zc * target * grand / sd / std::sqrt(2.0));  // P(|d| <= target sigma) if calibrated
     p_min = std::min(p_min, p);
     p_sum += p;
     if (std::fabs(d) <= target * grand) ++within;
@@ -90,11 +108,26 @@ TEST_CASE("a 2 % error target gives means that are within 2 % as often as claime
     for (double x : m) v += (x - grand) * (x - grand);
     return std::sqrt(v / (seeds - 1));
   }();
-  std::cout << "K = " << seeds << ": mean sigma " << grand << ", spread of means (sd) " << spread / grand * 100
-            << " %, rms reported stderr " << std::sqrt(sum_e2 / seeds) / grand * 100 << " %\n"
-            << "within 2 %: " << within << " of " << seeds << " (expected " << p_sum << ", at least " << k_min
+  std::cout << "target " << target * 100 << " %, K = " << seeds << ": mean sigma " << grand
+            << ", spread of means (sd) " << spread / grand * 100 << " %, rms reported stderr "
+            << std::sqrt(sum_e2 / seeds) / grand * 100 << " % (confidence " << confidence << ")\n"
+            << "within target: " << within << " of " << seeds << " (expected " << p_sum << ", at least " << k_min
             << " required); sum z^2 = " << chi2 << " (99 % quantile " << rheo::analysis::chi2_quantile_99(seeds)
             << ")\n";
   CHECK(within >= k_min);
   CHECK(chi2 <= rheo::analysis::chi2_quantile_99(seeds));
+}
+
+}  // namespace
+
+TEST_CASE("a 2 % error target gives means that are within 2 % as often as claimed", "[validation]") {
+  check_calibration(0.02, 16, 1000);
+}
+
+TEST_CASE("a 5 % error target, met at n_eff 10-30, gives means within 5 % as often as claimed", "[validation]") {
+  check_calibration(0.05, 32, 2000);
+}
+
+TEST_CASE("a 10 % error target, met at the batch floor, gives means within 10 % as often as claimed", "[validation]") {
+  check_calibration(0.10, 32, 3000);
 }
