@@ -2,9 +2,10 @@
 // stderr of sigma, the runner stops when its estimate says so; over
 // independent seeds the actual error of the mean must then be as small as
 // claimed, not smaller only on paper. Targets of 2 %, 5 % and 10 %: at 5 %
-// and 10 % the runs stop at n_eff of 10-30, where blocking was optimistic and
-// the batch means with Student-t half-widths (worker/analysis/steady_state.h,
-// worker/run/stopping_rule.h) must still be right.
+// and 10 % the runs stop at n_eff of 25-120 (median 44; docs/accuracy.md),
+// where blocking was optimistic, and the batch means with Student-t
+// half-widths (worker/analysis/steady_state.h, worker/run/stopping_rule.h)
+// must still be right.
 //
 // The truth is unknown, so each seed is compared with the mean of the others
 // (leave-one-out): d_s = m_s - mean_{k != s} m_k, whose variance, if the
@@ -124,7 +125,7 @@ TEST_CASE("a 2 % error target gives means that are within 2 % as often as claime
   check_calibration(0.02, 16, 1000);
 }
 
-TEST_CASE("a 5 % error target, met at n_eff 10-30, gives means within 5 % as often as claimed", "[validation]") {
+TEST_CASE("a 5 % error target, met at n_eff 30-80, gives means within 5 % as often as claimed", "[validation]") {
   check_calibration(0.05, 32, 2000);
 }
 
