@@ -57,7 +57,7 @@ TEST_CASE("a checkpoint is stored before its ack and a result is committed befor
   CHECK(cp->attempt == 1);
 
   const json result = fake_result_json(small_job(0.8, 0.01));
-  w.send(msg::encode(msg::ResultMsg{job.ref, result}));
+  w.send(msg::encode(msg::ResultMsg{job.ref, result, {}}));
   ack = w.expect(protocol::kAck);
   REQUIRE(ack);
   CHECK(msg::decode_ack(msg::parse_body(*ack)).of == "result");
@@ -65,7 +65,7 @@ TEST_CASE("a checkpoint is stored before its ack and a result is committed befor
   REQUIRE(store.result_json(job.ref.job_id));
 
   // Delivered again (the ack was lost, say): acked again, stored once.
-  w.send(msg::encode(msg::ResultMsg{job.ref, result}));
+  w.send(msg::encode(msg::ResultMsg{job.ref, result, {}}));
   REQUIRE(w.expect(protocol::kAck));
   CHECK(count_events(store, job.ref.job_id, "complete") == 1);
 }
@@ -104,7 +104,7 @@ TEST_CASE("messages from a stale attempt are refused and change nothing", "[serv
   CHECK(msg::decode_nack(msg::parse_body(*n)).of == "heartbeat");
   first.send(msg::encode(msg::Checkpoint{old.ref, Progress{}}, test_checkpoint(small_job(0.8, 0.01), 6)));
   REQUIRE(first.expect(protocol::kNack));
-  first.send(msg::encode(msg::ResultMsg{old.ref, fake_result_json(small_job(0.8, 0.01))}));
+  first.send(msg::encode(msg::ResultMsg{old.ref, fake_result_json(small_job(0.8, 0.01)), {}}));
   n = first.expect(protocol::kNack);
   REQUIRE(n);
   CHECK(msg::decode_nack(msg::parse_body(*n)).of == "result");
@@ -230,7 +230,7 @@ TEST_CASE("an unstable job with numerics.retry_halve_dt is retried once with dt 
   w.send(msg::encode(msg::Checkpoint{job.ref, Progress{Phase::transient, 0.01, 0.05, 2, std::nullopt, 0}},
                      test_checkpoint(spec, 4)));
   REQUIRE(w.expect(protocol::kAck));
-  w.send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(spec, Status::unstable)}));
+  w.send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(spec, Status::unstable), {}}));
   REQUIRE(w.expect(protocol::kAck));
   w.send(msg::encode(msg::Ready{}));
   e = w.expect(protocol::kJob);
@@ -247,7 +247,7 @@ TEST_CASE("an unstable job with numerics.retry_halve_dt is retried once with dt 
   // Unstable again: no second retry; the job fails, and the result records the retry.
   json again = fake_result_json(spec, Status::unstable);
   again["job"]["numerics"]["dt"] = 0.02;
-  w.send(msg::encode(msg::ResultMsg{retry.ref, again}));
+  w.send(msg::encode(msg::ResultMsg{retry.ref, again, {}}));
   REQUIRE(w.expect(protocol::kAck));
   CHECK(store.job(job.ref.job_id)->state == JobState::failed);
   const json stored = json::parse(*store.result_json(job.ref.job_id));

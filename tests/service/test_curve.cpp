@@ -107,13 +107,13 @@ TEST_CASE("under CURVE a lease is bound to the key that took it: its token does 
   auto n = other->expect(protocol::kNack);
   REQUIRE(n);
   CHECK(msg::decode_nack(msg::parse_body(*n)).reason == "lease held by another CURVE key");
-  other->send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(small_job(0.8, 0.01))}));
+  other->send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(small_job(0.8, 0.01)), {}}));
   REQUIRE(other->expect(protocol::kNack));
   CHECK(store.job(job.ref.job_id)->state == JobState::running);
   CHECK(store.job(job.ref.job_id)->lease_deadline == deadline);
   // The same key on a new connection, with the token, reclaims it.
   auto again = dial("one", one);
-  again->send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(small_job(0.8, 0.01))}));
+  again->send(msg::encode(msg::ResultMsg{job.ref, fake_result_json(small_job(0.8, 0.01)), {}}));
   REQUIRE(again->expect(protocol::kAck));
   CHECK(store.job(job.ref.job_id)->state == JobState::done);
 }

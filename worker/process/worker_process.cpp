@@ -85,7 +85,9 @@ class Session {
   int run() {
     connect();
     idle_since_ = steady::now();
+    last_turn_ = steady::now();
     for (;;) {
+      notice_suspension();
       poll_socket();
       pump_job();
       pump_outbox();
@@ -127,8 +129,39 @@ class Session {
     return msg::encode(msg::Hello{worker_id_, P::kVersion, opt_.threads, host_name()});
   }
 
+  // The loop turns every 20 ms at most (poll_socket). A much longer gap means
+  // this process was stopped (SIGSTOP, Ctrl-Z, a suspended machine): the
+  // scheduler's silence in that time was ours, so its clocks start again.
+  void notice_suspension() {
+    const auto now = steady::now();
+    if (now - last_turn_ > kSuspendedAfter) {
+      spdlog::warn("worker {}: this process did not run for {:.0f} s (stopped or suspended); waiting for the "
+                   "scheduler afresh",
+                   worker_id_, std::chrono::duration<double>(now - last_turn_).count());
+      last_heard_ = last_heard_any_ = now;
+    }
+    last_turn_ = now;
+  }
+
+  // The parent (`rheosweep run`) is alive but stopped (Ctrl-Z): its
+  // broker's silence is no reason to exit.
+  bool parent_stopped() const {
+    if (opt_.parent_pid <= 0) return false;
+    std::ifstream stat("/proc/" + std::to_string(opt_.parent_pid) + "/stat");
+    std::string line;
+    if (!std::getline(stat, line)) return false;
+    const auto close = line.rfind(')');
+    return close != std::string::npos && close + 2 < line.size() && (line[close + 2] == 'T' || line[close + 2] == 't');
+  }
+
   void check_liveness() {
     const auto now = steady::now();
+    // While the parent is stopped its scheduler's silence does not count
+    // (looked at once a second).
+    if (opt_.silence_exit_s && now - last_parent_look_ >= std::chrono::seconds(1)) {
+      last_parent_look_ = now;
+      if (parent_stopped()) last_heard_any_ = now;
+    }
     if (opt_.silence_exit_s && !fatal_ &&
         now - last_heard_any_ > std::chrono::milliseconds(static_cast<long>(*opt_.silence_exit_s * 1000))) {
       spdlog::error("worker {}: scheduler silent for {} s; exiting", worker_id_, *opt_.silence_exit_s);
@@ -535,6 +568,8 @@ class Session {
   std::unique_ptr<zmq::socket_t> sock_;
   int wake_fd_;
   std::string worker_id_, server_key_, public_key_, secret_key_;
+  static constexpr std::chrono::seconds kSuspendedAfter{5};
+  steady::time_point last_turn_, last_parent_look_;
   steady::time_point last_heard_, last_heard_any_, next_beat_, reconnect_at_, idle_since_, stop_deadline_, linger_until_;
   bool answered_ = false;  // the scheduler has answered on this connection
   std::chrono::milliseconds backoff_ = P::kReconnectInitial;
