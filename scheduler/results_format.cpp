@@ -174,8 +174,10 @@ ResultsTable results_table(const std::vector<ResultRow>& rows) {
 
 const char* const kSummaryColumns = "job_id,phi,rate,state,status,strain,sigma,sigma_err,p,p_err,eta,eta_err,mu_m,"
                                     "mu_m_err,z,z_err,reason";
-const char* const kTableColumns = "job_id,sweep,phi,rate,state,status,strain,sigma,sigma_err,p,p_err,eta,eta_err,mu_m,"
-                                  "mu_m_err,z,z_err,reason";
+std::string table_columns() {
+  std::string c = kSummaryColumns;
+  return c.insert(c.find(',') + 1, "sweep,");  // after job_id
+}
 
 ResultsTable select_columns(const ResultsTable& table, const std::string& list) {
   if (list == "all") return table;

@@ -51,7 +51,7 @@ ResultsTable select_columns(const ResultsTable& table, const std::string& list);
 // The short selection `rheosweep run` prints at its end (one sweep), and
 // the one `rheosweep results` prints as a table (with the sweep's name).
 extern const char* const kSummaryColumns;
-extern const char* const kTableColumns;
+std::string table_columns();
 
 nlohmann::ordered_json results_to_json(const ResultsTable& table);
 void write_results_csv(std::ostream& out, const ResultsTable& table);

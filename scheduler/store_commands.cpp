@@ -312,7 +312,7 @@ int results_command(const std::string& db, const ResultsOptions& o) {
     // formats, everything. --columns (or --columns all) overrides both.
     const bool summary = !o.columns && format == ResultsFormat::table;
     if (o.columns) table = select_columns(table, *o.columns);
-    else if (summary) table = select_columns(table, kTableColumns);
+    else if (summary) table = select_columns(table, table_columns());
     write_results(std::cout, table, format);
     if (summary && !table.rows.empty())
       std::cout << "(every observable, its error and n_eff, N, seed, provenance: --format csv, or --columns all)\n";
