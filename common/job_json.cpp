@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 
+#include "common/dt_rule.h"
 #include "common/json_fields.h"
 
 namespace rheo {
@@ -30,6 +31,7 @@ using JobFields = JsonFields<JobError>;
 
 JobSpec job_from_json(const json& j) {
   JobSpec job;
+  bool dt_auto = false;
   JobFields r(j, "job", /*list_allowed=*/true);
   job.phi = r.real("phi", true, {0.0, true, 1.0, true});
   job.rate = r.real("rate", true, Interval::at_least(0.0));
@@ -57,7 +59,11 @@ JobSpec job_from_json(const json& j) {
   if (const json* nu = r.take("numerics")) {
     JobFields nr(*nu, "job.numerics", true);
     auto& num = job.numerics;
-    num.dt = nr.real("dt", false, {0.0, true, 1.0, false}, num.dt);
+    // "auto" is resolved below, once the error target and the model are read.
+    const std::optional<double> dt = nr.real_or_auto("dt", {0.0, true, 1.0, false}, num.dt);
+    dt_auto = !dt;
+    if (dt) num.dt = *dt;
+    num.dt_auto = nr.boolean("dt_auto", num.dt_auto) || dt_auto;
     num.skin = nr.real_or_auto("skin", {0.0, true, 5.0, false}, num.skin);
     num.sort_interval = static_cast<int>(nr.integer("sort_interval", false, 0, 1'000'000, num.sort_interval));
     num.max_overlap = nr.real("max_overlap", false, {0.0, true, 2.0, false}, num.max_overlap);
@@ -105,6 +111,8 @@ JobSpec job_from_json(const json& j) {
   }
   r.finish();
 
+  if (dt_auto) job.numerics.dt = dt_rule::auto_dt(job);
+
   if (job.run.strain_transient_min >= job.run.strain_max)
     fail("job.run.strain_transient_min", "must be < job.run.strain_max = " + Interval::number(job.run.strain_max),
          job.run.strain_transient_min);
@@ -126,6 +134,9 @@ json job_to_json(const JobSpec& job) {
                    {"fire_ftol", job.numerics.fire_ftol},
                    {"fire_steps_max", job.numerics.fire_steps_max},
                    {"retry_halve_dt", job.numerics.retry_halve_dt}};
+  // Only when set: the canonical form, and so the identity, of every job
+  // that does not use the dt rule stays what it was before the rule existed.
+  if (job.numerics.dt_auto) j["numerics"]["dt_auto"] = true;
   j["run"] = {{"strain_max", job.run.strain_max},
               {"steps_max", job.run.steps_max},
               {"particle_steps_max", job.run.particle_steps_max},

@@ -24,6 +24,10 @@ struct ModelParams {
 
 struct Numerics {
   double dt = 0.05;             // timestep (time unit sqrt(rho d^2 / k_n)), > 0
+  // Set when dt came from `"dt": "auto"` (common/dt_rule.h): dt then holds the
+  // rule's choice, and the run halves it when the power balance leaves the
+  // bound the error target allows (docs/job.md).
+  bool dt_auto = false;
   // Verlet skin in units of d, in (0, 5]; empty is "auto": chosen from the
   // rate and dt for speed (worker/engine/skin_rule.h). The skin changes only
   // how often the list is rebuilt, not which contacts exist.

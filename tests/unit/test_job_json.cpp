@@ -42,7 +42,7 @@ TEST_CASE("bad jobs are rejected with the field and its allowed range", "[job]")
   CHECK(reason({{"phi", 0.8}, {"rate", 1e-3}, {"n", 7}}).rfind("job.n: must be even", 0) == 0);
   CHECK(reason({{"phi", 0.8}, {"rate", 1e-3}, {"n", 2}}).rfind("job.n: must be an integer in [4,", 0) == 0);
   CHECK(reason({{"phi", 0.8}, {"rate", 1e-3}, {"numerics", {{"dt", 0}}}}) ==
-        "job.numerics.dt: must be in (0, 1] (got 0)");
+        "job.numerics.dt: must be \"auto\" or a number in (0, 1] (got 0)");
   CHECK(reason({{"phi", 0.8}, {"rate", 1e-3}, {"observables", {"flow", "vorticity"}}})
             .rfind("job.observables[1]: must be one of flow,", 0) == 0);
   CHECK(reason({{"phi", 0.8}, {"rate", 1e-3}, {"model", {{"muu", 1}}}}).rfind("job.model.muu: unknown key", 0) == 0);

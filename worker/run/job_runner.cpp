@@ -27,6 +27,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "common/dt_rule.h"
 #include "common/stopping_rule.h"
 #include "worker/run/stopping_criterion.h"
 #include "worker/analysis/steady_state.h"
@@ -135,9 +136,13 @@ class Runner {
       if (sample_now) {
         take_sample();
         if (counters_.steps - good_counters_.steps >= kGoodStateSpacing) remember_good_state();
-        if (sampling_ && evaluate_now() && converged()) {
-          status = Status::converged;
-          break;
+        if (sampling_ && evaluate_now()) {
+          if (closure_open()) {
+            halve_dt();
+          } else if (converged()) {
+            status = Status::converged;
+            break;
+          }
         }
       }
       if (counters_.steps % kHealthInterval == 0) {
@@ -168,7 +173,7 @@ class Runner {
         BlobReader mr(c.micro);
         micro_.load(mr);
         micro_bytes_ = std::move(c.micro);
-        if (counters_.dt != job_.numerics.dt) continue_at_job_dt();
+        if (counters_.dt != resume_dt()) continue_at_dt(resume_dt());
       } else {
         if (start)
           sim_.emplace(Simulation::from_configuration(job_, *start));
@@ -189,17 +194,62 @@ class Runner {
       result_.reason = e.what();
       return false;
     }
+    strain_per_step_ = gdot_ * counters_.dt;
     return true;
   }
 
-  // The dt rule (runner_checkpoint.h): the checkpoint was taken at another
-  // dt. The strain clock starts a new segment here; the sample due next stays
-  // at the strain it was due at (to one new step), so the series keeps its
-  // spacing. Samples and microstructure taken at the earlier dt stay in the
-  // series but not in the estimates: a mixture would carry the systematic
-  // error of the dt that was left (for the retry, the one that blew up).
-  void continue_at_job_dt() {
+  // The dt a resumed run goes on at: the job's, except that a job whose dt
+  // the rule chose keeps the halvings its power balance asked for (a
+  // checkpoint at numerics.dt / 2^k, 1 <= k <= kMaxHalvings; halving a double
+  // is exact, so the test is one of equality).
+  double resume_dt() const {
+    const double dt = job_.numerics.dt;
+    if (!job_.numerics.dt_auto) return dt;
+    double d = dt;
+    for (int k = 1; k <= dt_rule::kMaxHalvings; ++k)
+      if (counters_.dt == (d /= 2.0)) return d;
+    return dt;
+  }
+
+  // How often the power balance has halved dt (0 for a job not under the rule).
+  int halvings() const {
+    int k = 0;
+    for (double d = job_.numerics.dt; job_.numerics.dt_auto && d > counters_.dt && k < dt_rule::kMaxHalvings; d /= 2.0)
+      ++k;
+    return k;
+  }
+
+  // The power balance outside the bound the dt rule allows a job whose dt it
+  // chose (common/dt_rule.h): the closure over the steady part at this dt
+  // is further from zero than the bound by more than kClosureSigmas of its
+  // errors. Evaluated at the stopping rule's check points only, so that it
+  // depends on the sample count alone (the same bits after a resume).
+  bool closure_open() const {
+    if (!job_.numerics.dt_auto || !st_.measurable || halvings() >= dt_rule::kMaxHalvings || !(job_.rate > 0.0))
+      return false;
+    const Estimate c = closure_estimate(series_, st_.mser.start, job_.rate, sim_->box());
+    if (!std::isfinite(c.mean) || !std::isfinite(c.stderr_)) return false;
+    return std::fabs(c.mean) - dt_rule::kClosureSigmas * c.stderr_ > dt_rule::closure_bound(job_);
+  }
+
+  // The power balance's fallback: go on from the state now at half the dt.
+  // The samples at the dt that was left stay in the series but not in the
+  // estimates (continue_at_dt), and the budgets are recounted in steps.
+  void halve_dt() {
+    continue_at_dt(counters_.dt / 2.0);
+    schedule();
+  }
+
+  // A change of dt (runner_checkpoint.h, the dt rule: a checkpoint taken at
+  // another dt; or the power balance's halving). The strain clock starts a
+  // new segment here; the sample due next stays at the strain it was due at
+  // (to one new step), so the series keeps its spacing. Samples and
+  // microstructure taken at the earlier dt stay in the series but not in the
+  // estimates: a mixture would carry the systematic error of the dt that was
+  // left (for the retry, the one that blew up).
+  void continue_at_dt(double dt) {
     const double old_strain_per_step = gdot_ * counters_.dt;
+    strain_per_step_ = gdot_ * dt;
     const std::int64_t s = counters_.steps;
     counters_.segment_strain += static_cast<double>(s - counters_.segment_step) * old_strain_per_step;
     counters_.segment_step = s;
@@ -207,11 +257,11 @@ class Runner {
     counters_.next_sample_step = s + steps_for(to_next_sample, strain_per_step_);
     counters_.samples_at_dt = static_cast<std::int64_t>(series_.size());
     counters_.next_analysis_sample = std::max(counters_.next_analysis_sample, counters_.samples_at_dt);
-    counters_.dt = job_.numerics.dt;
+    counters_.dt = dt;
     ++counters_.dt_changes;
     micro_ = MicrostructureAccumulator(job_);
     micro_bytes_ = save_micro();
-    sim_->set_dt(job_.numerics.dt);  // also restarts the engine's energy audit
+    sim_->set_dt(dt);  // also restarts the engine's energy audit
   }
 
   // Strain done by the run's clock (RunnerCounters).
@@ -420,11 +470,15 @@ class Runner {
     if (status == Status::budget_exhausted && reason.empty() && counters_.steps >= budget_steps_)
       result_.notes["budget"] = budget_key_;
     if (counters_.dt_changes > 0)
-      result_.notes["dt_change"] = "continued at numerics.dt " + number(counters_.dt) +
-                                   " from a checkpoint at strain done " + number(counters_.segment_strain) +
+      result_.notes["dt_change"] = "continued at dt " + number(counters_.dt) +
+                                   " from strain done " + number(counters_.segment_strain) +
                                    " (" + std::to_string(counters_.segment_step) + " steps, " +
                                    std::to_string(counters_.samples_at_dt) +
                                    " samples taken before it; the steady state is sought after them)";
+    if (const int k = halvings(); k > 0)
+      result_.notes["dt_halved"] = "the power balance left its bound " + number(dt_rule::closure_bound(job_)) +
+                                   " at dt " + number(counters_.dt * 2.0) + ": dt halved " + std::to_string(k) +
+                                   (k == 1 ? " time" : " times") + " from numerics.dt " + number(job_.numerics.dt);
 
     if (!sampling_) {
       result_.notes["integrate_only"] = "true";

@@ -72,6 +72,20 @@ void ScalarSeries::load(BlobReader& r) {
   });
 }
 
+Estimate closure_estimate(const ScalarSeries& s, std::size_t start, double gdot, double L) {
+  const std::size_t n = s.size() > start ? s.size() - start : 0;
+  if (n < 2 * analysis::kMinBlocks || !(gdot > 0.0)) return Estimate{NAN, NAN, NAN};
+  // Gamma = sigma gdot L^2 in, the three channels out (docs/model.md).
+  const double c = gdot * L * L;
+  std::vector<double> total(n), unbalanced(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::size_t i = start + k;
+    total[k] = -c * s.pyx[i];
+    unbalanced[k] = total[k] - s.gamma_visc[i] - s.gamma_slide[i] - s.gamma_dashpot[i];
+  }
+  return analysis::estimate_ratio(unbalanced.data(), total.data(), n);
+}
+
 void estimate_observables(const ScalarSeries& s, std::size_t start, const JobSpec& job, double L, Result& r) {
   using analysis::estimate_mean;
   using analysis::estimate_ratio;
@@ -117,19 +131,17 @@ void estimate_observables(const ScalarSeries& s, std::size_t start, const JobSpe
   if (job.wants("dissipation")) {
     // Gamma = sigma gdot L^2: the power the boundaries put in (docs/model.md).
     const double c = gdot * L * L;
-    std::vector<double> total(s.size()), fric(s.size()), unbalanced(s.size());
+    std::vector<double> total(s.size()), fric(s.size());
     for (std::size_t i = 0; i < s.size(); ++i) {
       total[i] = c * sigma[i];
       fric[i] = total[i] - s.gamma_visc[i];
-      unbalanced[i] = fric[i] - s.gamma_slide[i] - s.gamma_dashpot[i];
     }
     put("gamma_total", estimate_mean(tail(total), n));
     put("gamma_visc", estimate_mean(tail(s.gamma_visc), n));
     put("gamma_fric", estimate_mean(tail(fric), n));
     put("gamma_slide", estimate_mean(tail(s.gamma_slide), n));
     put("gamma_dashpot", estimate_mean(tail(s.gamma_dashpot), n));
-    if (gdot > 0.0 && mean_of(tail(total)) != 0.0)
-      put("closure", estimate_ratio(tail(unbalanced), tail(total), n));
+    if (gdot > 0.0 && mean_of(tail(total)) != 0.0) put("closure", closure_estimate(s, start, gdot, L));
   }
 
   if (job.wants("velocities")) {

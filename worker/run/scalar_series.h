@@ -45,4 +45,10 @@ struct ScalarSeries {
 // denominator) are left out.
 void estimate_observables(const ScalarSeries& s, std::size_t start, const JobSpec& job, double L, Result& r);
 
+// The power-balance closure over [start, size()): (Gamma_total - Gamma_visc -
+// Gamma_slide - Gamma_dashpot) / Gamma_total with its error (docs/model.md),
+// the `closure` the dissipation group reports and what the dt rule watches
+// (common/dt_rule.h). NaN when it cannot be formed (too few samples, rate 0).
+Estimate closure_estimate(const ScalarSeries& s, std::size_t start, double gdot, double L);
+
 }  // namespace rheo
