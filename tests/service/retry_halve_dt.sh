@@ -75,7 +75,7 @@ assert any(close(s, x) for s in strains(r"checkpoint\|attempt 1 at strain ([0-9.
 assert any(close(s, x) for s in strains(r"lease\|attempt 2 .*from checkpoint at strain ([0-9.e+-]+)$")), events
 # The runner continued it: its own note, and the steps of strain x at dt 0.8
 # (8e-3 per step) plus the rest at dt 0.4 (4e-3 per step).
-m = re.match(r"continued at numerics.dt 0.4 from a checkpoint at strain done ([0-9.e+-]+) ", notes.get("dt_change", ""))
+m = re.match(r"continued at dt 0.4 from strain done ([0-9.e+-]+) ", notes.get("dt_change", ""))
 assert m and abs(float(m.group(1)) - x) < 1e-5 * x, notes
 assert r["steps"] == round(x / 8e-3) + round((30.0 - x) / 4e-3), (r["steps"], x)
 # The steady state is sought only after the change of dt.
