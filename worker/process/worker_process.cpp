@@ -143,24 +143,35 @@ class Session {
     last_turn_ = now;
   }
 
-  // The parent (`rheosweep run`) is alive but stopped (Ctrl-Z): its
-  // broker's silence is no reason to exit.
-  bool parent_stopped() const {
+  // The parent (`rheosweep run`) is alive and held back: stopped (Ctrl-Z,
+  // SIGSTOP: state T or t) or waiting for a core (a thread in state R: a
+  // niced sweep on a loaded machine can wait tens of seconds for one). Its
+  // broker's silence is then no reason to exit; only a parent whose threads
+  // all sleep and still send nothing is silent. Every thread is looked at,
+  // since the broker runs on its own (/proc/PID/task/TID/stat, field 3).
+  bool parent_held_back() const {
     if (opt_.parent_pid <= 0) return false;
-    std::ifstream stat("/proc/" + std::to_string(opt_.parent_pid) + "/stat");
-    std::string line;
-    if (!std::getline(stat, line)) return false;
-    const auto close = line.rfind(')');
-    return close != std::string::npos && close + 2 < line.size() && (line[close + 2] == 'T' || line[close + 2] == 't');
+    std::error_code ec;
+    const std::filesystem::path tasks = "/proc/" + std::to_string(opt_.parent_pid) + "/task";
+    for (const auto& t : std::filesystem::directory_iterator(tasks, ec)) {
+      std::ifstream stat(t.path() / "stat");
+      std::string line;
+      if (!std::getline(stat, line)) continue;
+      const auto close = line.rfind(')');
+      if (close == std::string::npos || close + 2 >= line.size()) continue;
+      const char state = line[close + 2];
+      if (state == 'R' || state == 'T' || state == 't') return true;
+    }
+    return false;
   }
 
   void check_liveness() {
     const auto now = steady::now();
-    // While the parent is stopped its scheduler's silence does not count
+    // While the parent is held back its scheduler's silence does not count
     // (looked at once a second).
     if (opt_.silence_exit_s && now - last_parent_look_ >= std::chrono::seconds(1)) {
       last_parent_look_ = now;
-      if (parent_stopped()) last_heard_any_ = now;
+      if (parent_held_back()) last_heard_any_ = now;
     }
     if (opt_.silence_exit_s && !fatal_ &&
         now - last_heard_any_ > std::chrono::milliseconds(static_cast<long>(*opt_.silence_exit_s * 1000))) {
