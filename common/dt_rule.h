@@ -1,8 +1,8 @@
 #pragma once
 // The dt rule: `numerics.dt: "auto"` (docs/job.md) picks the largest timestep
 // whose systematic error on sigma stays below a fixed fraction of the job's
-// own error target, from the bias law measured in docs/accuracy.md ("dt from
-// the error target"). The choice is made once, when the spec is read, and
+// own error target, from the bias law measured in docs/accuracy.md ("dt at
+// low rates"). The choice is made once, when the spec is read, and
 // stored as a number (a stored job keeps its dt); the run then watches the
 // power balance and halves dt when it leaves its bound (closure_bound below,
 // worker/run/job_runner.cpp).
@@ -29,13 +29,14 @@ inline double contact_time(const ModelParams& m) {
 }
 
 // The bias law, |bias of sigma| / sigma <= kBiasCoefficient (dt / t_c)^kBiasOrder:
-// the order of the power-balance closure (1.5, docs/accuracy.md), with the
-// coefficient of the fit's 2-sigma upper bound at rate 1e-2, where the
-// local integration error is resolved best (|bias| < 0.2 % for
-// dt < 0.085 = t_c / 23, so 0.002 / (1 / 23.2)^1.5). The rates 1e-4 to 1e-6
-// show no larger bias (docs/accuracy.md, "dt at low rates").
-inline constexpr double kBiasOrder = 1.5;
-inline constexpr double kBiasCoefficient = 0.224;
+// the leading velocity-Verlet order, with the coefficient of the fit's
+// 2-sigma upper bound at rate 1e-5, the rate where the bias is largest of
+// those measured (docs/accuracy.md "dt at low rates": dt 0.4 biases sigma by
+// +19.5 +- 7.5 % there, against +1.3 +- 1.8 % at rate 1e-2; the fit gives
+// (1.08 +- 0.46) dt^2, so 2.006 dt^2 = 7.82 (dt / t_c)^2). At higher rates
+// the rule is conservative.
+inline constexpr double kBiasOrder = 2.0;
+inline constexpr double kBiasCoefficient = 7.82;
 
 // The systematic error allowed, as a fraction of the statistical one: a bias
 // of a quarter of the standard error adds 3 % to the total error
@@ -56,9 +57,13 @@ inline double auto_dt(const JobSpec& job) {
 }
 
 // The power balance's bound for a job whose dt the rule chose: the closure
-// (docs/model.md "Power balance", a sharper measure of the dt error than
-// sigma itself) may not exceed the bias allowed on sigma. The run halves dt
-// when the closure is outside it by more than two of its standard errors.
+// (docs/model.md "Power balance") may not exceed the bias allowed on sigma.
+// The run halves dt when the closure is outside it by more than
+// kClosureSigmas of its standard errors. This guards against gross
+// integration errors (at rate 1e-2 the closure grows as dt^1.5 and is
+// resolved to 0.003 in a short run); at rate 1e-5 and N = 256 its own error
+// is 0.03-0.05 per run, and the +20 % bias of sigma at dt 0.4 there leaves
+// it closed, so the law above, not the guard, keeps low-rate jobs right.
 inline double closure_bound(const JobSpec& job) { return kBiasFraction * job.run.rel_error; }
 inline constexpr double kClosureSigmas = 2.0;
 

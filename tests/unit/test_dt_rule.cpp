@@ -35,19 +35,24 @@ TEST_CASE("the binary contact time of two small disks", "[dt_rule]") {
 
 TEST_CASE("dt auto is the largest dt whose bias bound stays below a quarter of the target", "[dt_rule]") {
   const double tc = dt_rule::contact_time(ModelParams{});
-  // 2 %: B (dt / t_c)^1.5 = 0.25 * 0.02, so dt / t_c = (0.005 / B)^(2/3).
+  // 2 %: B (dt / t_c)^q = 0.25 * 0.02, so dt / t_c = (0.005 / B)^(1/q).
   JobSpec job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 0.02}})");
-  const double x2 = std::pow(0.25 * 0.02 / dt_rule::kBiasCoefficient, 1.0 / 1.5);
+  const double x2 = std::pow(0.25 * 0.02 / dt_rule::kBiasCoefficient, 1.0 / dt_rule::kBiasOrder);
   CHECK(job.numerics.dt_auto);
   CHECK(job.numerics.dt == Approx(tc * x2).epsilon(1e-12));
-  // The bias bound at that dt is the allowance, and the choice is above the
-  // fixed default (0.05) and below the cap.
-  CHECK(dt_rule::kBiasCoefficient * std::pow(job.numerics.dt / tc, 1.5) == Approx(0.005).epsilon(1e-9));
-  CHECK(job.numerics.dt > 0.05);
-  CHECK(job.numerics.dt < dt_rule::kMaxOverTc * tc);
-  // A looser target never passes t_c / 10; a very tight one never goes
+  // The bias bound at that dt is the allowance.
+  CHECK(dt_rule::kBiasCoefficient * std::pow(job.numerics.dt / tc, dt_rule::kBiasOrder) ==
+        Approx(0.005).epsilon(1e-9));
+  // The law measured at rate 1e-5 (2.006 dt^2 at its 2-sigma bound,
+  // docs/accuracy.md) puts the 2 % choice at the fixed default dt 0.05:
+  // sqrt(0.005 / 2.006) = 0.0499.
+  CHECK(job.numerics.dt == Approx(0.0499).epsilon(0.01));
+  // A looser target gets a larger dt (10 %: sqrt(0.025 / 2.006) = 0.112),
+  // a very loose one never passes t_c / 10; a very tight one never goes
   // below t_c / 200.
-  job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 0.2}})");
+  job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 0.1}})");
+  CHECK(job.numerics.dt == Approx(0.1116).epsilon(0.01));
+  job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 0.5}})");
   CHECK(job.numerics.dt == Approx(0.1 * tc).epsilon(1e-12));
   job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 1e-6}})");
   CHECK(job.numerics.dt == Approx(0.005 * tc).epsilon(1e-12));

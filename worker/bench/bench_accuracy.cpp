@@ -31,6 +31,7 @@
 #include <string>
 #include <vector>
 
+#include "common/dt_rule.h"
 #include "common/job_spec.h"
 #include "common/result.h"
 #include "worker/bench/bench_args.h"
@@ -54,14 +55,6 @@ struct RunRecord {
   double dt = 0;
   rheo::Result r;
 };
-
-// Binary contact time of two small disks (R = 0.5, m = pi/4, m_eff = pi/8)
-// for the linear spring-dashpot: t_c = pi / sqrt(k_n/m_eff - (gamma_n/(2 m_eff))^2).
-double contact_time(const rheo::ModelParams& m) {
-  const double meff = M_PI / 8.0;
-  const double g = m.gamma_n / (2.0 * meff);
-  return M_PI / std::sqrt(m.kn / meff - g * g);
-}
 
 std::vector<Point> parse_points(const std::string& s) {
   std::vector<Point> pts;
@@ -145,7 +138,7 @@ int main(int argc, char** argv) {
 
   const std::vector<Point> points = parse_points(points_text);
   const std::vector<double> dts = parse_list(dts_text), targets = parse_list(targets_text), ns = parse_list(ns_text);
-  const double tc = contact_time(rheo::ModelParams{});
+  const double tc = rheo::dt_rule::contact_time(rheo::ModelParams{});
   std::cout << "binary contact time t_c = " << tc << "\n";
 
   std::ofstream runs_out(out_dir + "/accuracy_runs.tsv");
