@@ -152,4 +152,21 @@ void Transaction::commit() {
   done_ = true;
 }
 
+ReadTransaction::ReadTransaction(Db& db) : db_(db) { db_.exec("BEGIN"); }
+
+ReadTransaction::~ReadTransaction() {
+  if (!done_) {
+    try {
+      db_.exec("ROLLBACK");
+    } catch (...) {
+      // Nothing to do: a read transaction holds nothing to undo.
+    }
+  }
+}
+
+void ReadTransaction::commit() {
+  db_.exec("COMMIT");
+  done_ = true;
+}
+
 }  // namespace rheo

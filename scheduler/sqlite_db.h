@@ -94,4 +94,20 @@ class Transaction {
   bool done_ = false;
 };
 
+// A read transaction (deferred BEGIN): the reads inside see one snapshot of
+// the file (WAL) and take no write lock, so writers on other connections go
+// on meanwhile. Ends at commit() or, unless committed, at destruction.
+class ReadTransaction {
+ public:
+  explicit ReadTransaction(Db& db);
+  ~ReadTransaction();
+  void commit();
+  ReadTransaction(const ReadTransaction&) = delete;
+  ReadTransaction& operator=(const ReadTransaction&) = delete;
+
+ private:
+  Db& db_;
+  bool done_ = false;
+};
+
 }  // namespace rheo
