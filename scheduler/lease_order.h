@@ -10,7 +10,9 @@
 //
 // Cost: per lease, the candidates (at most 256 from each end of the sweep's
 // queue, Store::lease_next), one query of the results (a few JSON fields
-// each) and one of the jobs at each candidate phi.
+// each) and one of the jobs at each candidate phi, and a cost-model
+// prediction for each queued job of the candidates' chains; in lease_next's
+// read snapshot, outside the write lock.
 
 #include "scheduler/store.h"
 

@@ -19,11 +19,16 @@ Order order_from_string(const std::string& field, const std::string& s) {
 }
 
 void link_chains(std::vector<Task>& tasks, const std::vector<JobSpec>& jobs, const std::vector<bool>& warm) {
+  // A chain never spans two phi values (same_chain compares phi exactly), so
+  // each task looks only among the tasks of its phi, in index order: the
+  // same predecessor as a scan of all tasks, at the cost of one phi's.
+  std::map<double, std::vector<std::size_t>> by_phi;
+  for (std::size_t k = 0; k < tasks.size(); ++k) by_phi[jobs[k].phi].push_back(k);
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     tasks[k].after.reset();
     if (!warm[k]) continue;
     std::optional<std::size_t> best;
-    for (std::size_t j = 0; j < tasks.size(); ++j) {
+    for (std::size_t j : by_phi[jobs[k].phi]) {
       if (j == k || !warm_start::same_chain(jobs[j], jobs[k]) || !(jobs[j].rate > jobs[k].rate)) continue;
       if (!best || jobs[j].rate < jobs[*best].rate) best = j;
     }
@@ -99,12 +104,15 @@ Schedule list_schedule(const std::vector<Task>& tasks, const std::vector<std::si
     ++w_next;
   }
   constexpr double inf = std::numeric_limits<double>::infinity();
+  std::size_t first = 0;  // order[..first) are all scheduled: the scans below start after them
   while (left > 0) {
     const auto w = static_cast<std::size_t>(std::min_element(free_at.begin(), free_at.end()) - free_at.begin());
     const double t = free_at[w];
+    while (first < order.size() && done[order[first]]) ++first;
     std::optional<std::size_t> pick;
     double earliest = inf;  // the earliest time some waiting task becomes ready
-    for (std::size_t k : order) {
+    for (std::size_t i = first; i < order.size(); ++i) {
+      const std::size_t k = order[i];
       if (done[k]) continue;
       const auto& a = tasks[k].after;
       const double ready = !a ? 0.0 : (done[*a] ? s.finish[*a] : inf);

@@ -25,7 +25,7 @@
 //   scheduler/store_types.h        the plain data (states, verdicts, rows)
 //   scheduler/store_clock.h        the time seam (SystemClock, ManualClock)
 //   scheduler/store_transitions.cpp state changes (submit, ack, complete, fail, requeue, cancel, extend)
-//   scheduler/store_lease.cpp      lease_next: the queue walk, the hold-back and the pick
+//   scheduler/store_lease.cpp      lease_next: the hold-back decision in a read, the lease a short write
 //   scheduler/extend_spec.h        the spec editing of extend
 //   scheduler/store_queries.cpp    the read model's row reads
 //   scheduler/store_status.cpp     `status`: counts, throughput and the ETA arithmetic
@@ -91,6 +91,10 @@ class Store {
   // held.
   // `pick`, when given, chooses among the jobs not held back of the oldest
   // sweep that has any (scheduler/lease_order.h: longest predicted first).
+  // Both run in a read snapshot, outside the write lock; the lease itself is
+  // a short write that takes the chosen job only if it is still queued at
+  // the attempt read, and reads again when another connection took it first
+  // (scheduler/store_lease.cpp), so no job is leased twice.
   std::optional<Lease> lease_next(const std::string& worker_id, double lease_seconds, const HoldBack& hold = {},
                                   const QueuePick& pick = {});
 
@@ -219,6 +223,9 @@ class Store {
   void log_event(const std::string& job_id, const std::string& kind, const std::string& text);
 
  private:
+  // One pass of lease_next: the job chosen in a read snapshot, or none.
+  std::optional<QueuedJob> choose_queued(const HoldBack& hold, const QueuePick& pick) const;
+
   std::string path_;
   SystemClock system_clock_;
   const Clock* clock_;

@@ -67,18 +67,25 @@ struct LeaseBinding {
   std::string spec;          // the spec as sent, canonical JSON text
 };
 
-// A queued job as lease_next offers it to the caller's hold-back test.
+// A queued job as lease_next offers it to the caller's hold-back test and
+// pick, read with the facts they need in one query (scheduler/store_lease.cpp).
 struct QueuedJob {
   std::string job_id;
   nlohmann::json spec;        // canonical full job, as stored
   bool warm_start = false;    // a sweep the job belongs to asked for warm starts
   bool has_checkpoint = false;
   bool has_warm_start = false;  // its warm start is recorded (record_warm_start)
+  std::int64_t attempt = 0;     // as read: lease_next leases the job only if it is still queued at this attempt
+  // The nearest queued or running job of its warm-start chain at a higher
+  // rate (same phi and warm_start::chain_fields(), scheduler/warm_start.h),
+  // "" when there is none: the job a warm start would wait for.
+  std::string unfinished_above;
 };
 
 // Whether lease_next should pass over a queued job for now (it stays queued).
-// Called inside lease_next's transaction: it may use the store's read-only
-// queries (they see the same snapshot), except status().
+// Called in lease_next's read snapshot, outside any write transaction: it
+// may use the store's read-only queries (they see the same snapshot),
+// except status(), and must not write.
 using HoldBack = std::function<bool(const QueuedJob&)>;
 // Which of the jobs lease_next may take (the queued, not held jobs of the
 // oldest sweep that has any, in the index order below) it takes: an index

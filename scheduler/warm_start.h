@@ -38,6 +38,17 @@ struct StoredJob {
 // observables may differ: they do not change what the state is.
 bool same_chain(const JobSpec& a, const JobSpec& b);
 
+// The spec fields same_chain compares besides phi, as JSON paths into a
+// canonical job: what the store's queue read matches on when it looks for
+// the unfinished job a queued one waits for (QueuedJob::unfinished_above,
+// scheduler/store_lease.cpp). tests/unit/test_warm_start.cpp checks that the
+// two agree field by field.
+inline const std::vector<std::string>& chain_fields() {
+  static const std::vector<std::string> fields = {"n", "seed", "model.mu", "model.kn", "model.kt", "model.gamma_n",
+                                                  "model.zeta"};
+  return fields;
+}
+
 // The source for `job`: among finished jobs of its chain that ended in a
 // steady state (converged or budget_exhausted) with a stored final state, the
 // one with the lowest rate strictly above job.rate (the nearest neighbour on

@@ -7,28 +7,16 @@
 
 namespace rheo::warm_start {
 
-bool held_back(const Store& store, const QueuedJob& q) {
+bool held_back(const Store& /*store*/, const QueuedJob& q) {
   if (!q.warm_start || q.has_checkpoint || q.has_warm_start) return false;
-  JobSpec job;
-  try {
-    job = job_from_json(q.spec);
-  } catch (const JobError&) {
-    return false;
+  const auto init = q.spec.find("init");
+  if (init != q.spec.end() && init->is_object()) {
+    const auto file = init->find("from_file");
+    if (file != init->end() && file->is_string() && !file->get<std::string>().empty()) return false;
   }
-  if (!job.init.from_file.empty()) return false;
-  std::vector<StoredJob> chain;
-  for (const PhiJob& p : store.jobs_above(job.phi, job.rate)) {
-    StoredJob s;
-    s.job_id = p.job_id;
-    try {
-      s.job = job_from_json(p.spec);
-    } catch (const JobError&) {
-      continue;  // never dispatched either: nothing to wait for
-    }
-    s.finished = p.state != JobState::queued && p.state != JobState::running;
-    chain.push_back(std::move(s));
-  }
-  return waits_for_source(job, chain);
+  // waits_for_source, asked of the store in the queue read: the nearest
+  // queued or running job of its chain at a higher rate.
+  return !q.unfinished_above.empty();
 }
 
 namespace {

@@ -41,8 +41,10 @@ namespace rheo::warm_start {
 // Whether lease_next should pass over `job` for now. Only jobs of warm-start
 // sweeps wait, and only before their start is fixed: a job that names its own
 // init.from_file, has a checkpoint of its own (it ran before, cold or warm) or
-// has a recorded warm start never waits. A spec that does not parse never
-// waits either (the broker refuses it on its own terms).
+// has a recorded warm start never waits. The others wait while a job of their
+// chain at a higher rate is queued or running (waits_for_source), which the
+// store reads with the queue, in the same query (QueuedJob::unfinished_above):
+// the test itself queries nothing, and runs outside the write transaction.
 bool held_back(const Store& store, const QueuedJob& job);
 
 // What a lease of a warm-start sweep goes out with.

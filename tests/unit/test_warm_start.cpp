@@ -2,6 +2,9 @@
 // warm-start sweep starts from, and when it waits for one.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
+#include "common/job_json.h"
 #include "scheduler/warm_start.h"
 
 using rheo::JobSpec;
@@ -103,4 +106,65 @@ TEST_CASE("a chain runs from high to low rate: a job waits while a higher-rate j
   CHECK_FALSE(rheo::warm_start::waits_for_source(job_at(0.79, 1e-3), jobs));  // its source b is done
   const std::vector<StoredJob> failed = {done("a", 0.80, 1e-2, Status::unstable)};
   CHECK_FALSE(rheo::warm_start::waits_for_source(job_at(0.80, 1e-3), failed));
+}
+
+namespace {
+
+// The numeric leaves of a JSON object, as dotted paths.
+void numeric_leaves(const nlohmann::json& j, const std::string& path, std::vector<std::string>& out) {
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    const std::string p = path.empty() ? it.key() : path + "." + it.key();
+    if (it->is_object())
+      numeric_leaves(*it, p, out);
+    else if (it->is_number())
+      out.push_back(p);
+  }
+}
+
+nlohmann::json::json_pointer pointer(const std::string& dotted) {
+  std::string p = "/" + dotted;
+  for (char& c : p)
+    if (c == '.') c = '/';
+  return nlohmann::json::json_pointer(p);
+}
+
+}  // namespace
+
+TEST_CASE("chain_fields are exactly the fields besides phi that same_chain compares") {
+  // The store's queue read matches chains on chain_fields() in SQL
+  // (scheduler/store_lease.cpp); same_chain is the C++ rule. Changing one
+  // listed field must leave the chain, changing any other numeric field but
+  // phi must not.
+  const JobSpec base = job_at(0.80, 1e-3);
+  const nlohmann::json j = rheo::job_to_json(base);
+  const auto& fields = rheo::warm_start::chain_fields();
+  for (const std::string& f : fields) {
+    INFO(f);
+    REQUIRE(j.contains(pointer(f)));
+    nlohmann::json other = j;
+    const nlohmann::json v = other[pointer(f)];
+    other[pointer(f)] = v.is_number_integer() ? nlohmann::json(v.get<std::int64_t>() + 2)
+                                              : nlohmann::json(v.get<double>() * 2.0 + 0.25);
+    CHECK_FALSE(rheo::warm_start::same_chain(base, rheo::job_from_json(other)));
+  }
+  std::vector<std::string> leaves;
+  numeric_leaves(j, "", leaves);
+  int others = 0;
+  for (const std::string& f : leaves) {
+    if (f == "phi" || std::find(fields.begin(), fields.end(), f) != fields.end()) continue;
+    nlohmann::json other = j;
+    const nlohmann::json v = other[pointer(f)];
+    other[pointer(f)] = v.is_number_integer() ? nlohmann::json(v.get<std::int64_t>() + 1)
+                                              : nlohmann::json(v.get<double>() * 0.5);
+    JobSpec changed;
+    try {
+      changed = rheo::job_from_json(other);
+    } catch (const rheo::JobError&) {
+      continue;  // not a valid job with that value: nothing to compare
+    }
+    INFO(f);
+    CHECK(rheo::warm_start::same_chain(base, changed));
+    ++others;
+  }
+  CHECK(others >= 5);  // rate, budgets, targets, dt, ...: the loop compared real fields
 }
