@@ -4,9 +4,7 @@ file(GLOB RHEO_SCHED_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp
 list(FILTER RHEO_SCHED_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 if(RHEO_SCHED_SOURCES)
   add_library(rheo_scheduler STATIC ${RHEO_SCHED_SOURCES})
-  # rheo_run only for the two edges tests/unit/include_layers.py lists as
-  # exceptions (the checkpoint check and the warm start's initial state).
-  target_link_libraries(rheo_scheduler PUBLIC rheo_common rheo_net rheo_run SQLite::SQLite3 cppzmq
+  target_link_libraries(rheo_scheduler PUBLIC rheo_common rheo_net SQLite::SQLite3 cppzmq
                         PkgConfig::SODIUM Threads::Threads)
 endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)

@@ -6,7 +6,7 @@
 #include <exception>
 
 #include "common/job_json.h"
-#include "worker/run/runner_checkpoint.h"
+#include "common/runner_checkpoint.h"
 
 namespace rheo {
 

@@ -17,7 +17,7 @@ namespace rheo {
 // A checkpoint blob (docs/protocol.md, "Checkpoint blob"): trailing checksum,
 // magic, format version, the job identity it was written for (it must be
 // the leased job's), and counters that agree with each other. The runner's
-// own decoder does the reading (worker/run/runner_checkpoint.h), so what is
+// own decoder does the reading (common/runner_checkpoint.h), so what is
 // accepted here is exactly what a worker can resume.
 std::string checkpoint_problem(const JobSpec& leased, const Blob& blob);
 

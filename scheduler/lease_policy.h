@@ -16,7 +16,7 @@
 // from the job's latest checkpoint, the one stored before the unstable
 // result: the runner hands over its last good state just before reporting a
 // blow-up, and a checkpoint may be continued with another dt
-// (worker/run/runner_checkpoint.h, the dt rule). Without a checkpoint it
+// (common/runner_checkpoint.h, the dt rule). Without a checkpoint it
 // starts from the preparation.
 
 #include <chrono>

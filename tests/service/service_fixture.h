@@ -27,7 +27,7 @@
 #include "scheduler/broker.h"
 #include "scheduler/store.h"
 #include "worker/process/worker_process.h"
-#include "worker/run/runner_checkpoint.h"
+#include "common/runner_checkpoint.h"
 
 namespace rheo::test {
 
@@ -163,7 +163,7 @@ inline nlohmann::json fake_result_json(const nlohmann::json& spec, Status status
 }
 
 // A runner checkpoint the scheduler accepts for `spec` (checksum, magic,
-// version, job identity and counters check out; worker/run/runner_checkpoint.h)
+// version, job identity and counters check out; common/runner_checkpoint.h)
 // without any physics: `tag` fills the engine part, so that tests can tell
 // two blobs apart.
 inline Blob test_checkpoint(const nlohmann::json& spec, std::uint8_t tag) {

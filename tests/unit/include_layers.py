@@ -40,12 +40,7 @@ LAYERS = {
 
 # (including file, included folder): edges that break the layering today, each
 # with the reason it is still there.
-EXCEPTIONS = {
-    # scheduler/lease_checks.cpp checks a checkpoint blob with the runner's own
-    # decoder, so that the broker accepts exactly what a worker can resume; the
-    # format lives in worker/run/runner_checkpoint.h until it moves below both.
-    ("scheduler/lease_checks.cpp", "worker/run"),
-}
+EXCEPTIONS = set()
 
 SOURCE_SUFFIXES = (".h", ".hpp", ".cpp", ".cc", ".inc", ".in")
 SKIP_DIRS = {".git", "build", "docs", "schemas", "examples", "deploy"}

@@ -10,7 +10,7 @@
 #include "common/job_json.h"
 #include "tests/unit/runner_fixture.h"
 #include "worker/run/job_runner.h"
-#include "worker/run/runner_checkpoint.h"
+#include "common/runner_checkpoint.h"
 
 using nlohmann::json;
 using namespace rheo;

@@ -1,4 +1,4 @@
-// The dt rule of the runner's checkpoint (worker/run/runner_checkpoint.h): a
+// The dt rule of the runner's checkpoint (common/runner_checkpoint.h): a
 // checkpoint taken at one dt may be continued by a job that differs from it
 // only in numerics.dt (the scheduler's retry with dt halved), and the
 // bookkeeping stays right in strain. N = 64, rate 1e-2, dt 0.05: strain 5e-4
@@ -12,7 +12,7 @@
 #include "common/result_json.h"
 #include "tests/unit/runner_fixture.h"
 #include "worker/run/job_runner.h"
-#include "worker/run/runner_checkpoint.h"
+#include "common/runner_checkpoint.h"
 
 using nlohmann::json;
 using namespace rheo;

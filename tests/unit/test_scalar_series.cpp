@@ -5,7 +5,7 @@
 #include <cmath>
 
 #include "common/job_json.h"
-#include "worker/run/scalar_series.h"
+#include "worker/run/series_estimates.h"
 
 using namespace rheo;
 
@@ -41,7 +41,7 @@ engine::InstantSample row(bool a) {
 ScalarSeries alternating(std::size_t n, double gamma_slide) {
   ScalarSeries s;
   for (std::size_t k = 0; k < n; ++k)
-    s.append(row(k % 2 == 0), static_cast<std::int64_t>(20 * (k + 1)), 0.01 * (k + 1), gamma_slide, kN);
+    append_sample(s, row(k % 2 == 0), static_cast<std::int64_t>(20 * (k + 1)), 0.01 * (k + 1), gamma_slide, kN);
   return s;
 }
 
@@ -106,8 +106,8 @@ TEST_CASE("only the steady part counts, and too short a part gives no estimates"
   ScalarSeries t;
   engine::InstantSample hot = row(true);
   hot.pyx = -10.0;
-  for (int k = 0; k < 16; ++k) t.append(hot, 20 * (k + 1), 0.01 * (k + 1), 0.0, kN);
-  for (std::size_t k = 0; k < s.size(); ++k) t.append(row(k % 2 == 0), 20 * (k + 17), 0.01 * (k + 17), 0.0, kN);
+  for (int k = 0; k < 16; ++k) append_sample(t, hot, 20 * (k + 1), 0.01 * (k + 1), 0.0, kN);
+  for (std::size_t k = 0; k < s.size(); ++k) append_sample(t, row(k % 2 == 0), 20 * (k + 17), 0.01 * (k + 17), 0.0, kN);
   Result r;
   estimate_observables(t, 16, job_with({"flow"}), kL, r);
   CHECK(r.observables.at("sigma").mean == Approx(0.5));

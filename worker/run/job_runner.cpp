@@ -35,8 +35,8 @@
 #include "worker/io/xyz.h"
 #include "worker/run/checkpoint_pacing.h"
 #include "worker/run/microstructure.h"
-#include "worker/run/runner_checkpoint.h"
-#include "worker/run/scalar_series.h"
+#include "common/runner_checkpoint.h"
+#include "worker/run/series_estimates.h"
 
 namespace rheo {
 
@@ -323,7 +323,7 @@ class Runner {
     counters_.slide_energy_at_sample = e_slide;
     counters_.time_at_sample = t;
     if (!sampling_) return;
-    series_.append(sim_->measure(), counters_.steps, sim_->strain(), gamma_slide, sim_->n());
+    append_sample(series_, sim_->measure(), counters_.steps, sim_->strain(), gamma_slide, sim_->n());
     // Microstructure: at the first scalar sample at or after each
     // analysis_strain, once past the minimum transient.
     const auto index = static_cast<std::int64_t>(series_.size()) - 1;

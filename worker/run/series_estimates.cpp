@@ -1,4 +1,4 @@
-#include "worker/run/scalar_series.h"
+#include "worker/run/series_estimates.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -8,14 +8,6 @@
 namespace rheo {
 
 namespace {
-
-// The series in a fixed order, for save/load/truncate.
-template <class S, class F>
-void for_each_double(S& s, F f) {
-  for (auto* v : {&s.strain, &s.pxx, &s.pxy, &s.pyx, &s.pyy, &s.n_contacts, &s.n_sliding, &s.n_rattlers, &s.z_nr,
-                  &s.gamma_visc, &s.gamma_dashpot, &s.gamma_slide, &s.u2, &s.var_omega})
-    f(*v);
-}
 
 bool usable(const Estimate& e) { return std::isfinite(e.mean) && std::isfinite(e.stderr_) && std::isfinite(e.n_eff); }
 
@@ -27,50 +19,26 @@ Estimate scaled(Estimate e, double c) {
 
 }  // namespace
 
-std::vector<double> ScalarSeries::sigma() const {
-  std::vector<double> s(pyx.size());
-  for (std::size_t i = 0; i < s.size(); ++i) s[i] = -pyx[i];
-  return s;
-}
-
-void ScalarSeries::append(const engine::InstantSample& s, std::int64_t steps, double strain_now,
-                          double gamma_slide_now, int n_particles) {
+void append_sample(ScalarSeries& series, const engine::InstantSample& s, std::int64_t steps, double strain_now,
+                   double gamma_slide_now, int n_particles) {
   const double N = static_cast<double>(n_particles);
-  step.push_back(steps);
-  strain.push_back(strain_now);
-  pxx.push_back(s.pxx);
-  pxy.push_back(s.pxy);
-  pyx.push_back(s.pyx);
-  pyy.push_back(s.pyy);
-  n_contacts.push_back(s.n_contacts);
-  n_sliding.push_back(s.n_sliding);
-  n_rattlers.push_back(s.n_rattlers);
-  z_nr.push_back(s.z_nr);
-  gamma_visc.push_back(s.gamma_visc);
-  gamma_dashpot.push_back(s.gamma_dashpot);
-  gamma_slide.push_back(gamma_slide_now);
-  u2.push_back(s.sum_u2 / N);
-  var_omega.push_back(s.var_omega);
+  series.step.push_back(steps);
+  series.strain.push_back(strain_now);
+  series.pxx.push_back(s.pxx);
+  series.pxy.push_back(s.pxy);
+  series.pyx.push_back(s.pyx);
+  series.pyy.push_back(s.pyy);
+  series.n_contacts.push_back(s.n_contacts);
+  series.n_sliding.push_back(s.n_sliding);
+  series.n_rattlers.push_back(s.n_rattlers);
+  series.z_nr.push_back(s.z_nr);
+  series.gamma_visc.push_back(s.gamma_visc);
+  series.gamma_dashpot.push_back(s.gamma_dashpot);
+  series.gamma_slide.push_back(gamma_slide_now);
+  series.u2.push_back(s.sum_u2 / N);
+  series.var_omega.push_back(s.var_omega);
 }
 
-void ScalarSeries::truncate(std::size_t n) {
-  if (n >= size()) return;
-  step.resize(n);
-  for_each_double(*this, [n](std::vector<double>& v) { v.resize(n); });
-}
-
-void ScalarSeries::save(BlobWriter& w) const {
-  w.put_vector(step);
-  for_each_double(*this, [&w](const std::vector<double>& v) { w.put_vector(v); });
-}
-
-void ScalarSeries::load(BlobReader& r) {
-  step = r.get_vector<std::int64_t>();
-  for_each_double(*this, [&r, this](std::vector<double>& v) {
-    v = r.get_vector<double>();
-    if (v.size() != step.size()) throw std::runtime_error("checkpoint: scalar series of unequal length");
-  });
-}
 
 Estimate closure_estimate(const ScalarSeries& s, std::size_t start, double gdot, double L) {
   const std::size_t n = s.size() > start ? s.size() - start : 0;

@@ -1,4 +1,4 @@
-#include "worker/run/runner_checkpoint.h"
+#include "common/runner_checkpoint.h"
 
 #include <stdexcept>
 

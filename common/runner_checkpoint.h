@@ -21,14 +21,18 @@
 // Version 2 (this one) holds the counters in strain and sample numbers;
 // version 1 checkpoints (counters in steps of one dt) are refused with the
 // version in the reason.
+//
+// The format lives here, below the scheduler and the worker, so that the
+// scheduler checks a checkpoint on receipt with the decoder a worker resumes
+// from (scheduler/lease_checks.h) without linking the runner.
 
 #include <cstdint>
 #include <string>
 #include <vector>
 
+#include "common/blob.h"
 #include "common/job_spec.h"
-#include "worker/run/job_runner.h"
-#include "worker/run/scalar_series.h"
+#include "common/scalar_series.h"
 
 namespace rheo {
 
