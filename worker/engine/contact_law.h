@@ -1,11 +1,18 @@
 #pragma once
-// The contact law of one pair (docs/model.md "Contact forces"), as a small pure
-// function: geometry and velocities in, forces and the updated tangential
-// history out. Loops, lists and memory live in forces.cpp.
+// The contact law of one pair (docs/model.md "Contact forces"): the engine's
+// one statement of it, as small pure functions (the evaluator). Every user of
+// the law calls these: the pair kernel (forces, histories, sliding energy;
+// its vector form in pair_kernel_simd.inc does the same operations lane by
+// lane and is tested against them), the gather (torques), measure() (stress,
+// dashpot dissipation), stored_energy() (springs) and the preparation (the
+// frictionless springs FIRE minimises). Loops, lists and memory live in the
+// callers; the geometry of a pair (r_ij, n, the overlap) is the caller's too.
 //
 //   F_n = k_n delta - gamma_n v_n          (not clipped; v_n > 0 separating)
 //   xi  <- xi + v_t dt,  F_t = -k_t xi     (along t = (-n_y, n_x) on i)
 //   |k_t xi| > mu max(F_n, 0): xi <- sign(xi) mu max(F_n, 0) / k_t
+//   tau_i = -R_i F_t, tau_j = -R_j F_t
+//   U = 0.5 k_n delta^2 + 0.5 k_t xi^2,   dashpot power gamma_n v_n^2
 //
 // Sliding dissipation of a reset (docs/model.md "Sliding dissipation"): the
 // work the particles do on the spring over the step, paired as velocity
@@ -20,6 +27,9 @@
 // shear power balance open by -2.2 % at dt = 0.05 (-1.1 % at dt = 0.025);
 // with the form above it closes to 1e-4 (tests/validation).
 // A contact that opens loses its spring energy 0.5 k_t xi^2.
+//
+// The all-pairs oracles the fast paths and measure() are tested against are
+// written apart from this file (tests/oracles/, docs/model.md "Oracles").
 
 #include <cmath>
 
@@ -38,6 +48,43 @@ struct ContactParams {
   bool dashpot() const { return gamma_n > 0.0; }
 };
 
+// Normal force on i along +n for an overlap delta > 0 and normal relative
+// velocity vn = v_ij . n; Dashpot = false leaves the dashpot term out (the
+// fast path for gamma_n = 0, and the frictionless springs of the preparation).
+template <bool Dashpot = true>
+inline double normal_force(const ContactParams& p, double delta, double vn) {
+  double fn = p.kn * delta;
+  if constexpr (Dashpot) fn -= p.gamma_n * vn;
+  (void)vn;
+  return fn;
+}
+
+// Tangential force on i along t for the history xi.
+inline double tangential_force(const ContactParams& p, double xi) { return -p.kt * xi; }
+
+// The pair force on i, F = fn n + ft t with t = (-n_y, n_x); -F on j.
+inline void pair_force(double fn, double ft, double nx, double ny, double& fx, double& fy) {
+  fx = fn * nx - ft * ny;
+  fy = fn * ny + ft * nx;
+}
+
+// Torque of the tangential force on a disk of radius R (the same sign on
+// both disks of a pair: the contact point is at -R n from i and at +R n from
+// j, and the force flips with it).
+inline double contact_torque(double R, double ft) { return -R * ft; }
+
+// Stored energy of the normal and of the tangential spring. The tangential
+// one is also what a contact that opens dissipates.
+inline double normal_spring_energy(const ContactParams& p, double delta) { return 0.5 * p.kn * delta * delta; }
+inline double tangential_spring_energy(const ContactParams& p, double xi) { return 0.5 * p.kt * xi * xi; }
+inline double opening_energy(const ContactParams& p, double xi) { return tangential_spring_energy(p, xi); }
+inline double spring_energy(const ContactParams& p, double delta, double xi) {
+  return normal_spring_energy(p, delta) + tangential_spring_energy(p, xi);
+}
+
+// Power the normal dashpot dissipates at normal relative velocity vn.
+inline double dashpot_power(const ContactParams& p, double vn) { return p.gamma_n * vn * vn; }
+
 struct ContactForce {
   double fn = 0.0;            // normal force on i along +n
   double ft = 0.0;            // tangential force on i along t
@@ -46,15 +93,14 @@ struct ContactForce {
   bool sliding = false;
 };
 
-// delta > 0 is the overlap, vn = v_ij . n, vt the slip velocity
-// v_ij . t - (R_i w_i + R_j w_j), xi_old the history, dt the history step
-// (0 evaluates the force without advancing the history).
+// One force evaluation of the step: delta > 0 is the overlap, vn = v_ij . n,
+// vt the slip velocity v_ij . t - (R_i w_i + R_j w_j), xi_old the history,
+// dt the history step (0 evaluates the force without advancing the history).
 template <bool Friction, bool Dashpot>
 inline ContactForce contact_force(const ContactParams& p, double delta, double vn, double vt,
                                   double xi_old, double dt) {
   ContactForce c;
-  c.fn = p.kn * delta;
-  if constexpr (Dashpot) c.fn -= p.gamma_n * vn;
+  c.fn = normal_force<Dashpot>(p, delta, vn);
   if constexpr (Friction) {
     const double trial = xi_old + vt * dt;
     const double cap = p.mu * (c.fn > 0.0 ? c.fn : 0.0);
@@ -65,7 +111,7 @@ inline ContactForce contact_force(const ContactParams& p, double delta, double v
     } else {
       c.xi = trial;
     }
-    c.ft = -p.kt * c.xi;
+    c.ft = tangential_force(p, c.xi);
   }
   (void)vt;
   (void)xi_old;
@@ -73,7 +119,17 @@ inline ContactForce contact_force(const ContactParams& p, double delta, double v
   return c;
 }
 
-// Energy lost when a contact with history xi opens (docs/model.md "Coulomb").
-inline double opening_energy(const ContactParams& p, double xi) { return 0.5 * p.kt * xi * xi; }
+// The force of a contact as measure() and configuration() read it between
+// steps: F_n from the current velocities, F_t from the stored history (no
+// Coulomb step: the history already obeys the cap of the last evaluation).
+inline ContactForce contact_force_at(const ContactParams& p, double delta, double vn, double xi) {
+  ContactForce c;
+  c.fn = normal_force(p, delta, vn);
+  if (p.friction()) {
+    c.xi = xi;
+    c.ft = tangential_force(p, xi);
+  }
+  return c;
+}
 
 }  // namespace rheo::engine

@@ -60,14 +60,14 @@ void gather_range(State& s, const NeighborList& nl, const double* __restrict pfx
       const int k = rp[q];
       gx -= pfx[k];
       gy -= pfy[k];
-      if constexpr (Friction) gt -= R[i] * pft[k];  // tau_j = -R_j F_t
+      if constexpr (Friction) gt += contact_torque(R[i], pft[k]);  // with the pair's F_t
     }
     // ...then its own pairs, summed apart and added at the end.
     double ox = 0.0, oy = 0.0, ot = 0.0;
     for (int k = start[i]; k < start[i + 1]; ++k) {
       ox += pfx[k];
       oy += pfy[k];
-      if constexpr (Friction) ot -= R[i] * pft[k];  // tau_i = -R_i F_t
+      if constexpr (Friction) ot += contact_torque(R[i], pft[k]);
     }
     fx[i] = gx + ox;
     fy[i] = gy + oy;

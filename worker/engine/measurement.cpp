@@ -1,11 +1,13 @@
-// measure() and configuration(): pure passes over the state and the contacts
-// (docs/model.md "Observables"). The step does no work for them; they recompute
-// each contact's forces from the current state (full-step velocities) and the
-// stored histories, and read the sliding flags of the last force evaluation.
+// measure(), configuration() and stored_energy(): pure passes over the state
+// and the contacts (docs/model.md "Observables"). The step does no work for
+// them; they recompute each contact's forces from the current state
+// (full-step velocities) and the stored histories with the evaluator of
+// contact_law.h, and read the sliding flags of the last force evaluation.
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "worker/engine/contact_law.h"
 #include "worker/engine/simulation_impl.h"
 #include "worker/geometry/lees_edwards.h"
 
@@ -32,11 +34,10 @@ void for_each_contact(const Simulation::Impl& m, F&& f) {
     const double vx = s.ux[i] - s.ux[j] + s.rate * dy;
     const double vy = s.uy[i] - s.uy[j];
     c.vn = vx * c.nx + vy * c.ny;
-    c.fn = p.kn * (sum_r - r) - p.gamma_n * c.vn;
-    if (p.friction()) {
-      c.ft = -p.kt * nl.xi[k];
-      c.sliding = nl.sliding[k] != 0;
-    }
+    const ContactForce law = contact_force_at(p, sum_r - r, c.vn, p.friction() ? nl.xi[k] : 0.0);
+    c.fn = law.fn;
+    c.ft = law.ft;
+    c.sliding = p.friction() && nl.sliding[k] != 0;
     f(c);
   });
 }
@@ -66,16 +67,15 @@ InstantSample Simulation::measure() const {
   degree.assign(static_cast<std::size_t>(n), 0);
   double vxx = 0, vxy = 0, vyx = 0, vyy = 0;
   for_each_contact(m, [&](const ContactView& c) {
-    // Force on i from j: fn n + ft t with t = (-n_y, n_x).
-    const double Fx = c.fn * c.nx - c.ft * c.ny;
-    const double Fy = c.fn * c.ny + c.ft * c.nx;
+    double Fx, Fy;  // on i from j
+    pair_force(c.fn, c.ft, c.nx, c.ny, Fx, Fy);
     vxx += c.dx * Fx;
     vxy += c.dx * Fy;
     vyx += c.dy * Fx;
     vyy += c.dy * Fy;
     ++out.n_contacts;
     out.n_sliding += c.sliding;
-    out.gamma_dashpot += m.dyn.contact.gamma_n * c.vn * c.vn;
+    out.gamma_dashpot += dashpot_power(m.dyn.contact, c.vn);
     ++degree[c.i];
     ++degree[c.j];
   });
@@ -139,8 +139,7 @@ double Simulation::stored_energy() const {
   double springs = 0.0;
   const ContactParams& p = m.dyn.contact;
   for_each_overlapping_pair(s, m.nl, [&](int, int, int k, double, double, double r2, double sum_r) {
-    const double delta = sum_r - std::sqrt(r2);
-    springs += 0.5 * p.kn * delta * delta + 0.5 * p.kt * m.nl.xi[k] * m.nl.xi[k];
+    springs += spring_energy(p, sum_r - std::sqrt(r2), m.nl.xi[k]);
   });
   return kinetic + springs;
 }

@@ -57,9 +57,7 @@ double pair_kernel_scalar(const PairKernelArgs& a, int k0, int k1) {
     }
     const ContactForce c =
         contact_force<Friction, Dashpot>(a.p, sum_r - r, vn, vt, Friction ? xi[k] : 0.0, a.hist_dt);
-    // F on i = fn n + ft t, t = (-n_y, n_x); opposite on j.
-    pfx[k] = c.fn * nx - c.ft * ny;
-    pfy[k] = c.fn * ny + c.ft * nx;
+    pair_force(c.fn, c.ft, nx, ny, pfx[k], pfy[k]);  // on the owner; opposite on the partner
     if constexpr (Friction) {
       pft[k] = c.ft;
       xi[k] = c.xi;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "worker/engine/contact_law.h"
 #include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
@@ -29,8 +30,11 @@ State random_state(const JobSpec& job) {
 
 namespace {
 
-// Normal-spring forces (into s.fx, s.fy) and the energy of the listed pairs.
+// Normal-spring forces (into s.fx, s.fy) and the energy of the listed pairs:
+// the contact law's normal spring alone (no dashpot, no friction).
 double spring_forces(State& s, const NeighborList& nl, double kn, double& max_overlap) {
+  ContactParams springs;
+  springs.kn = kn;
   std::fill(s.fx.begin(), s.fx.end(), 0.0);
   std::fill(s.fy.begin(), s.fy.end(), 0.0);
   double energy = 0.0;
@@ -43,12 +47,13 @@ double spring_forces(State& s, const NeighborList& nl, double kn, double& max_ov
       ny = dy / r;
     }
     const double delta = sum_r - r;
-    energy += 0.5 * kn * delta * delta;
+    energy += normal_spring_energy(springs, delta);
     max_overlap = std::max(max_overlap, delta);
-    s.fx[i] += kn * delta * nx;
-    s.fy[i] += kn * delta * ny;
-    s.fx[j] -= kn * delta * nx;
-    s.fy[j] -= kn * delta * ny;
+    const double fn = normal_force<false>(springs, delta, 0.0);
+    s.fx[i] += fn * nx;
+    s.fy[i] += fn * ny;
+    s.fx[j] -= fn * nx;
+    s.fy[j] -= fn * ny;
   });
   return energy;
 }
