@@ -6,7 +6,10 @@
 #   slurm       single-node Slurm (installs slurm-wlm)
 find_package(Catch2 2 REQUIRED)
 include(Catch)
-set(RHEO_TEST_LIBS rheo_worker_process rheo_net rheo_run rheo_engine rheo_analysis rheo_io rheo_geometry rheo_common)
+# The oracles the tests check the engine and the analysis against (a test
+# library, linked by nothing else).
+add_subdirectory(oracles)
+set(RHEO_TEST_LIBS rheo_oracles rheo_worker_process rheo_net rheo_run rheo_engine rheo_analysis rheo_io rheo_geometry rheo_common)
 if(TARGET rheo_scheduler)
   list(APPEND RHEO_TEST_LIBS rheo_scheduler)
 endif()

@@ -18,7 +18,8 @@ import tempfile
 
 # layer -> the layers its files may include (a layer may always include itself).
 # Bottom up: common -> geometry -> engine, analysis -> io -> run -> process;
-# net under both process and scheduler; benchmarks and tests on top.
+# net under both process and scheduler; benchmarks, the test oracles and the
+# tests on top.
 WORKER_LIBS = ["worker/geometry", "worker/engine", "worker/analysis", "worker/io", "worker/run"]
 LAYERS = {
     "common": [],
@@ -35,7 +36,11 @@ LAYERS = {
     "scheduler": ["common", "net"],
     # the dispatch and warm-start benchmarks drive real workers in-process
     "scheduler/bench": ["common", "net", "scheduler", "worker/process", "worker/bench"] + WORKER_LIBS,
-    "tests": ["common", "net", "scheduler", "worker", "worker/process", "worker/bench"] + WORKER_LIBS,
+    # the all-pairs oracles: a test library on the engine's State and the
+    # analysis' types; no production folder may include it
+    "tests/oracles": ["common", "worker/geometry", "worker/engine", "worker/analysis"],
+    "tests": ["common", "net", "scheduler", "worker", "worker/process", "worker/bench",
+              "tests/oracles"] + WORKER_LIBS,
 }
 
 # (including file, included folder): edges that break the layering today, each

@@ -12,7 +12,7 @@
 
 #include "tests/unit/test_engine_support.h"
 #include "worker/engine/forces.h"
-#include "worker/engine/reference_forces.h"
+#include "tests/oracles/reference_forces.h"
 #include "worker/engine/simd_path.h"
 #include "worker/geometry/lees_edwards.h"
 
@@ -75,7 +75,7 @@ PathResult compare_path(double strain, const ContactParams& p, bool sort, SimdPa
   nl.build(s, sort);
   // Without friction there are no histories (the fast path never reads them).
   const HistoryMap before = p.friction() ? seed_histories(s, nl, 99) : HistoryMap{};
-  const ReferenceForces ref = reference_contact_forces(s, p, before, dt);
+  const ReferenceForces ref = reference_contact_forces(s, oracle_model(p), before, dt);
 
   // The configuration really straddles the boundary: count contacts whose
   // minimum image crosses y = 0 (so the offset enters).

@@ -7,7 +7,7 @@
 #include <set>
 
 #include "tests/unit/test_engine_support.h"
-#include "worker/engine/reference_forces.h"
+#include "tests/oracles/reference_forces.h"
 #include "worker/engine/simulation.h"
 #include "worker/engine/simulation_impl.h"
 
@@ -36,7 +36,7 @@ void check_no_missed_contacts(JobSpec job, int steps, int every) {
     const auto& m = sim.internals();
     ContactParams frictionless;
     frictionless.mu = 0;
-    const auto ref = reference_contact_forces(m.st, frictionless, {}, 0.0);
+    const auto ref = reference_contact_forces(m.st, oracle_model(frictionless), {}, 0.0);
     const auto listed = listed_pairs(m);
     for (const auto& c : ref.contacts) {
       INFO("strain " << sim.strain() << " pair " << c.first << "," << c.second);

@@ -8,7 +8,7 @@
 #include <cstring>
 
 #include "tests/unit/test_engine_support.h"
-#include "worker/engine/reference_forces.h"
+#include "tests/oracles/reference_forces.h"
 #include "worker/engine/simulation.h"
 #include "worker/engine/simulation_impl.h"
 

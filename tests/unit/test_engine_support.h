@@ -4,10 +4,17 @@
 #include <random>
 
 #include "common/job_spec.h"
+#include "tests/oracles/reference_forces.h"
+#include "worker/engine/contact_law.h"
 #include "worker/engine/preparation.h"
 #include "worker/engine/state.h"
 
 namespace rheo::engine::testing {
+
+using namespace rheo::oracles;
+
+// The engine's contact parameters as the oracles (tests/oracles/) take them.
+inline ContactModel oracle_model(const ContactParams& p) { return {p.kn, p.kt, p.gamma_n, p.mu}; }
 
 inline JobSpec small_job(int n, double phi, double rate) {
   JobSpec job;

@@ -7,12 +7,13 @@
 #include "tests/unit/lattice_fixtures.h"
 #include "worker/analysis/contact_network.h"
 #include "worker/analysis/loops.h"
-#include "worker/analysis/loops_reference.h"
+#include "tests/oracles/reference_loops.h"
 #include "worker/bench/disordered_packing.h"
 #include "worker/geometry/lees_edwards.h"
 
 using namespace rheo;
 using namespace rheo::analysis;
+using rheo::oracles::reference_loop_counts;
 
 TEST_CASE("triangular lattice: every loop a triangle, n_l = 2") {
   const auto c = test::triangular_lattice();

@@ -1,9 +1,9 @@
-#include "worker/engine/reference_forces.h"
+#include "tests/oracles/reference_forces.h"
 
 #include <algorithm>
 #include <cmath>
 
-namespace rheo::engine {
+namespace rheo::oracles {
 
 void reference_separation(double L, double strain, double xi, double yi, double xj, double yj,
                           double& dx, double& dy) {
@@ -16,7 +16,7 @@ void reference_separation(double L, double strain, double xi, double yi, double 
   dx -= L * std::round(dx / L);
 }
 
-ReferenceForces reference_contact_forces(const State& s, const ContactParams& p, const HistoryMap& in,
+ReferenceForces reference_contact_forces(const State& s, const ContactModel& p, const HistoryMap& in,
                                          double hist_dt) {
   const int n = s.size();
   ReferenceForces out;
@@ -52,6 +52,7 @@ ReferenceForces reference_contact_forces(const State& s, const ContactParams& p,
           const double capped = (xi > 0 ? 1.0 : -1.0) * cap / p.kt;
           out.slide_energy += 0.5 * p.kt * (xi_old + capped) * (xi - capped);
           xi = capped;
+          out.sliding.push_back(key);
         }
         ft = -p.kt * xi;
         if (xi != 0.0) out.histories[key] = xi;
@@ -66,4 +67,4 @@ ReferenceForces reference_contact_forces(const State& s, const ContactParams& p,
   return out;
 }
 
-}  // namespace rheo::engine
+}  // namespace rheo::oracles

@@ -1,4 +1,4 @@
-#include "worker/analysis/loops_reference.h"
+#include "tests/oracles/reference_loops.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -6,7 +6,7 @@
 
 #include "worker/geometry/lees_edwards.h"
 
-namespace rheo::analysis {
+namespace rheo::oracles {
 
 namespace {
 
@@ -117,4 +117,4 @@ std::array<int, 13> reference_loop_counts(const Configuration& c, const ContactN
   return counts;
 }
 
-}  // namespace rheo::analysis
+}  // namespace rheo::oracles
