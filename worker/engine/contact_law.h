@@ -70,8 +70,9 @@ inline void pair_force(double fn, double ft, double nx, double ny, double& fx, d
 
 // Torque of the tangential force on a disk of radius R (the same sign on
 // both disks of a pair: the contact point is at -R n from i and at +R n from
-// j, and the force flips with it).
-inline double contact_torque(double R, double ft) { return -R * ft; }
+// j, and the force flips with it). Written -(R ft) so that the gather's
+// "gt += contact_torque(R, ft)" compiles to the subtraction it replaced.
+inline double contact_torque(double R, double ft) { return -(R * ft); }
 
 // Stored energy of the normal and of the tangential spring. The tangential
 // one is also what a contact that opens dissipates.
