@@ -1,6 +1,7 @@
 # The oracles: obviously correct all-pairs O(N^2) evaluations written straight
 # from docs/model.md (contact forces, one dynamics step, the measured
-# observables) and docs/analysis.md (loops), sharing no code with the engine's
+# observables) and docs/analysis.md (loops, correlations, coarse-grained
+# contacts), sharing no code with the engine's
 # contact law or the analysis they check (docs/model.md "Oracles"). A test
 # library: linked only by tests/, never by a production library
 # (tests/unit/include_layers.py places this folder above the worker layers).

@@ -1,12 +1,14 @@
 // Coarse-grained connectivity q_i and P(q) (worker/analysis/connectivity.h).
 #include <catch2/catch.hpp>
 
+#include "tests/oracles/reference_correlations.h"
 #include "worker/analysis/connectivity.h"
 #include "worker/bench/disordered_packing.h"
 #include "worker/geometry/lees_edwards.h"
 
 using namespace rheo;
 using namespace rheo::analysis;
+using rheo::oracles::coarse_grained_contacts_reference;
 
 namespace {
 

@@ -7,11 +7,14 @@
 #include <random>
 
 #include "tests/unit/lattice_fixtures.h"
+#include "tests/oracles/reference_correlations.h"
 #include "worker/analysis/correlations.h"
 #include "worker/bench/disordered_packing.h"
 
 using namespace rheo;
 using namespace rheo::analysis;
+using rheo::oracles::layer_correlation_reference;
+using rheo::oracles::radial_correlation_reference;
 
 namespace {
 

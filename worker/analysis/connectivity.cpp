@@ -32,11 +32,6 @@ std::vector<double> coarse_grained_contacts(const Configuration& c, const std::v
   return average_over_neighbourhood(c, z, [&](auto&& f) { grid.for_each_pair_within(f); });
 }
 
-std::vector<double> coarse_grained_contacts_reference(const Configuration& c, const std::vector<int>& z,
-                                                      double radius) {
-  return average_over_neighbourhood(c, z, [&](auto&& f) { for_each_pair_all_within(c, radius, f); });
-}
-
 BinnedFunction q_histogram(const Configuration& c, const std::vector<double>& q,
                            const ConnectivityOptions& o) {
   const int nb = std::max(1, static_cast<int>(std::round(o.q_max / o.bin_width)));

@@ -3,8 +3,8 @@
 // contact numbers z_j over the particles j with |r_ij| < radius (3 small
 // diameters), i itself included; P(q) is its histogram, normalised as a
 // probability density (sum P dq = 1). Errors of one configuration from
-// horizontal bands as in correlations.h. The fast path uses a cell grid; the
-// reference visits all pairs (tests only).
+// horizontal bands as in correlations.h. A cell grid finds the pairs; the
+// all-pairs oracle is in the test library (tests/oracles/reference_correlations.h).
 
 #include <vector>
 
@@ -23,8 +23,6 @@ struct ConnectivityOptions {
 
 std::vector<double> coarse_grained_contacts(const Configuration& c, const std::vector<int>& z,
                                             double radius);
-std::vector<double> coarse_grained_contacts_reference(const Configuration& c, const std::vector<int>& z,
-                                                      double radius);
 BinnedFunction q_histogram(const Configuration& c, const std::vector<double>& q,
                            const ConnectivityOptions& o = {});
 

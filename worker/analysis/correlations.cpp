@@ -128,26 +128,12 @@ BinnedFunction layer_correlation(const Configuration& c, const std::vector<doubl
   return layer_correlations(c, {&f}, o)[0];
 }
 
-BinnedFunction layer_correlation_reference(const Configuration& c, const std::vector<double>& f,
-                                           const CorrelationOptions& o) {
-  return layer_pass(c, {&f}, o, [&](auto&& g) { for_each_pair_all_in_layer(c, o.layer_half_height, g); })[0];
-}
-
 BinnedFunction radial_correlation(const Configuration& c, const std::vector<double>& f,
                                   const CorrelationOptions& o) {
   BandAccumulator acc(c, f, radial_bins(c, o), o.radial_bin_width, o.bands);
   CellGrid grid(c, radial_range(c, o));
   grid.for_each_pair_within(
       [&](int i, int j, double dx, double dy) { acc.add(i, j, std::sqrt(dx * dx + dy * dy)); });
-  return acc.result();
-}
-
-BinnedFunction radial_correlation_reference(const Configuration& c, const std::vector<double>& f,
-                                            const CorrelationOptions& o) {
-  BandAccumulator acc(c, f, radial_bins(c, o), o.radial_bin_width, o.bands);
-  for_each_pair_all_within(c, radial_range(c, o), [&](int i, int j, double dx, double dy) {
-    acc.add(i, j, std::sqrt(dx * dx + dy * dy));
-  });
   return acc.result();
 }
 

@@ -9,8 +9,8 @@
 // Errors of one configuration: the box is cut into `bands` horizontal bands; a
 // pair belongs to the band of its first particle; the error is the standard
 // deviation of the band estimates over sqrt(bands).
-// Fast paths use row and cell structures (pair_search.h); the *_reference
-// functions visit all pairs and exist for tests.
+// Row and cell structures find the pairs (pair_search.h); the all-pairs
+// oracles are in the test library (tests/oracles/reference_correlations.h).
 
 #include <string>
 #include <vector>
@@ -31,12 +31,8 @@ struct CorrelationOptions {
 // field[i] per particle; normalised by the mean of field^2.
 BinnedFunction layer_correlation(const Configuration& c, const std::vector<double>& field,
                                  const CorrelationOptions& o = {});
-BinnedFunction layer_correlation_reference(const Configuration& c, const std::vector<double>& field,
-                                           const CorrelationOptions& o = {});
 BinnedFunction radial_correlation(const Configuration& c, const std::vector<double>& field,
                                   const CorrelationOptions& o = {});
-BinnedFunction radial_correlation_reference(const Configuration& c, const std::vector<double>& field,
-                                            const CorrelationOptions& o = {});
 
 struct Correlations {
   BinnedFunction c_v, c_absomega, c_omega;

@@ -5,8 +5,6 @@
 //    the y boundary the window in x is moved by the offset). O(N).
 //  - LayerRows::for_each_pair_in_layer(h, f): every pair with |dy| < h (any
 //    dx), from rows of height >= h. O(N * row population).
-//  - for_each_pair_all(...): the all-pairs references the fast paths are
-//    tested against. Not for production.
 // The callback gets f(i, j, dx, dy) with i < j and (dx, dy) = r_i - r_j
 // (minimum image). Visiting order is fixed, so sums are deterministic.
 
@@ -49,31 +47,6 @@ class LayerRows {
   std::vector<double> x_, y_;
   std::vector<int> row_start_, order_, row_;
 };
-
-// References: every pair, minimum image, no cells.
-template <class F>
-void for_each_pair_all_within(const Configuration& c, double rc, F&& f) {
-  const auto box = LeesEdwardsBox::of(c);
-  const int n = c.size();
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      double dx = c.x[i] - c.x[j], dy = c.y[i] - c.y[j];
-      box.minimum_image(dx, dy);
-      if (dx * dx + dy * dy < rc * rc) f(i, j, dx, dy);
-    }
-}
-
-template <class F>
-void for_each_pair_all_in_layer(const Configuration& c, double h, F&& f) {
-  const auto box = LeesEdwardsBox::of(c);
-  const int n = c.size();
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      double dx = c.x[i] - c.x[j], dy = c.y[i] - c.y[j];
-      box.minimum_image(dx, dy);
-      if (std::abs(dy) < h) f(i, j, dx, dy);
-    }
-}
 
 // ---- implementation of the templates ----
 
