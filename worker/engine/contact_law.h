@@ -120,17 +120,4 @@ inline ContactForce contact_force(const ContactParams& p, double delta, double v
   return c;
 }
 
-// The force of a contact as measure() and configuration() read it between
-// steps: F_n from the current velocities, F_t from the stored history (no
-// Coulomb step: the history already obeys the cap of the last evaluation).
-inline ContactForce contact_force_at(const ContactParams& p, double delta, double vn, double xi) {
-  ContactForce c;
-  c.fn = normal_force(p, delta, vn);
-  if (p.friction()) {
-    c.xi = xi;
-    c.ft = tangential_force(p, xi);
-  }
-  return c;
-}
-
 }  // namespace rheo::engine

@@ -34,10 +34,13 @@ void for_each_contact(const Simulation::Impl& m, F&& f) {
     const double vx = s.ux[i] - s.ux[j] + s.rate * dy;
     const double vy = s.uy[i] - s.uy[j];
     c.vn = vx * c.nx + vy * c.ny;
-    const ContactForce law = contact_force_at(p, sum_r - r, c.vn, p.friction() ? nl.xi[k] : 0.0);
-    c.fn = law.fn;
-    c.ft = law.ft;
-    c.sliding = p.friction() && nl.sliding[k] != 0;
+    // Between steps: F_n from the current velocities, F_t from the stored
+    // history (no Coulomb step: it already obeys the cap of the last evaluation).
+    c.fn = normal_force(p, sum_r - r, c.vn);
+    if (p.friction()) {
+      c.ft = tangential_force(p, nl.xi[k]);
+      c.sliding = nl.sliding[k] != 0;
+    }
     f(c);
   });
 }
