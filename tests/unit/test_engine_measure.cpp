@@ -235,9 +235,8 @@ TEST_CASE("Gamma_slide: the engine's sliding dissipation over a step equals the 
     // rounding with margin, one reset missed or booked with the spring-only
     // form is 1e-3 or more.
     REQUIRE(ref.contact.slide_energy > 0.0);
+    // Gamma_slide over this step is slide / dt, the oracle's slide_energy / dt.
     CHECK(slide == Approx(ref.contact.slide_energy).epsilon(1e-11));
-    const double gamma_slide = slide / m.dyn.dt;
-    CHECK(gamma_slide == Approx(ref.contact.slide_energy / m.dyn.dt).epsilon(1e-11));
 
     // The step itself, particle by particle (by id; the list may have sorted).
     std::map<int, int> at;
