@@ -81,12 +81,12 @@ int chunk_end(int c, int n) { return std::min(n, (c + 1) * kForceChunk); }
 }  // namespace
 
 void compute_forces(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex) {
-  if (static_cast<int>(nl.start.size()) != s.size() + 1) nl.build(s, sort_due(nl, d));
+  ThreadTeam& team = w.team_for(ex.threads);
+  if (static_cast<int>(nl.start.size()) != s.size() + 1) nl.build(s, sort_due(nl, d), &team);
   const int n = s.size();
   if (!d.contact.friction()) std::fill(s.torque.begin(), s.torque.end(), 0.0);
   w.pass.bind(s, nl, d.contact, 0.0, ex.simd);
   const int nc = w.pass.chunks();
-  ThreadTeam& team = w.team_for(ex.threads);
   team.parallel_for(nc, [&](int c0, int c1) {
     for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
   });
@@ -106,7 +106,7 @@ double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w
   s.time += d.dt;
   w.chunk_max.resize(static_cast<std::size_t>(nc));
   ThreadTeam& team = w.team_for(ex.threads);
-  // Three sweeps over chunks; the (serial) list build between the first two.
+  // Three sweeps over chunks; the list build (when due) between the first two.
   team.parallel_for(nc, [&](int c0, int c1) {
     for (int c = c0; c < c1; ++c)
       w.chunk_max[c] = spin ? kick_drift<true>(s, nl, d, h, c * kForceChunk, chunk_end(c, n))
@@ -114,7 +114,7 @@ double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w
   });
   double max_d2 = 0.0;
   for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
-  if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d));
+  if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d), &team);
   w.pass.bind(s, nl, d.contact, d.dt, ex.simd);
   team.parallel_for(nc, [&](int c0, int c1) {
     for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);

@@ -18,6 +18,12 @@
 
 namespace rheo::engine {
 
+class ThreadTeam;
+
+// Particles per block of the parallel list build (fixed, so that the blocks
+// do not depend on the thread count).
+constexpr int kListBlock = 64;
+
 // One tangential history keyed by the particle ids (a < b).
 struct PairHistory {
   std::int32_t a = 0, b = 0;
@@ -34,8 +40,10 @@ class NeighborList {
 
   // Rebuilds from the current positions. If `sort` is set, first reorders the
   // state's particle arrays by cell (ids travel along). Histories of listed
-  // pairs are kept, matched by id.
-  void build(State& s, bool sort);
+  // pairs are kept, matched by id. With a team, the partner search, the
+  // history look-up and the owner index run over blocks of kListBlock
+  // particles split over its threads; the list is the same for every split.
+  void build(State& s, bool sort, ThreadTeam* team = nullptr);
   // Forgets all histories (a fresh start after preparation).
   void clear_histories();
 
@@ -62,13 +70,14 @@ class NeighborList {
   // in ascending pair order. The force gather reads them.
   std::vector<std::int32_t> owner;
   std::vector<std::int32_t> rev_start, rev_pair;
-  void index_pairs();
+  void index_pairs(ThreadTeam* team = nullptr);
   // Heap bytes of the build's scratch arrays (cells, history buckets).
   std::size_t scratch_bytes() const {
     std::size_t b = 0;
     for (const auto* v : {&cell_of_, &cell_start_, &cell_items_, &order_, &hist_start_, &hist_b_, &scratch_i_})
       b += v->capacity() * sizeof(std::int32_t);
     for (const auto* v : {&hist_xi_, &scratch_d_}) b += v->capacity() * sizeof(double);
+    for (const auto& v : block_partner_) b += v.capacity() * sizeof(std::int32_t);
     return b;
   }
   // Non-affine displacement since the last build (reset by build()).
@@ -84,6 +93,7 @@ class NeighborList {
   void collect_histories(const State& s);
   void permute_by_cell(State& s);
   void fill_cells(const State& s);
+  void find_partners(const State& s, const LeesEdwardsBox& box, int i, std::vector<std::int32_t>& out) const;
 
   double skin_ = 0.2;
   double r_max_ = kRadiusLarge;
@@ -97,6 +107,7 @@ class NeighborList {
   std::vector<std::int32_t> hist_start_, hist_b_;
   std::vector<double> hist_xi_, scratch_d_;
   std::vector<std::int32_t> scratch_i_;
+  std::vector<std::vector<std::int32_t>> block_partner_;  // partners found per block of the build
 };
 
 
