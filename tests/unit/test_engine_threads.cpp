@@ -13,6 +13,7 @@
 #include "worker/engine/simd_path.h"
 #include "worker/engine/simulation.h"
 #include "worker/engine/simulation_impl.h"
+#include "worker/engine/thread_team.h"
 
 using namespace rheo;
 using namespace rheo::engine;
@@ -113,4 +114,38 @@ TEST_CASE("RHEO_SIMD forces the default path", "[engine][simd]") {
     setenv("RHEO_SIMD", saved.c_str(), 1);
   else
     unsetenv("RHEO_SIMD");
+}
+
+TEST_CASE("the list built on a thread team is the serial build's, histories and index included",
+          "[engine][threads][neighbor-list]") {
+  // A sheared state with histories to carry over: n = 1000 is 16 blocks of
+  // 64, so 3 threads split them unevenly.
+  Simulation sim = Simulation::prepare(threaded_job());
+  sim.run(400);
+  const auto& m = sim.internals();
+  REQUIRE(m.nl.pairs() > 0);
+  for (bool sort : {false, true}) {
+    State s_serial = m.st;
+    NeighborList serial = m.nl;
+    serial.build(s_serial, sort);
+    int with_history = 0;
+    for (double x : serial.xi) with_history += x != 0.0;
+    CHECK(with_history > 100);
+    for (int t : {1, 2, 3, 4}) {
+      INFO("sort " << sort << ", threads " << t);
+      ThreadTeam team(t);
+      State s = m.st;
+      NeighborList nl = m.nl;
+      nl.build(s, sort, &team);
+      CHECK(s.id == s_serial.id);
+      CHECK(s.x == s_serial.x);
+      CHECK(nl.start == serial.start);
+      CHECK(nl.partner == serial.partner);
+      CHECK(nl.xi == serial.xi);
+      CHECK(nl.sliding == serial.sliding);
+      CHECK(nl.owner == serial.owner);
+      CHECK(nl.rev_start == serial.rev_start);
+      CHECK(nl.rev_pair == serial.rev_pair);
+    }
+  }
 }
