@@ -2,7 +2,8 @@
 # The engine's speed table of docs/performance.md, everything side by side in
 # one script so that the ratios are taken under the same machine load:
 #   - bench_engine of this build, every kernel path (RHEO_SIMD), 1 and 2 threads,
-#   - optionally an older bench_engine (OLD_BENCH=path) at 1 thread,
+#   - optionally an older bench_engine (OLD_BENCH=path) at the same thread
+#     counts, run after this build's paths for each N,
 #   - LAMMPS (lmp, deploy/install-deps.sh --bench) at skins 0.05, 0.1, 0.2 on
 #     the same packing (worker/bench/lammps/in.shear),
 # then prints particle-steps per second and the ratios.
@@ -43,8 +44,10 @@ for n in $sizes; do
     grep '^#' "$tmp/out" | sed "s/^/# $p: /"
   done
   if [ -n "${OLD_BENCH:-}" ]; then
-    "$OLD_BENCH" --n "$n" --repeats "$repeats" --steps "$steps" --warmup "$warmup" > "$tmp/old" 2>&1
-    awk '$2 == "off" { print $1, "engine-old", 1, $3, $5 }' "$tmp/old" >> "$rows"
+    # Its widest path (or RHEO_SIMD's), at every thread count of this run.
+    "$OLD_BENCH" --n "$n" --repeats "$repeats" --steps "$steps" --warmup "$warmup" --threads $threads \
+        > "$tmp/old" 2>&1
+    awk '$3 == "off" { print $1, "engine-old", $2, $4, $6 }' "$tmp/old" >> "$rows"
   fi
   if [ "${LAMMPS:-1}" != 0 ] && command -v lmp > /dev/null && [ -f "$tmp/packing$n.data" ]; then
     for s in 0.05 0.1 0.2; do
@@ -60,8 +63,9 @@ done
 echo
 # ps/s: wall-clock particle-steps per second (the figure to quote on an idle
 # machine); cpu: per CPU-second of the process (all threads), the steadier
-# figure on a shared one; vs old: cpu against the older engine at 1 thread.
-printf "%8s %-18s %7s %12s %12s %14s %12s %10s\n" N code threads "ps/s" "cpu ps/s" "vs LAMMPS best" "vs 1 thread" "cpu vs old"
+# figure on a shared one; vs old, cpu vs old: wall and cpu figures against
+# the older engine at the same thread count.
+printf "%8s %-18s %7s %12s %12s %14s %12s %10s %10s\n" N code threads "ps/s" "cpu ps/s" "vs LAMMPS best" "vs 1 thread" "vs old" "cpu vs old"
 awk '
   { n=$1; code=$2; t=$3; rate[n, code, t]=$4; cpu[n, code, t]=$5; N[NR]=n; C[NR]=code; T[NR]=t
     if (code ~ /^lammps/ && $4 > best[n]) best[n] = $4 }
@@ -70,7 +74,9 @@ awk '
       n = N[i]; c = C[i]; t = T[i]; r = rate[n, c, t]
       vl = best[n] > 0 ? sprintf("%.2f", r / best[n]) : "-"
       v1 = ((n, c, 1) in rate) ? sprintf("%.2f", r / rate[n, c, 1]) : "-"
-      vo = (((n, "engine-old", 1) in cpu) && cpu[n, c, t] != "-") ? sprintf("%.2f", cpu[n, c, t] / cpu[n, "engine-old", 1]) : "-"
-      printf "%8s %-18s %7s %12.3e %12s %14s %12s %10s\n", n, c, t, r, cpu[n, c, t], vl, v1, vo
+      old = ((n, "engine-old", t) in rate)
+      vw = old ? sprintf("%.2f", r / rate[n, "engine-old", t]) : "-"
+      vo = (old && cpu[n, c, t] != "-") ? sprintf("%.2f", cpu[n, c, t] / cpu[n, "engine-old", t]) : "-"
+      printf "%8s %-18s %7s %12.3e %12s %14s %12s %10s %10s\n", n, c, t, r, cpu[n, c, t], vl, v1, vw, vo
     }
   }' "$rows"

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# One-thread engine speed of several bench_engine binaries (an older and a
+# newer build, say) compared on a loaded, shared machine: all binaries run at
+# the same time, ROUNDS times, so each sees the same competition for the
+# cores and caches; prints each run's particle-steps per CPU-second of the
+# process (and wall) and, per round, the ratio to the first binary.
+# docs/performance.md quotes the median of the per-round ratios.
+#
+#   worker/bench/concurrent_ab.sh N ROUNDS BENCH_A BENCH_B [BENCH_C ...]
+#
+# Settings as the speed table (phi 0.80, rate 1e-4, dt 0.05, the full model,
+# auto skin); RHEO_SIMD (default avx512 where the CPU has it), REPEATS,
+# STEPS, WARMUP override.
+set -euo pipefail
+[ $# -ge 4 ] || { sed -n 2,13p "$0" >&2; exit 2; }
+n="$1"; rounds="$2"; shift 2
+simd="${RHEO_SIMD:-auto}"
+tmp="$(mktemp -d)"
+trap 'rm -rf "$tmp"' EXIT
+echo "# $(date -u +%FT%TZ) $(uname -n), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); N $n, RHEO_SIMD=$simd"
+printf "%5s %-40s %12s %12s %10s\n" round binary "wall ps/s" "cpu ps/s" "cpu vs 1st"
+for r in $(seq "$rounds"); do
+  pids=()
+  for b in "$@"; do
+    RHEO_SIMD="$simd" "$b" --n "$n" --repeats "${REPEATS:-5}" --steps "${STEPS:-2000}" --warmup "${WARMUP:-2000}" \
+        --threads 1 > "$tmp/$r.${#pids[@]}" 2>&1 &
+    pids+=($!)
+  done
+  wait "${pids[@]}"
+  k=0; first=""
+  for b in "$@"; do
+    read -r wall cpu < <(awk '$3 == "off" { print $4, $6 }' "$tmp/$r.$k")
+    [ -n "$first" ] || first="$cpu"
+    printf "%5s %-40s %12s %12s %10.3f\n" "$r" "$b" "$wall" "$cpu" "$(awk -v a="$cpu" -v b="$first" 'BEGIN { print a / b }')"
+    k=$((k + 1))
+  done
+done
