@@ -135,9 +135,9 @@ Blob Statement::blob(int col) const {
   return p ? Blob(p, p + n) : Blob();
 }
 
-Transaction::Transaction(Db& db) : db_(db) { db_.exec("BEGIN IMMEDIATE"); }
+TransactionScope::TransactionScope(Db& db, const char* begin) : db_(db) { db_.exec(begin); }
 
-Transaction::~Transaction() {
+TransactionScope::~TransactionScope() {
   if (!done_) {
     try {
       db_.exec("ROLLBACK");
@@ -147,24 +147,7 @@ Transaction::~Transaction() {
   }
 }
 
-void Transaction::commit() {
-  db_.exec("COMMIT");
-  done_ = true;
-}
-
-ReadTransaction::ReadTransaction(Db& db) : db_(db) { db_.exec("BEGIN"); }
-
-ReadTransaction::~ReadTransaction() {
-  if (!done_) {
-    try {
-      db_.exec("ROLLBACK");
-    } catch (...) {
-      // Nothing to do: a read transaction holds nothing to undo.
-    }
-  }
-}
-
-void ReadTransaction::commit() {
+void TransactionScope::commit() {
   db_.exec("COMMIT");
   done_ = true;
 }

@@ -79,35 +79,36 @@ class Statement {
   std::string sql_head_;
 };
 
-// BEGIN IMMEDIATE takes the write lock at the start, so two writers never
-// deadlock half-way; the busy timeout queues them instead.
-class Transaction {
+// A transaction that rolls back unless committed. The two kinds differ only
+// in how they begin.
+class TransactionScope {
  public:
-  explicit Transaction(Db& db);
-  ~Transaction();  // rolls back unless committed
+  ~TransactionScope();  // rolls back unless committed
   void commit();
-  Transaction(const Transaction&) = delete;
-  Transaction& operator=(const Transaction&) = delete;
+  TransactionScope(const TransactionScope&) = delete;
+  TransactionScope& operator=(const TransactionScope&) = delete;
+
+ protected:
+  TransactionScope(Db& db, const char* begin);
 
  private:
   Db& db_;
   bool done_ = false;
 };
 
+// BEGIN IMMEDIATE takes the write lock at the start, so two writers never
+// deadlock half-way; the busy timeout queues them instead.
+class Transaction : public TransactionScope {
+ public:
+  explicit Transaction(Db& db) : TransactionScope(db, "BEGIN IMMEDIATE") {}
+};
+
 // A read transaction (deferred BEGIN): the reads inside see one snapshot of
 // the file (WAL) and take no write lock, so writers on other connections go
-// on meanwhile. Ends at commit() or, unless committed, at destruction.
-class ReadTransaction {
+// on meanwhile.
+class ReadTransaction : public TransactionScope {
  public:
-  explicit ReadTransaction(Db& db);
-  ~ReadTransaction();
-  void commit();
-  ReadTransaction(const ReadTransaction&) = delete;
-  ReadTransaction& operator=(const ReadTransaction&) = delete;
-
- private:
-  Db& db_;
-  bool done_ = false;
+  explicit ReadTransaction(Db& db) : TransactionScope(db, "BEGIN") {}
 };
 
 }  // namespace rheo
