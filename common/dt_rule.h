@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 
 #include "common/job_spec.h"
 
@@ -28,15 +29,30 @@ inline double contact_time(const ModelParams& m) {
   return M_PI / std::sqrt(w2 > 0.0 ? w2 : w0);
 }
 
-// The bias law, |bias of sigma| / sigma <= kBiasCoefficient (dt / t_c)^kBiasOrder:
-// the leading velocity-Verlet order, with the coefficient of the fit's
-// 2-sigma upper bound at rate 1e-5, the rate where the bias is largest of
-// those measured (docs/accuracy.md "dt at low rates": dt 0.4 biases sigma by
-// +19.5 +- 7.5 % there, against +1.3 +- 1.8 % at rate 1e-2; the fit gives
-// (1.08 +- 0.46) dt^2, so 2.006 dt^2 = 7.82 (dt / t_c)^2). At higher rates
-// the rule is conservative.
+// The bias law, |bias of sigma| / sigma <= B (dt / t_c)^kBiasOrder, the
+// leading velocity-Verlet order, with B the 2-sigma upper bound of the fit at
+// each rate measured (docs/accuracy.md "dt at low rates", phi 0.80, N 256,
+// dt 0.025 to 0.4): the bias grows as the rate falls, and dt 0.4 that is
+// unbiased to 1 % at rate 1e-3 biases sigma by +19.5 +- 7.5 % at 1e-5.
 inline constexpr double kBiasOrder = 2.0;
-inline constexpr double kBiasCoefficient = 7.82;
+struct BiasBound {
+  double rate;  // measured at this rate; used for jobs at this rate and up to the next one measured
+  double B;     // (|a| + 2 sigma_a) t_c^2, a from bias / sigma = a dt^2
+};
+// Highest rate first. 1e-3: a = -0.032 +- 0.061; 1e-4: -0.158 +- 0.129;
+// 1e-5: 1.08 +- 0.46 (t_c^2 = 3.90). Rate 1e-2 (N 100) bounds a below 0.14,
+// within the 1e-3 entry; rate 1e-6 resolves nothing (a = 0.12 +- 0.59) and
+// falls under the 1e-5 entry, the largest.
+inline constexpr BiasBound kBiasBounds[] = {{1e-3, 0.598}, {1e-4, 1.624}, {1e-5, 7.82}};
+
+// The bound for a job's rate: that of the highest measured rate not above it
+// (a job between two measured rates gets the larger, lower-rate bound), and
+// the lowest rate's below it.
+inline double bias_coefficient(double rate) {
+  for (const BiasBound& b : kBiasBounds)
+    if (rate >= b.rate) return b.B;
+  return kBiasBounds[std::size(kBiasBounds) - 1].B;
+}
 
 // The systematic error allowed, as a fraction of the statistical one: a bias
 // of a quarter of the standard error adds 3 % to the total error
@@ -49,10 +65,10 @@ inline constexpr double kBiasFraction = 0.25;
 inline constexpr double kMaxOverTc = 0.1;
 inline constexpr double kMinOverTc = 0.005;
 
-// The dt "auto" gives a job: kBiasCoefficient (dt / t_c)^kBiasOrder =
+// The dt "auto" gives a job: bias_coefficient(rate) (dt / t_c)^kBiasOrder =
 // kBiasFraction * run.rel_error, clamped to [kMinOverTc, kMaxOverTc] t_c.
 inline double auto_dt(const JobSpec& job) {
-  const double x = std::pow(kBiasFraction * job.run.rel_error / kBiasCoefficient, 1.0 / kBiasOrder);
+  const double x = std::pow(kBiasFraction * job.run.rel_error / bias_coefficient(job.rate), 1.0 / kBiasOrder);
   return contact_time(job.model) * std::clamp(x, kMinOverTc, kMaxOverTc);
 }
 

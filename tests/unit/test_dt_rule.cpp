@@ -36,26 +36,41 @@ TEST_CASE("the binary contact time of two small disks", "[dt_rule]") {
 TEST_CASE("dt auto is the largest dt whose bias bound stays below a quarter of the target", "[dt_rule]") {
   const double tc = dt_rule::contact_time(ModelParams{});
   // 2 %: B (dt / t_c)^q = 0.25 * 0.02, so dt / t_c = (0.005 / B)^(1/q).
-  JobSpec job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 0.02}})");
-  const double x2 = std::pow(0.25 * 0.02 / dt_rule::kBiasCoefficient, 1.0 / dt_rule::kBiasOrder);
+  JobSpec job = parse(R"({"phi": 0.8, "rate": 1e-5, "numerics": {"dt": "auto"}, "run": {"rel_error": 0.02}})");
+  const double x2 = std::pow(0.25 * 0.02 / dt_rule::bias_coefficient(1e-5), 1.0 / dt_rule::kBiasOrder);
   CHECK(job.numerics.dt_auto);
   CHECK(job.numerics.dt == Approx(tc * x2).epsilon(1e-12));
   // The bias bound at that dt is the allowance.
-  CHECK(dt_rule::kBiasCoefficient * std::pow(job.numerics.dt / tc, dt_rule::kBiasOrder) ==
+  CHECK(dt_rule::bias_coefficient(1e-5) * std::pow(job.numerics.dt / tc, dt_rule::kBiasOrder) ==
         Approx(0.005).epsilon(1e-9));
   // The law measured at rate 1e-5 (2.006 dt^2 at its 2-sigma bound,
-  // docs/accuracy.md) puts the 2 % choice at the fixed default dt 0.05:
-  // sqrt(0.005 / 2.006) = 0.0499.
+  // docs/accuracy.md) puts the 2 % choice there at the fixed default dt
+  // 0.05: sqrt(0.005 / 2.006) = 0.0499; at rate 1e-4 (0.416 dt^2) at
+  // sqrt(0.005 / 0.416) = 0.110, at 1e-3 and above (0.153 dt^2) at 0.181.
   CHECK(job.numerics.dt == Approx(0.0499).epsilon(0.01));
-  // A looser target gets a larger dt (10 %: sqrt(0.025 / 2.006) = 0.112),
-  // a very loose one never passes t_c / 10; a very tight one never goes
-  // below t_c / 200.
-  job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 0.1}})");
-  CHECK(job.numerics.dt == Approx(0.1116).epsilon(0.01));
-  job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 0.5}})");
-  CHECK(job.numerics.dt == Approx(0.1 * tc).epsilon(1e-12));
-  job = parse(R"({"phi": 0.8, "rate": 1e-4, "numerics": {"dt": "auto"}, "run": {"rel_error": 1e-6}})");
-  CHECK(job.numerics.dt == Approx(0.005 * tc).epsilon(1e-12));
+  const auto at_rate = [](double rate, double rel_error) {
+    JobSpec j;
+    j.phi = 0.8;
+    j.rate = rate;
+    j.run.rel_error = rel_error;
+    return dt_rule::auto_dt(j);
+  };
+  CHECK(at_rate(1e-4, 0.02) == Approx(0.110).epsilon(0.01));
+  CHECK(at_rate(1e-3, 0.02) == Approx(0.181).epsilon(0.01));
+  CHECK(at_rate(1e-2, 0.02) == at_rate(1e-3, 0.02));
+  // Between two measured rates a job gets the lower rate's (larger) bound;
+  // below the lowest, the lowest's; rate 0 too.
+  CHECK(at_rate(3e-5, 0.02) == at_rate(1e-5, 0.02));
+  CHECK(at_rate(3e-4, 0.02) == at_rate(1e-4, 0.02));
+  CHECK(at_rate(1e-7, 0.02) == at_rate(1e-5, 0.02));
+  CHECK(at_rate(0.0, 0.02) == at_rate(1e-5, 0.02));
+  // A looser target gets a larger dt (10 % at 1e-5: sqrt(0.025 / 2.006) =
+  // 0.112), a very loose one never passes t_c / 10; a very tight one never
+  // goes below t_c / 200.
+  CHECK(at_rate(1e-5, 0.1) == Approx(0.1116).epsilon(0.01));
+  CHECK(at_rate(1e-5, 0.5) == Approx(0.1 * tc).epsilon(1e-12));
+  CHECK(at_rate(1e-3, 0.05) == Approx(0.1 * tc).epsilon(1e-12));
+  CHECK(at_rate(1e-5, 1e-6) == Approx(0.005 * tc).epsilon(1e-12));
   // The rule is in units of t_c: four times k_n (and twice gamma_n, so the
   // damping ratio stays) halves t_c and so dt.
   const JobSpec stiff = parse(
