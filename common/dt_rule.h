@@ -74,7 +74,8 @@ inline double auto_dt(const JobSpec& job) {
 
 // The power balance's bound for a job whose dt the rule chose: the closure
 // (docs/model.md "Power balance") may not exceed the bias allowed on sigma.
-// The run halves dt when the closure is outside it by more than
+// The run halves dt when the engine's energy audit (with the stored energy's
+// change) is outside it and the sampled closure is outside it by more than
 // kClosureSigmas of its standard errors. This guards against gross
 // integration errors (at rate 1e-2 the closure grows as dt^1.5 and is
 // resolved to 0.003 in a short run); at rate 1e-5 and N = 256 its own error

@@ -44,6 +44,12 @@ struct Finding {
   const char* quantity = "";
 };
 
+// NaN until kAuditMin audits have integrated some dissipation.
+double audit_imbalance(const Simulation::Impl::EnergyAudit& a) {
+  if (a.samples < kAuditMin || !(a.dissipation > 0.0)) return NAN;
+  return (a.work - a.dissipation - (a.stored_last - a.stored_first)) / a.dissipation;
+}
+
 Finding examine(const Simulation::Impl& m) {
   const State& s = m.st;
   Finding f;
@@ -69,11 +75,8 @@ Finding examine(const Simulation::Impl& m) {
     const double ke = s.kinetic_energy(i);
     if (ke > ke_limit) return {Health::kinetic_energy, s.id[i], ke, "kinetic energy"};
   }
-  const auto& a = m.audit;
-  if (a.samples >= kAuditMin && a.dissipation > 0.0) {
-    const double imbalance = (a.work - a.dissipation - (a.stored_last - a.stored_first)) / a.dissipation;
-    if (std::fabs(imbalance) > kAuditTolerance) return {Health::energy_balance, -1, imbalance, "energy balance"};
-  }
+  const double imbalance = audit_imbalance(m.audit);
+  if (std::fabs(imbalance) > kAuditTolerance) return {Health::energy_balance, -1, imbalance, "energy balance"};
   return f;
 }
 
@@ -97,6 +100,8 @@ void Simulation::Impl::audit_energy(const Simulation& sim) {
 }
 
 Health Simulation::health() const { return examine(*impl_).what; }
+
+double Simulation::energy_imbalance() const { return audit_imbalance(impl_->audit); }
 
 std::string Simulation::health_detail() const {
   const Finding f = examine(*impl_);

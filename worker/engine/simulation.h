@@ -81,6 +81,10 @@ class Simulation {
   double stored_energy() const;
   Health health() const;
   std::string health_detail() const;  // e.g. "max overlap 0.61 R_small at particle 17"
+  // The energy audit's imbalance since it (re)started (at the start or the
+  // last set_dt): (work - dissipation - change of stored energy) /
+  // dissipation, the integrated power balance; NaN before kAuditMin audits.
+  double energy_imbalance() const;
 
   Blob save() const;
   Configuration configuration() const;  // contacts with forces and sliding flags

@@ -220,16 +220,24 @@ class Runner {
   }
 
   // The power balance outside the bound the dt rule allows a job whose dt it
-  // chose (common/dt_rule.h): the closure over the steady part at this dt
-  // is further from zero than the bound by more than kClosureSigmas of its
-  // errors. Evaluated at the stopping rule's check points only, so that it
+  // chose (common/dt_rule.h): the engine's energy audit since the last
+  // change of dt is outside the bound, and the closure over the steady part
+  // at this dt is further from zero than the bound by more than
+  // kClosureSigmas of its errors. Evaluated at the stopping rule's check points only, so that it
   // depends on the sample count alone (the same bits after a resume).
   bool closure_open() const {
     if (!job_.numerics.dt_auto || !st_.measurable || halvings() >= dt_rule::kMaxHalvings || !(job_.rate > 0.0))
       return false;
+    const double bound = dt_rule::closure_bound(job_);
+    // The engine's audit integrates the balance with the stored energy's
+    // change, so a packing still storing energy (a transient, the first
+    // strains after a change of dt) does not read as open; the sampled
+    // closure gives the error bar.
+    const double audit = sim_->energy_imbalance();
+    if (!std::isfinite(audit) || std::fabs(audit) <= bound) return false;
     const Estimate c = closure_estimate(series_, st_.mser.start, job_.rate, sim_->box());
     if (!std::isfinite(c.mean) || !std::isfinite(c.stderr_)) return false;
-    return std::fabs(c.mean) - dt_rule::kClosureSigmas * c.stderr_ > dt_rule::closure_bound(job_);
+    return std::fabs(c.mean) - dt_rule::kClosureSigmas * c.stderr_ > bound;
   }
 
   // The power balance's fallback: go on from the state now at half the dt.
