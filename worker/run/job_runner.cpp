@@ -198,33 +198,29 @@ class Runner {
     return true;
   }
 
-  // The dt a resumed run goes on at: the job's, except that a job whose dt
-  // the rule chose keeps the halvings its power balance asked for (a
-  // checkpoint at numerics.dt / 2^k, 1 <= k <= kMaxHalvings; halving a double
-  // is exact, so the test is one of equality).
-  double resume_dt() const {
-    const double dt = job_.numerics.dt;
-    if (!job_.numerics.dt_auto) return dt;
-    double d = dt;
+  // How often the power balance has halved dt: k when the dt being
+  // integrated is numerics.dt / 2^k (1 <= k <= kMaxHalvings; halving a
+  // double is exact, so the test is one of equality), else 0, and always 0
+  // for a job not under the rule.
+  int halvings() const {
+    if (!job_.numerics.dt_auto) return 0;
+    double d = job_.numerics.dt;
     for (int k = 1; k <= dt_rule::kMaxHalvings; ++k)
-      if (counters_.dt == (d /= 2.0)) return d;
-    return dt;
+      if (counters_.dt == (d /= 2.0)) return k;
+    return 0;
   }
 
-  // How often the power balance has halved dt (0 for a job not under the rule).
-  int halvings() const {
-    int k = 0;
-    for (double d = job_.numerics.dt; job_.numerics.dt_auto && d > counters_.dt && k < dt_rule::kMaxHalvings; d /= 2.0)
-      ++k;
-    return k;
-  }
+  // The dt a resumed run goes on at: the job's, except that a job whose dt
+  // the rule chose keeps the halvings its power balance asked for.
+  double resume_dt() const { return std::ldexp(job_.numerics.dt, -halvings()); }
 
   // The power balance outside the bound the dt rule allows a job whose dt it
   // chose (common/dt_rule.h): the engine's energy audit since the last
   // change of dt is outside the bound, and the closure over the steady part
   // at this dt is further from zero than the bound by more than
-  // kClosureSigmas of its errors. Evaluated at the stopping rule's check points only, so that it
-  // depends on the sample count alone (the same bits after a resume).
+  // kClosureSigmas of its errors. Evaluated at the stopping rule's check
+  // points only, so that it depends on the sample count alone (the same bits
+  // after a resume).
   bool closure_open() const {
     if (!job_.numerics.dt_auto || !st_.measurable || halvings() >= dt_rule::kMaxHalvings || !(job_.rate > 0.0))
       return false;
