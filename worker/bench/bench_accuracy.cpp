@@ -120,6 +120,7 @@ int main(int argc, char** argv) {
   double target_strain_max = 12.0;
   std::string ns_text = "250,2500";
   int seeds = 2;
+  int first_seed = 1;
   double transient = 1.0;
   std::string out_dir = ".";
   app.add_option("--points", points_text, "phi:rate list");
@@ -132,6 +133,8 @@ int main(int argc, char** argv) {
   app.add_option("--target-strain-max", target_strain_max, "strain cap of the target knob");
   app.add_option("--ns", ns_text, "particle counts of the n knob (empty: skip)");
   app.add_option("--seeds", seeds, "independent seeds per knob value");
+  app.add_option("--first-seed", first_seed, "the first of the seeds (more seeds for an earlier table: its count + 1)")
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--transient", transient, "run.strain_transient_min of every run");
   app.add_option("--out-dir", out_dir, "where the tables go");
   CLI11_PARSE(app, argc, argv);
@@ -188,7 +191,7 @@ int main(int argc, char** argv) {
   for (const Point& pt : points) {
     // The reference: dt_ref, long runs, several seeds, pooled.
     std::vector<RunRecord> ref_runs;
-    for (int s = 1; s <= seeds; ++s) ref_runs.push_back(run_one(pt, "ref", ref_dt, s, n0, ref_dt, ref_strain, 1e-9));
+    for (int s = first_seed; s < first_seed + seeds; ++s) ref_runs.push_back(run_one(pt, "ref", ref_dt, s, n0, ref_dt, ref_strain, 1e-9));
     const Aggregate ref = aggregate(ref_runs, {});
     std::map<std::string, double> ref_mean = ref.mean;
 
@@ -238,7 +241,7 @@ int main(int argc, char** argv) {
     double sxx = 0, sxy = 0, lxx = 0, lxy = 0;  // dt^2 fit; linear fit (if the error were first order)
     for (double dt : dts) {
       std::vector<RunRecord> runs;
-      for (int s = 1; s <= seeds; ++s) runs.push_back(run_one(pt, "dt", dt, s, n0, dt, knob_strain, 1e-9));
+      for (int s = first_seed; s < first_seed + seeds; ++s) runs.push_back(run_one(pt, "dt", dt, s, n0, dt, knob_strain, 1e-9));
       bool all_ok = true;
       for (const auto& rr : runs)
         all_ok = all_ok && (rr.r.status == rheo::Status::converged || rr.r.status == rheo::Status::budget_exhausted);
@@ -288,13 +291,13 @@ int main(int argc, char** argv) {
     const double dt0 = rheo::Numerics{}.dt;
     for (double t : targets) {
       std::vector<RunRecord> runs;
-      for (int s = 1; s <= seeds; ++s) runs.push_back(run_one(pt, "target", t, s, n0, dt0, target_strain_max, t));
+      for (int s = first_seed; s < first_seed + seeds; ++s) runs.push_back(run_one(pt, "target", t, s, n0, dt0, target_strain_max, t));
       report("target", t, runs);
     }
     // Finite size.
     for (double nn : ns) {
       std::vector<RunRecord> runs;
-      for (int s = 1; s <= seeds; ++s)
+      for (int s = first_seed; s < first_seed + seeds; ++s)
         runs.push_back(run_one(pt, "n", nn, s, static_cast<int>(nn), dt0, knob_strain, 1e-9));
       report("n", nn, runs);
     }
