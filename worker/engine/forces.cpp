@@ -16,6 +16,7 @@ void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, doubl
   }
   chunk_slide_.resize(static_cast<std::size_t>(force_chunks(s.size())));
   PairKernelArgs& a = args_;
+  a.n = s.size();
   a.x = s.x.data();
   a.y = s.y.data();
   a.ux = s.ux.data();

@@ -22,7 +22,8 @@
 namespace rheo::engine {
 
 struct PairKernelArgs {
-  // Per particle.
+  // Per particle (n of them).
+  int n = 0;
   const double* x;
   const double* y;
   const double* ux;

@@ -36,6 +36,19 @@ struct V {
     return _mm256_mask_i32gather_pd(zero(), base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)),
                                     _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
   }
+  // Lane l takes element d_l = idx[l] - o0 (0 .. 3) of a contiguous load:
+  // as 32-bit halves, 2 d_l and 2 d_l + 1.
+  using I = __m256i;
+  static I local_index(const std::int32_t* idx, std::int32_t o0) {
+    const __m256i d = _mm256_cvtepi32_epi64(
+        _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)), _mm_set1_epi32(o0)));
+    const __m256i t = _mm256_slli_epi64(d, 1);
+    return _mm256_or_si256(t, _mm256_slli_epi64(_mm256_add_epi64(t, _mm256_set1_epi64x(1)), 32));
+  }
+  static constexpr int kSpan = 4;
+  static D span_permute(const double* p, I i) {
+    return _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(_mm256_loadu_pd(p)), i));
+  }
   static D add(D a, D b) { return _mm256_add_pd(a, b); }
   static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
   static D mul(D a, D b) { return _mm256_mul_pd(a, b); }
@@ -78,6 +91,16 @@ struct V {
   static D gather(const double* base, const std::int32_t* idx) {
     return _mm512_mask_i32gather_pd(zero(), 0xFF, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), base, 8);
   }
+  // Lane l takes element idx[l] - o0 (0 .. 7) of a contiguous load. (A
+  // span of 16 from two loads and _mm512_permutex2var_pd measured 6 % slower
+  // at N = 2500 and no faster at N = 10000.)
+  using I = __m512i;
+  static I local_index(const std::int32_t* idx, std::int32_t o0) {
+    return _mm512_cvtepi32_epi64(
+        _mm256_sub_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), _mm256_set1_epi32(o0)));
+  }
+  static constexpr int kSpan = 8;
+  static D span_permute(const double* p, I i) { return _mm512_permutexvar_pd(i, _mm512_loadu_pd(p)); }
   static D add(D a, D b) { return _mm512_add_pd(a, b); }
   static D sub(D a, D b) { return _mm512_sub_pd(a, b); }
   static D mul(D a, D b) { return _mm512_mul_pd(a, b); }
