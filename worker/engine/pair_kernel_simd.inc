@@ -30,8 +30,13 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
     const bool near = oi[W - 1] - o0 < V::kSpan && o0 + V::kSpan <= a.n;
     const typename V::I own_idx = V::local_index(oi, o0);
     auto own = [&](const double* base) { return near ? V::span_permute(base + o0, own_idx) : V::gather(base, oi); };
-    D dx = V::sub(own(a.x), V::gather(a.x, pj));
-    D dy = V::sub(own(a.y), V::gather(a.y, pj));
+    // The partners (the spatial sort keeps them in the owner's cell row and
+    // the next) mostly lie in two windows of W particles: then two
+    // contiguous loads and a two-source permutation, where V has one.
+    const typename V::Windows win = V::partner_windows(pj, a.n);
+    auto par = [&](const double* base) { return win.ok ? V::windows_permute(base, win) : V::gather(base, pj); };
+    D dx = V::sub(own(a.x), par(a.x));
+    D dy = V::sub(own(a.y), par(a.y));
     // minimum_image(): the y boundary first (with the offset), then x twice.
     const M up = V::gt(dy, half), dn = V::lt(dy, mhalf);
     dy = V::blend(up, dy, V::sub(dy, L));
@@ -45,7 +50,7 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
     dx = V::blend(p2, dx, V::sub(dx, L));
     dx = V::blend(n2, dx, V::add(dx, L));
 
-    const D Ri = own(a.R), Rj = V::gather(a.R, pj);
+    const D Ri = own(a.R), Rj = par(a.R);
     const D sum_r = V::add(Ri, Rj);
     const D r2 = V::add(V::mul(dx, dx), V::mul(dy, dy));
     const M touch = V::nge(r2, V::mul(sum_r, sum_r));  // !(r2 >= sum_r^2), as the scalar branch
@@ -60,13 +65,13 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
     D fn = V::mul(kn, V::sub(sum_r, r));
     D vx = zero, vy = zero;
     if constexpr (Friction || Dashpot) {
-      vx = V::add(V::sub(own(a.ux), V::gather(a.ux, pj)), V::mul(gdot, dy));
-      vy = V::sub(own(a.uy), V::gather(a.uy, pj));
+      vx = V::add(V::sub(own(a.ux), par(a.ux)), V::mul(gdot, dy));
+      vy = V::sub(own(a.uy), par(a.uy));
     }
     if constexpr (Dashpot) fn = V::sub(fn, V::mul(gn, V::add(V::mul(vx, nx), V::mul(vy, ny))));
     D ft = zero;
     if constexpr (Friction) {
-      const D wi = own(a.w), wj = V::gather(a.w, pj);
+      const D wi = own(a.w), wj = par(a.w);
       // -vx ny + vy nx == vy nx - vx ny exactly (a + b = b + a, b + (-c) = b - c).
       const D vt = V::sub(V::sub(V::mul(vy, nx), V::mul(vx, ny)), V::add(V::mul(Ri, wi), V::mul(Rj, wj)));
       const D xi_old = V::load(a.xi + k);

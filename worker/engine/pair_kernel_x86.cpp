@@ -46,6 +46,12 @@ struct V {
     return _mm256_or_si256(t, _mm256_slli_epi64(_mm256_add_epi64(t, _mm256_set1_epi64x(1)), 32));
   }
   static constexpr int kSpan = 4;
+  // No two-source permutation of doubles in AVX2: the partners are gathered.
+  struct Windows {
+    bool ok = false;
+  };
+  static Windows partner_windows(const std::int32_t*, int) { return {}; }
+  static D windows_permute(const double*, const Windows&) { return zero(); }
   static D span_permute(const double* p, I i) {
     return _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(_mm256_loadu_pd(p)), i));
   }
@@ -101,6 +107,30 @@ struct V {
   }
   static constexpr int kSpan = 8;
   static D span_permute(const double* p, I i) { return _mm512_permutexvar_pd(i, _mm512_loadu_pd(p)); }
+  // The partners j of a vector in [lo, lo + 8) or [hi - 7, hi], lo and hi
+  // their least and largest: lane l takes j - lo from the first window, or
+  // 8 + j - (hi - 7) from the second.
+  struct Windows {
+    bool ok = false;
+    std::int32_t lo = 0, hi7 = 0;
+    __m512i idx;
+  };
+  static Windows partner_windows(const std::int32_t* idx, int n) {
+    Windows w;
+    const __m512i j = _mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)));
+    w.lo = static_cast<std::int32_t>(_mm512_reduce_min_epi64(j));
+    w.hi7 = static_cast<std::int32_t>(_mm512_reduce_max_epi64(j)) - 7;
+    const __m512i d1 = _mm512_sub_epi64(j, _mm512_set1_epi64(w.lo));
+    const __m512i d2 = _mm512_sub_epi64(j, _mm512_set1_epi64(w.hi7));
+    const __m512i eight = _mm512_set1_epi64(8);
+    const __mmask8 in1 = _mm512_cmplt_epu64_mask(d1, eight), in2 = _mm512_cmplt_epu64_mask(d2, eight);
+    w.idx = _mm512_mask_blend_epi64(in1, _mm512_add_epi64(d2, eight), d1);
+    w.ok = static_cast<__mmask8>(in1 | in2) == 0xFF && w.hi7 >= 0 && w.lo + 8 <= n;
+    return w;
+  }
+  static D windows_permute(const double* base, const Windows& w) {
+    return _mm512_permutex2var_pd(_mm512_loadu_pd(base + w.lo), w.idx, _mm512_loadu_pd(base + w.hi7));
+  }
   static D add(D a, D b) { return _mm512_add_pd(a, b); }
   static D sub(D a, D b) { return _mm512_sub_pd(a, b); }
   static D mul(D a, D b) { return _mm512_mul_pd(a, b); }
