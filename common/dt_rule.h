@@ -40,10 +40,11 @@ struct BiasBound {
   double B;     // (|a| + 2 sigma_a) t_c^2, a from bias / sigma = a dt^2
 };
 // Highest rate first. 1e-3: a = -0.032 +- 0.061; 1e-4: -0.158 +- 0.129;
-// 1e-5: 1.08 +- 0.46 (t_c^2 = 3.90). Rate 1e-2 (N 100) bounds a below 0.14,
-// within the 1e-3 entry; rate 1e-6 resolves nothing (a = 0.12 +- 0.59) and
-// falls under the 1e-5 entry, the largest.
-inline constexpr BiasBound kBiasBounds[] = {{1e-3, 0.598}, {1e-4, 1.624}, {1e-5, 7.82}};
+// 1e-5: 1.08 +- 0.46; 1e-6 (six seeds, each run too short for its own error
+// bar, so sigma_a from the scatter of the per-seed differences): -0.85 +-
+// 0.69, which resolves nothing but bounds less tightly than 1e-5 (t_c^2 =
+// 3.90). Rate 1e-2 (N 100) bounds a below 0.14, within the 1e-3 entry.
+inline constexpr BiasBound kBiasBounds[] = {{1e-3, 0.598}, {1e-4, 1.624}, {1e-5, 7.82}, {1e-6, 8.65}};
 
 // The bound for a job's rate: that of the highest measured rate not above it
 // (a job between two measured rates gets the larger, lower-rate bound), and

@@ -62,8 +62,14 @@ TEST_CASE("dt auto is the largest dt whose bias bound stays below a quarter of t
   // below the lowest, the lowest's; rate 0 too.
   CHECK(at_rate(3e-5, 0.02) == at_rate(1e-5, 0.02));
   CHECK(at_rate(3e-4, 0.02) == at_rate(1e-4, 0.02));
-  CHECK(at_rate(1e-7, 0.02) == at_rate(1e-5, 0.02));
-  CHECK(at_rate(0.0, 0.02) == at_rate(1e-5, 0.02));
+  CHECK(at_rate(3e-6, 0.02) == at_rate(1e-6, 0.02));
+  CHECK(at_rate(1e-7, 0.02) == at_rate(1e-6, 0.02));
+  CHECK(at_rate(0.0, 0.02) == at_rate(1e-6, 0.02));
+  // At 1e-6 the bound (2.22 dt^2, the paired scatter of six short runs) is
+  // looser than at 1e-5, so the 2 % choice falls just below the default:
+  // sqrt(0.005 / 2.22) = 0.0475.
+  CHECK(at_rate(1e-6, 0.02) == Approx(0.0475).epsilon(0.01));
+  CHECK(at_rate(1e-6, 0.02) < at_rate(1e-5, 0.02));
   // A looser target gets a larger dt (10 % at 1e-5: sqrt(0.025 / 2.006) =
   // 0.112), a very loose one never passes t_c / 10; a very tight one never
   // goes below t_c / 200.

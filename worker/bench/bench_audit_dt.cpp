@@ -8,7 +8,9 @@
 // only signal a running job has of it.
 //
 //   bench_audit_dt --rate 1e-5 --seed 1 --transient 0.3 --strain 1 --dts 0.4,0.2,0.1,0.05,0.025
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -34,11 +36,18 @@ int main(int argc, char** argv) {
   app.add_option("--rate", job.rate, "shear rate")->check(CLI::PositiveNumber);
   app.add_option("--n", job.n, "particle count");
   app.add_option("--seed", job.seed, "preparation seed");
-  app.add_option("--transient", transient, "strain sheared at the reference dt before the dts start");
-  app.add_option("--strain", strain, "strain sheared at each dt");
-  app.add_option("--ref-dt", ref_dt, "timestep of the transient");
+  app.add_option("--transient", transient, "strain sheared at the reference dt before the dts start")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--strain", strain, "strain sheared at each dt")->check(CLI::PositiveNumber);
+  app.add_option("--ref-dt", ref_dt, "timestep of the transient")->check(CLI::PositiveNumber);
   app.add_option("--dts", dts_text, "timesteps compared");
   CLI11_PARSE(app, argc, argv);
+  const std::vector<double> dts = bench::parse_list(dts_text);
+  for (double dt : dts)
+    if (!(dt > 0.0)) {
+      std::fprintf(stderr, "--dts: %g is not a timestep (each must be > 0)\n", dt);
+      return 2;
+    }
 
   job.numerics.dt = ref_dt;
   Simulation sim = Simulation::prepare(job);
@@ -46,9 +55,11 @@ int main(int argc, char** argv) {
   const Blob start = sim.save();
   std::printf("# phi %g, rate %g, N %d, seed %llu: transient %g at dt %g, then %g strain per dt\n", job.phi,
               job.rate, job.n, static_cast<unsigned long long>(job.seed), transient, ref_dt, strain);
-  std::printf("# dt, audit every 0.1 strain (NaN: fewer than 20 audits so far), mean sigma = -P_xy over 10 samples per 0.1\n");
+  std::printf(
+      "# dt, audit every 0.1 strain (NaN: fewer than 20 audits so far), "
+      "mean sigma = -P_xy over 10 samples per 0.1\n");
   const int blocks = static_cast<int>(std::lround(strain / 0.1));
-  for (double dt : bench::parse_list(dts_text)) {
+  for (double dt : dts) {
     Simulation s = Simulation::restore(job, start);
     s.set_dt(dt);
     const std::int64_t per_sample = std::max<std::int64_t>(1, std::llround(0.01 / (job.rate * dt)));

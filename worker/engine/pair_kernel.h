@@ -30,7 +30,8 @@ struct PairKernelArgs {
   const double* uy;
   const double* w;
   const double* R;
-  // Per listed pair.
+  // Per listed pair. Owners ascend (the CSR half list): the vector kernels
+  // rely on it to load the owners of W pairs in one piece.
   const std::int32_t* owner;
   const std::int32_t* partner;
   double* xi;              // history, read and updated (friction only)

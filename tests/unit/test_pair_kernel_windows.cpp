@@ -1,0 +1,150 @@
+// The vector kernels' loads in place of gathers (pair_kernel_simd.inc): when
+// a vector's owners lie within W particles, or (AVX-512) its partners in two
+// windows of 8, the kernel loads particle data in one piece. Here every
+// per-particle array fills exactly one page between two inaccessible ones,
+// so a load that strays past either end of an array crashes the test, and
+// the pairs are chosen to sit on those ends: owners and partner windows
+// that fit exactly at index 0 and at n - 8, and the cases one particle
+// beyond, which must fall back to gathers. Every path must give the scalar
+// kernel's bits: forces, histories, sliding flags and the sliding energy.
+#include <catch2/catch.hpp>
+
+#include <sys/mman.h>
+#include <unistd.h>
+
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "worker/engine/pair_kernel.h"
+#include "worker/engine/simd_path.h"
+
+using namespace rheo;
+using namespace rheo::engine;
+
+namespace {
+
+// n doubles filling one page, with an inaccessible page on either side.
+class GuardedArray {
+ public:
+  explicit GuardedArray(std::size_t page) : page_(page) {
+    base_ = mmap(nullptr, 3 * page_, PROT_NONE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+    REQUIRE(base_ != MAP_FAILED);
+    REQUIRE(mprotect(static_cast<char*>(base_) + page_, page_, PROT_READ | PROT_WRITE) == 0);
+  }
+  ~GuardedArray() { munmap(base_, 3 * page_); }
+  GuardedArray(const GuardedArray&) = delete;
+  GuardedArray& operator=(const GuardedArray&) = delete;
+  double* data() const { return reinterpret_cast<double*>(static_cast<char*>(base_) + page_); }
+
+ private:
+  std::size_t page_;
+  void* base_;
+};
+
+struct Output {
+  std::vector<double> fx, fy, ft, xi;
+  std::vector<std::uint8_t> sliding;
+  double slide = 0.0;
+};
+
+}  // namespace
+
+TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers' bits", "[engine][forces][simd]") {
+  const std::size_t page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  const int n = static_cast<int>(page / sizeof(double));
+  REQUIRE(n >= 64);
+  GuardedArray x(page), y(page), ux(page), uy(page), w(page), R(page);
+  // A small box, so that many of the listed pairs touch.
+  const double L = 3.0;
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> pos(0.0, L), vel(-0.01, 0.01), rad(0.5, 0.7);
+  for (int i = 0; i < n; ++i) {
+    x.data()[i] = pos(rng);
+    y.data()[i] = pos(rng);
+    ux.data()[i] = vel(rng);
+    uy.data()[i] = vel(rng);
+    w.data()[i] = vel(rng);
+    R.data()[i] = rad(rng);
+  }
+  // Vectors of 8 pairs (owner ascending), each a case at the arrays' ends.
+  std::vector<std::int32_t> owner, partner;
+  auto add = [&](std::vector<std::int32_t> o, std::vector<std::int32_t> p) {
+    REQUIRE(o.size() == 8);
+    REQUIRE(p.size() == 8);
+    owner.insert(owner.end(), o.begin(), o.end());
+    partner.insert(partner.end(), p.begin(), p.end());
+  };
+  const int e = n - 8;  // the last window that fits
+  // Owners fit exactly at the start; partners in two windows, at 0 and at n - 8.
+  add({0, 1, 2, 3, 4, 5, 6, 7}, {0 + 1, 3, e, e + 7, 2, e + 3, 7, e + 1});
+  // Owners fit exactly at the end; partners in one window at the start.
+  add({e, e + 1, e + 2, e + 3, e + 4, e + 5, e + 6, e + 7}, {0, 1, 2, 3, 4, 5, 6, 7});
+  // Owners start one past the last fitting window: gathered.
+  add({e + 1, e + 1, e + 2, e + 3, e + 4, e + 5, e + 6, e + 7}, {e, e + 1, e + 2, e + 3, e + 4, e + 5, e + 6, e + 7});
+  // Owners spread over 9 particles: gathered. Partners all below 7, so the
+  // second window would start at -1: gathered.
+  add({10, 10, 11, 12, 14, 15, 17, 18}, {0, 1, 2, 3, 4, 5, 6, 6});
+  // Partners in three clusters: gathered.
+  add({20, 20, 21, 21, 22, 23, 24, 25}, {30, 31, 100, 101, e + 7, e + 6, 32, 102});
+  // Partners at the last window that fits, both windows the same.
+  add({30, 31, 32, 33, 34, 35, 36, 37}, {e + 7, e + 6, e + 5, e + 4, e + 3, e + 2, e + 1, e});
+  // A remainder of 3 pairs for the scalar tail.
+  owner.insert(owner.end(), {40, 41, 42});
+  partner.insert(partner.end(), {e + 7, 0, 43});
+  const int pairs = static_cast<int>(owner.size());
+  std::vector<double> xi0(pairs);
+  std::uniform_real_distribution<double> hist(-0.05, 0.05);
+  for (double& h : xi0) h = hist(rng);
+
+  auto run = [&](PairKernel kernel) {
+    Output out;
+    out.fx.assign(pairs, 0.0);
+    out.fy.assign(pairs, 0.0);
+    out.ft.assign(pairs, 0.0);
+    out.xi = xi0;
+    out.sliding.assign(pairs, 2);
+    PairKernelArgs a;
+    a.n = n;
+    a.x = x.data();
+    a.y = y.data();
+    a.ux = ux.data();
+    a.uy = uy.data();
+    a.w = w.data();
+    a.R = R.data();
+    a.owner = owner.data();
+    a.partner = partner.data();
+    a.xi = out.xi.data();
+    a.sliding = out.sliding.data();
+    a.fx = out.fx.data();
+    a.fy = out.fy.data();
+    a.ft = out.ft.data();
+    a.box = LeesEdwardsBox(L, 0.7);
+    a.gdot = 1e-3;
+    a.p = ContactParams{};
+    a.p.mu = 0.1;  // small, so that some contacts slide
+    a.hist_dt = 0.05;
+    out.slide = kernel(a, 0, pairs);
+    return out;
+  };
+  const Output ref = run(pair_kernel(SimdPath::baseline, true, true));
+  int touching = 0, sliding = 0;
+  for (int k = 0; k < pairs; ++k) {
+    touching += ref.fx[k] != 0.0 || ref.fy[k] != 0.0;
+    sliding += ref.sliding[k] == 1;
+  }
+  INFO("touching " << touching << " of " << pairs << ", sliding " << sliding);
+  CHECK(touching >= pairs / 4);
+  CHECK(sliding >= 1);
+  for (SimdPath path : supported_simd_paths()) {
+    INFO("path " << to_string(path));
+    const Output got = run(pair_kernel(path, true, true));
+    CHECK(std::memcmp(got.fx.data(), ref.fx.data(), pairs * sizeof(double)) == 0);
+    CHECK(std::memcmp(got.fy.data(), ref.fy.data(), pairs * sizeof(double)) == 0);
+    CHECK(std::memcmp(got.ft.data(), ref.ft.data(), pairs * sizeof(double)) == 0);
+    CHECK(std::memcmp(got.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
+    CHECK(got.sliding == ref.sliding);
+    CHECK(std::memcmp(&got.slide, &ref.slide, sizeof(double)) == 0);
+  }
+}
