@@ -100,11 +100,25 @@ def claims(points):
                 start = k
         return e, best
 
+    # The largest rise of eta between any two points in order of sigma, in
+    # combined errors: a rise that the step-by-step run misses when the
+    # points between have large errors.
+    def largest_rise(e):
+        best = None
+        for i in range(len(e)):
+            for j in range(i + 1, len(e)):
+                d = e[j][1][0] - e[i][1][0]
+                k = d / math.hypot(e[j][1][1], e[i][1][1])
+                if d > 0 and (best is None or k > best[2]):
+                    best = (e[i], e[j], k)
+        return best
+
     for label, grp in (("flow curve", fr), ("flow curve, μ = 0", f0)):
         for (phi, n), ps in grp.items():
             e, run = rising_run(ps)
             if len(e) < 2:
                 continue
+            rise = largest_rise(e)
             lo = min(e, key=lambda t: t[2]["rate"])
             hi = max(e, key=lambda t: t[2]["rate"])
             text = f"η {fmt(*lo[1])} at γ̇ {lo[2]['rate']:g}, {fmt(*hi[1])} at γ̇ {hi[2]['rate']:g}; "
@@ -112,7 +126,12 @@ def claims(points):
                 text += (f"η rises with σ from {fmt(run[0][0])} to {fmt(run[1][0])} "
                          f"(×{run[2]:.2f}, γ̇ {run[0][2]['rate']:g} to {run[1][2]['rate']:g})")
             else:
-                text += "η nowhere rises with σ beyond 2 standard errors"
+                text += "η nowhere rises with σ beyond 2 standard errors at each step"
+            if rise is not None and rise[2] > 3:
+                a, b, k = rise
+                text += (f"; largest rise between two points: η {fmt(*a[1])} at σ {fmt(a[0])} (γ̇ {a[2]['rate']:g}) "
+                         f"to {fmt(*b[1])} at σ {fmt(b[0])} (γ̇ {b[2]['rate']:g}), ×{b[1][0] / a[1][0]:.2f}, "
+                         f"{k:.1f} combined errors")
             rows.append((label, f"N {n}, φ {phi}", text))
 
     # Yield stress: sigma at the two lowest rates of the densest phi.
