@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "worker/engine/forces.h"
+#include "worker/engine/kick_drift.h"
 #include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
@@ -10,45 +11,6 @@ namespace {
 
 bool sort_due(const NeighborList& nl, const Dynamics& d) {
   return d.sort_interval > 0 && nl.builds() % d.sort_interval == 0;
-}
-
-// Half kick with the stored force, drift, wrap, displacement bookkeeping for
-// particles [i0, i1). Returns their max |D|^2. The force arrays are assigned
-// by the gather, so they need no zeroing here.
-// (Doing the previous step's closing kick in this same sweep gives the same
-// bits but measured 4-6 % slower, docs/performance.md.)
-template <bool Spin>
-double kick_drift(State& s, NeighborList& nl, const Dynamics& d, double h, int i0, int i1) {
-  const double dt = d.dt, gdot = s.rate;
-  const LeesEdwardsBox box(s.L, s.offset());
-  double* __restrict x = s.x.data();
-  double* __restrict y = s.y.data();
-  const double* __restrict fx = s.fx.data();
-  const double* __restrict fy = s.fy.data();
-  const double* __restrict tq = s.torque.data();
-  double* __restrict ux = s.ux.data();
-  double* __restrict uy = s.uy.data();
-  double* __restrict w = s.omega.data();
-  double* __restrict Dx = nl.disp_x.data();
-  double* __restrict Dy = nl.disp_y.data();
-  const double* __restrict im = s.inv_mass.data();
-  const double* __restrict iI = s.inv_inertia.data();
-  // Scalar on purpose: vectorised (the wrap as SSE2 selects) it measured 6 %
-  // slower than these well-predicted branches (docs/performance.md).
-  double max_d2 = 0.0;
-  for (int i = i0; i < i1; ++i) {
-    ux[i] += h * fx[i] * im[i];
-    uy[i] += h * fy[i] * im[i];
-    if constexpr (Spin) w[i] += h * tq[i] * iI[i];
-    const double ddx = ux[i] * dt, ddy = uy[i] * dt;
-    x[i] += ddx + gdot * (y[i] + 0.5 * ddy) * dt;
-    y[i] += ddy;
-    Dx[i] += ddx;
-    Dy[i] += ddy;
-    max_d2 = std::max(max_d2, Dx[i] * Dx[i] + Dy[i] * Dy[i]);
-    wrap_into_box(box, x[i], y[i]);
-  }
-  return max_d2;
 }
 
 // Adds drag and the shear term -m gdot u_y x_hat to the contact forces of
@@ -107,10 +69,15 @@ double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w
   w.chunk_max.resize(static_cast<std::size_t>(nc));
   ThreadTeam& team = w.team_for(ex.threads);
   // Three sweeps over chunks; the list build (when due) between the first two.
+  // The force arrays are assigned by the gather, so they need no zeroing.
+  // (Doing the previous step's closing kick in this same sweep gives the
+  // same bits but measured 4-6 % slower, docs/performance.md.)
+  const KickDrift kick_drift = kick_drift_for(ex.simd, spin);
+  KickDriftArgs ka{s.x.data(),      s.y.data(),         s.ux.data(), s.uy.data(), s.omega.data(),
+                   nl.disp_x.data(), nl.disp_y.data(),   s.fx.data(), s.fy.data(), s.torque.data(),
+                   s.inv_mass.data(), s.inv_inertia.data(), LeesEdwardsBox(s.L, s.offset()), h, d.dt, s.rate};
   team.parallel_for(nc, [&](int c0, int c1) {
-    for (int c = c0; c < c1; ++c)
-      w.chunk_max[c] = spin ? kick_drift<true>(s, nl, d, h, c * kForceChunk, chunk_end(c, n))
-                            : kick_drift<false>(s, nl, d, h, c * kForceChunk, chunk_end(c, n));
+    for (int c = c0; c < c1; ++c) w.chunk_max[c] = kick_drift(ka, c * kForceChunk, chunk_end(c, n));
   });
   double max_d2 = 0.0;
   for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);

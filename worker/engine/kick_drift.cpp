@@ -1,0 +1,45 @@
+#include "worker/engine/kick_drift.h"
+
+#include <algorithm>
+
+namespace rheo::engine {
+
+// Scalar on purpose: vectorised with SSE2 selects for the wrap it measured
+// 6 % slower than these well-predicted branches (docs/performance.md); the
+// AVX-512 sweep does the same operations eight particles at a time.
+template <bool Spin>
+double kick_drift_scalar(const KickDriftArgs& a, int i0, int i1) {
+  double* __restrict x = a.x;
+  double* __restrict y = a.y;
+  double* __restrict ux = a.ux;
+  double* __restrict uy = a.uy;
+  double* __restrict w = a.w;
+  double* __restrict Dx = a.Dx;
+  double* __restrict Dy = a.Dy;
+  const double h = a.h, dt = a.dt, gdot = a.gdot;
+  double max_d2 = 0.0;
+  for (int i = i0; i < i1; ++i) {
+    ux[i] += h * a.fx[i] * a.im[i];
+    uy[i] += h * a.fy[i] * a.im[i];
+    if constexpr (Spin) w[i] += h * a.tq[i] * a.iI[i];
+    const double ddx = ux[i] * dt, ddy = uy[i] * dt;
+    x[i] += ddx + gdot * (y[i] + 0.5 * ddy) * dt;
+    y[i] += ddy;
+    Dx[i] += ddx;
+    Dy[i] += ddy;
+    max_d2 = std::max(max_d2, Dx[i] * Dx[i] + Dy[i] * Dy[i]);
+    wrap_into_box(a.box, x[i], y[i]);
+  }
+  return max_d2;
+}
+
+template double kick_drift_scalar<true>(const KickDriftArgs&, int, int);
+template double kick_drift_scalar<false>(const KickDriftArgs&, int, int);
+
+KickDrift kick_drift_for(SimdPath path, bool spin) {
+  if (path == SimdPath::avx512)
+    if (KickDrift k = kick_drift_avx512(spin)) return k;
+  return spin ? kick_drift_scalar<true> : kick_drift_scalar<false>;
+}
+
+}  // namespace rheo::engine

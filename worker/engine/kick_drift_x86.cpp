@@ -1,0 +1,91 @@
+// The AVX-512 first sweep (kick_drift.h). Compiled for any x86-64 target:
+// only this function carries AVX-512 (a GCC target pragma) and it is called
+// only when the CPU has it (simd_path.cpp). Per lane the operations of
+// kick_drift_scalar, in the same order (no FMA: -ffp-contract=off); the wrap
+// of lees_edwards.h as selects with the same comparisons, and the max as
+// (m < d2 ? d2 : m), as std::max; the remainder through the scalar sweep.
+// Nothing from a shared header is instantiated inside the target region.
+#include "worker/engine/kick_drift.h"
+
+#if defined(__x86_64__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#include <immintrin.h>
+
+namespace rheo::engine {
+
+#pragma GCC push_options
+#pragma GCC target("avx512f")
+namespace {
+
+template <bool Spin>
+double kick_drift_vec(const KickDriftArgs& a, int i0, int i1) {
+  const __m512d h = _mm512_set1_pd(a.h), dt = _mm512_set1_pd(a.dt), gdot = _mm512_set1_pd(a.gdot);
+  const __m512d half = _mm512_set1_pd(0.5), L = _mm512_set1_pd(a.box.L), off = _mm512_set1_pd(a.box.offset);
+  const __m512d zero = _mm512_setzero_pd();
+  __m512d mx = zero;
+  int i = i0;
+  for (; i + 8 <= i1; i += 8) {
+    __m512d ux = _mm512_add_pd(_mm512_loadu_pd(a.ux + i),
+                               _mm512_mul_pd(_mm512_mul_pd(h, _mm512_loadu_pd(a.fx + i)), _mm512_loadu_pd(a.im + i)));
+    __m512d uy = _mm512_add_pd(_mm512_loadu_pd(a.uy + i),
+                               _mm512_mul_pd(_mm512_mul_pd(h, _mm512_loadu_pd(a.fy + i)), _mm512_loadu_pd(a.im + i)));
+    _mm512_storeu_pd(a.ux + i, ux);
+    _mm512_storeu_pd(a.uy + i, uy);
+    if constexpr (Spin)
+      _mm512_storeu_pd(a.w + i, _mm512_add_pd(_mm512_loadu_pd(a.w + i),
+                                              _mm512_mul_pd(_mm512_mul_pd(h, _mm512_loadu_pd(a.tq + i)),
+                                                            _mm512_loadu_pd(a.iI + i))));
+    const __m512d ddx = _mm512_mul_pd(ux, dt), ddy = _mm512_mul_pd(uy, dt);
+    __m512d y = _mm512_loadu_pd(a.y + i);
+    __m512d x = _mm512_add_pd(
+        _mm512_loadu_pd(a.x + i),
+        _mm512_add_pd(ddx, _mm512_mul_pd(_mm512_mul_pd(gdot, _mm512_add_pd(y, _mm512_mul_pd(half, ddy))), dt)));
+    y = _mm512_add_pd(y, ddy);
+    const __m512d Dx = _mm512_add_pd(_mm512_loadu_pd(a.Dx + i), ddx);
+    const __m512d Dy = _mm512_add_pd(_mm512_loadu_pd(a.Dy + i), ddy);
+    _mm512_storeu_pd(a.Dx + i, Dx);
+    _mm512_storeu_pd(a.Dy + i, Dy);
+    const __m512d d2 = _mm512_add_pd(_mm512_mul_pd(Dx, Dx), _mm512_mul_pd(Dy, Dy));
+    mx = _mm512_mask_blend_pd(_mm512_cmp_pd_mask(mx, d2, _CMP_LT_OQ), mx, d2);
+    // wrap_into_box: y first (with the offset), then x.
+    const __mmask8 top = _mm512_cmp_pd_mask(y, L, _CMP_GE_OQ);
+    const __mmask8 bot = static_cast<__mmask8>(~top & _mm512_cmp_pd_mask(y, zero, _CMP_LT_OQ));
+    y = _mm512_mask_sub_pd(y, top, y, L);
+    x = _mm512_mask_sub_pd(x, top, x, off);
+    y = _mm512_mask_add_pd(y, bot, y, L);
+    x = _mm512_mask_add_pd(x, bot, x, off);
+    y = _mm512_mask_mov_pd(y, static_cast<__mmask8>(bot & _mm512_cmp_pd_mask(y, L, _CMP_GE_OQ)), zero);
+    const __mmask8 right = _mm512_cmp_pd_mask(x, L, _CMP_GE_OQ);
+    const __mmask8 left = static_cast<__mmask8>(~right & _mm512_cmp_pd_mask(x, zero, _CMP_LT_OQ));
+    x = _mm512_mask_sub_pd(x, right, x, L);
+    x = _mm512_mask_sub_pd(x, static_cast<__mmask8>(right & _mm512_cmp_pd_mask(x, L, _CMP_GE_OQ)), x, L);
+    x = _mm512_mask_add_pd(x, left, x, L);
+    x = _mm512_mask_add_pd(x, static_cast<__mmask8>(left & _mm512_cmp_pd_mask(x, zero, _CMP_LT_OQ)), x, L);
+    x = _mm512_mask_mov_pd(x, static_cast<__mmask8>(left & _mm512_cmp_pd_mask(x, L, _CMP_GE_OQ)), zero);
+    _mm512_storeu_pd(a.x + i, x);
+    _mm512_storeu_pd(a.y + i, y);
+  }
+  alignas(64) double lanes[8];
+  _mm512_store_pd(lanes, mx);
+  double max_d2 = 0.0;
+  for (double v : lanes) max_d2 = max_d2 < v ? v : max_d2;
+  const double rest = kick_drift_scalar<Spin>(a, i, i1);
+  return max_d2 < rest ? rest : max_d2;
+}
+
+}  // namespace
+#pragma GCC pop_options
+
+KickDrift kick_drift_avx512(bool spin) { return spin ? kick_drift_vec<true> : kick_drift_vec<false>; }
+
+}  // namespace rheo::engine
+#pragma GCC diagnostic pop
+
+#else
+
+namespace rheo::engine {
+KickDrift kick_drift_avx512(bool) { return nullptr; }
+}  // namespace rheo::engine
+
+#endif
