@@ -3,7 +3,7 @@
 #include <algorithm>
 
 #include "worker/engine/forces.h"
-#include "worker/engine/kick_drift.h"
+#include "worker/engine/particle_sweeps.h"
 #include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
@@ -11,31 +11,6 @@ namespace {
 
 bool sort_due(const NeighborList& nl, const Dynamics& d) {
   return d.sort_interval > 0 && nl.builds() % d.sort_interval == 0;
-}
-
-// Adds drag and the shear term -m gdot u_y x_hat to the contact forces of
-// particles [i0, i1), then kicks by h = dt/2. Spins move only when there is
-// friction (torques exist).
-template <bool Spin>
-void add_body_forces_and_kick(State& s, const Dynamics& d, double h, int i0, int i1) {
-  const double zeta = d.zeta, gdot = s.rate;
-  double* __restrict fx = s.fx.data();
-  double* __restrict fy = s.fy.data();
-  double* __restrict ux = s.ux.data();
-  double* __restrict uy = s.uy.data();
-  double* __restrict w = s.omega.data();
-  const double* __restrict tq = s.torque.data();
-  const double* __restrict m = s.mass.data();
-  const double* __restrict im = s.inv_mass.data();
-  const double* __restrict iI = s.inv_inertia.data();
-#pragma omp simd
-  for (int i = i0; i < i1; ++i) {
-    fx[i] += -zeta * ux[i] - m[i] * gdot * uy[i];
-    fy[i] += -zeta * uy[i];
-    ux[i] += h * fx[i] * im[i];
-    uy[i] += h * fy[i] * im[i];
-    if constexpr (Spin) w[i] += h * tq[i] * iI[i];
-  }
 }
 
 int chunk_end(int c, int n) { return std::min(n, (c + 1) * kForceChunk); }
@@ -86,13 +61,13 @@ double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w
   team.parallel_for(nc, [&](int c0, int c1) {
     for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
   });
+  const CloseKick close_kick = close_kick_for(ex.simd, spin);
+  const CloseKickArgs ca{s.fx.data(), s.fy.data(),       s.ux.data(),          s.uy.data(), s.omega.data(),
+                         s.torque.data(), s.mass.data(), s.inv_mass.data(), s.inv_inertia.data(), d.zeta, s.rate, h};
   team.parallel_for(nc, [&](int c0, int c1) {
     const int i0 = c0 * kForceChunk, i1 = chunk_end(c1 - 1, n);
     w.pass.gather(s, nl, i0, i1);
-    if (spin)
-      add_body_forces_and_kick<true>(s, d, h, i0, i1);
-    else
-      add_body_forces_and_kick<false>(s, d, h, i0, i1);
+    close_kick(ca, i0, i1);
   });
   ++s.step;
   return w.pass.slide_energy();

@@ -1,4 +1,4 @@
-#include "worker/engine/kick_drift.h"
+#include "worker/engine/particle_sweeps.h"
 
 #include <algorithm>
 
@@ -35,6 +35,33 @@ double kick_drift_scalar(const KickDriftArgs& a, int i0, int i1) {
 
 template double kick_drift_scalar<true>(const KickDriftArgs&, int, int);
 template double kick_drift_scalar<false>(const KickDriftArgs&, int, int);
+
+template <bool Spin>
+void close_kick_scalar(const CloseKickArgs& a, int i0, int i1) {
+  double* __restrict fx = a.fx;
+  double* __restrict fy = a.fy;
+  double* __restrict ux = a.ux;
+  double* __restrict uy = a.uy;
+  double* __restrict w = a.w;
+  const double zeta = a.zeta, gdot = a.gdot, h = a.h;
+#pragma omp simd
+  for (int i = i0; i < i1; ++i) {
+    fx[i] += -zeta * ux[i] - a.m[i] * gdot * uy[i];
+    fy[i] += -zeta * uy[i];
+    ux[i] += h * fx[i] * a.im[i];
+    uy[i] += h * fy[i] * a.im[i];
+    if constexpr (Spin) w[i] += h * a.tq[i] * a.iI[i];
+  }
+}
+
+template void close_kick_scalar<true>(const CloseKickArgs&, int, int);
+template void close_kick_scalar<false>(const CloseKickArgs&, int, int);
+
+CloseKick close_kick_for(SimdPath path, bool spin) {
+  if (path == SimdPath::avx512)
+    if (CloseKick k = close_kick_avx512(spin)) return k;
+  return spin ? close_kick_scalar<true> : close_kick_scalar<false>;
+}
 
 KickDrift kick_drift_for(SimdPath path, bool spin) {
   if (path == SimdPath::avx512)

@@ -1,11 +1,12 @@
-// The AVX-512 first sweep (kick_drift.h). Compiled for any x86-64 target:
-// only this function carries AVX-512 (a GCC target pragma) and it is called
-// only when the CPU has it (simd_path.cpp). Per lane the operations of
-// kick_drift_scalar, in the same order (no FMA: -ffp-contract=off); the wrap
-// of lees_edwards.h as selects with the same comparisons, and the max as
-// (m < d2 ? d2 : m), as std::max; the remainder through the scalar sweep.
-// Nothing from a shared header is instantiated inside the target region.
-#include "worker/engine/kick_drift.h"
+// The AVX-512 particle sweeps (particle_sweeps.h). Compiled for any x86-64
+// target: only these functions carry AVX-512 (a GCC target pragma), and they
+// are called only when the CPU has it (simd_path.cpp). Per lane the
+// operations of kick_drift_scalar and close_kick_scalar, in the same order
+// (no FMA: -ffp-contract=off); the wrap of lees_edwards.h as selects with
+// the same comparisons, and the max as (m < d2 ? d2 : m), as std::max; the
+// remainders through the scalar sweeps. Nothing from a shared header is
+// instantiated inside the target region.
+#include "worker/engine/particle_sweeps.h"
 
 #if defined(__x86_64__)
 #pragma GCC diagnostic push
@@ -74,10 +75,34 @@ double kick_drift_vec(const KickDriftArgs& a, int i0, int i1) {
   return max_d2 < rest ? rest : max_d2;
 }
 
+template <bool Spin>
+void close_kick_vec(const CloseKickArgs& a, int i0, int i1) {
+  const __m512d mzeta = _mm512_set1_pd(-a.zeta), gdot = _mm512_set1_pd(a.gdot), h = _mm512_set1_pd(a.h);
+  int i = i0;
+  for (; i + 8 <= i1; i += 8) {
+    const __m512d ux = _mm512_loadu_pd(a.ux + i), uy = _mm512_loadu_pd(a.uy + i), im = _mm512_loadu_pd(a.im + i);
+    // fx += -zeta ux - m gdot uy; fy += -zeta uy (the scalar sweep's order).
+    const __m512d fx = _mm512_add_pd(
+        _mm512_loadu_pd(a.fx + i),
+        _mm512_sub_pd(_mm512_mul_pd(mzeta, ux), _mm512_mul_pd(_mm512_mul_pd(_mm512_loadu_pd(a.m + i), gdot), uy)));
+    const __m512d fy = _mm512_add_pd(_mm512_loadu_pd(a.fy + i), _mm512_mul_pd(mzeta, uy));
+    _mm512_storeu_pd(a.fx + i, fx);
+    _mm512_storeu_pd(a.fy + i, fy);
+    _mm512_storeu_pd(a.ux + i, _mm512_add_pd(ux, _mm512_mul_pd(_mm512_mul_pd(h, fx), im)));
+    _mm512_storeu_pd(a.uy + i, _mm512_add_pd(uy, _mm512_mul_pd(_mm512_mul_pd(h, fy), im)));
+    if constexpr (Spin)
+      _mm512_storeu_pd(a.w + i, _mm512_add_pd(_mm512_loadu_pd(a.w + i),
+                                              _mm512_mul_pd(_mm512_mul_pd(h, _mm512_loadu_pd(a.tq + i)),
+                                                            _mm512_loadu_pd(a.iI + i))));
+  }
+  close_kick_scalar<Spin>(a, i, i1);
+}
+
 }  // namespace
 #pragma GCC pop_options
 
 KickDrift kick_drift_avx512(bool spin) { return spin ? kick_drift_vec<true> : kick_drift_vec<false>; }
+CloseKick close_kick_avx512(bool spin) { return spin ? close_kick_vec<true> : close_kick_vec<false>; }
 
 }  // namespace rheo::engine
 #pragma GCC diagnostic pop
@@ -86,6 +111,7 @@ KickDrift kick_drift_avx512(bool spin) { return spin ? kick_drift_vec<true> : ki
 
 namespace rheo::engine {
 KickDrift kick_drift_avx512(bool) { return nullptr; }
+CloseKick close_kick_avx512(bool) { return nullptr; }
 }  // namespace rheo::engine
 
 #endif

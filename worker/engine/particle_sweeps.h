@@ -1,0 +1,71 @@
+#pragma once
+// The step's two per-particle sweeps (integrator.h):
+//  - the first (steps 1-2) for particles [i0, i1): half kick with the stored
+//    force, drift, Lees-Edwards wrap, displacement bookkeeping; returns their
+//    max |D|^2;
+//  - the closing one (step 5): drag and shear term added to the contact
+//    forces, then the second half kick.
+// One portable version of each and, on x86-64, AVX-512 ones
+// (particle_sweeps_x86.cpp) doing the same operations in the same order per
+// particle (the wrap as selects with the same comparisons), so all give the
+// same bits; the path follows the pair kernel's (Execution::simd).
+
+#include "worker/engine/simd_path.h"
+#include "worker/geometry/lees_edwards.h"
+
+namespace rheo::engine {
+
+struct KickDriftArgs {
+  double* x;
+  double* y;
+  double* ux;
+  double* uy;
+  double* w;
+  double* Dx;
+  double* Dy;
+  const double* fx;
+  const double* fy;
+  const double* tq;
+  const double* im;
+  const double* iI;
+  LeesEdwardsBox box;
+  double h = 0.0;     // dt / 2
+  double dt = 0.0;
+  double gdot = 0.0;
+};
+
+using KickDrift = double (*)(const KickDriftArgs&, int i0, int i1);
+
+// The sweep of a path; Spin: spins move (friction).
+KickDrift kick_drift_for(SimdPath path, bool spin);
+
+template <bool Spin>
+double kick_drift_scalar(const KickDriftArgs& a, int i0, int i1);
+
+// nullptr off x86-64.
+KickDrift kick_drift_avx512(bool spin);
+
+// The step's closing sweep (integrator.h, step 5) for particles [i0, i1):
+// adds drag and the shear term -m gdot u_y x_hat to the contact forces, then
+// kicks by h. Same paths and same-bits promise as the first sweep.
+struct CloseKickArgs {
+  double* fx;
+  double* fy;
+  double* ux;
+  double* uy;
+  double* w;
+  const double* tq;
+  const double* m;
+  const double* im;
+  const double* iI;
+  double zeta = 0.0;
+  double gdot = 0.0;
+  double h = 0.0;
+};
+using CloseKick = void (*)(const CloseKickArgs&, int i0, int i1);
+CloseKick close_kick_for(SimdPath path, bool spin);
+template <bool Spin>
+void close_kick_scalar(const CloseKickArgs& a, int i0, int i1);
+CloseKick close_kick_avx512(bool spin);
+
+}  // namespace rheo::engine
