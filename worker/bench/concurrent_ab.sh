@@ -10,9 +10,12 @@
 #
 # Settings as the speed table (phi 0.80, rate 1e-4, dt 0.05, the full model,
 # auto skin); RHEO_SIMD (default avx512 where the CPU has it), REPEATS,
-# STEPS, WARMUP override.
+# STEPS, WARMUP override. PIN=CORE runs the binaries one after another,
+# each pinned to that core (taskset), instead of at the same time: on a VM
+# whose vCPUs run at different speeds, concurrent runs compare the vCPUs
+# as much as the binaries (docs/performance.md), so quote pinned rounds.
 set -euo pipefail
-[ $# -ge 4 ] || { sed -n 2,13p "$0" >&2; exit 2; }
+[ $# -ge 4 ] || { sed -n 2,16p "$0" >&2; exit 2; }
 n="$1"; rounds="$2"; shift 2
 simd="${RHEO_SIMD:-auto}"
 tmp="$(mktemp -d)"
@@ -21,12 +24,19 @@ echo "# $(date -u +%FT%TZ) $(uname -n), $(nproc) cores, load $(cut -d' ' -f1-3 /
 printf "%5s %-40s %12s %12s %10s\n" round binary "wall ps/s" "cpu ps/s" "cpu vs 1st"
 for r in $(seq "$rounds"); do
   pids=()
+  k=0
   for b in "$@"; do
-    RHEO_SIMD="$simd" "$b" --n "$n" --repeats "${REPEATS:-5}" --steps "${STEPS:-2000}" --warmup "${WARMUP:-2000}" \
-        --threads 1 > "$tmp/$r.${#pids[@]}" 2>&1 &
-    pids+=($!)
+    cmd=(env RHEO_SIMD="$simd" "$b" --n "$n" --repeats "${REPEATS:-5}" --steps "${STEPS:-2000}"
+         --warmup "${WARMUP:-2000}" --threads 1)
+    if [ -n "${PIN:-}" ]; then
+      taskset -c "$PIN" "${cmd[@]}" > "$tmp/$r.$k" 2>&1
+    else
+      "${cmd[@]}" > "$tmp/$r.$k" 2>&1 &
+      pids+=($!)
+    fi
+    k=$((k + 1))
   done
-  wait "${pids[@]}"
+  [ ${#pids[@]} -eq 0 ] || wait "${pids[@]}"
   k=0; first=""
   for b in "$@"; do
     read -r wall cpu < <(awk '$3 == "off" { print $4, $6 }' "$tmp/$r.$k")
