@@ -1,11 +1,12 @@
 // The vector kernels' loads in place of gathers (pair_kernel_simd.inc): when
-// a vector's owners lie within W particles, or (AVX-512) its partners in two
-// windows of 8, the kernel loads particle data in one piece. Here every
+// a vector's owners lie within W particles, or its partners in two
+// windows of W, the kernel loads particle data in one piece. Here every
 // per-particle array fills exactly one page between two inaccessible ones,
 // so a load that strays past either end of an array crashes the test, and
 // the pairs are chosen to sit on those ends: owners and partner windows
 // that fit exactly at index 0 and at n - 8, and the cases one particle
-// beyond, which must fall back to gathers. Every path must give the scalar
+// beyond, which must fall back to gathers; for the AVX-512 kernel's windows
+// of 8 and the AVX2 kernel's windows of 4. Every path must give the scalar
 // kernel's bits: forces, histories, sliding flags and the sliding energy.
 #include <catch2/catch.hpp>
 
@@ -90,6 +91,15 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   add({20, 20, 21, 21, 22, 23, 24, 25}, {30, 31, 100, 101, e + 7, e + 6, 32, 102});
   // Partners at the last window that fits, both windows the same.
   add({30, 31, 32, 33, 34, 35, 36, 37}, {e + 7, e + 6, e + 5, e + 4, e + 3, e + 2, e + 1, e});
+  // The AVX2 kernel's vectors are the halves of these (windows of 4). First
+  // half: partners all below 3, so its second window would start at -1
+  // (gathered); second half: two windows that fit exactly at the end.
+  const int f = n - 4;
+  add({50, 51, 52, 53, 54, 55, 56, 57}, {0, 0, 1, 2, f + 3, f + 2, f, f + 1});
+  // First half: the least partner at n - 3, so its first window would end one
+  // past the array (gathered); second half: one window that fits exactly at
+  // the start.
+  add({60, 61, 62, 63, 64, 65, 66, 67}, {f + 1, f + 2, f + 3, f + 3, 3, 0, 2, 1});
   // A remainder of 3 pairs for the scalar tail.
   owner.insert(owner.end(), {40, 41, 42});
   partner.insert(partner.end(), {e + 7, 0, 43});

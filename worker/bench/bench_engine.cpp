@@ -40,15 +40,14 @@ double process_cpu_s() {
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-// Of the list's runs of 8 consecutive pairs (the AVX-512 kernel's vectors,
-// from the list's start): the share whose owners lie within 8 particles and
-// the share whose partners lie in two windows of 8 (pair_kernel_simd.inc
-// loads those instead of gathering).
+// Of the list's runs of W consecutive pairs (the vectors of the kernel of
+// width W: 4 for AVX2, 8 for AVX-512, from the list's start): the share whose
+// owners lie within W particles and the share whose partners lie in two
+// windows of W (pair_kernel_simd.inc loads those instead of gathering).
 struct VectorWindows {
   double owners = 0.0, partners = 0.0;
 };
-VectorWindows vector_windows(const NeighborList& nl) {
-  constexpr int W = 8;
+VectorWindows vector_windows(const NeighborList& nl, int W) {
   long vectors = 0, owners = 0, partners = 0;
   for (std::size_t k = 0; k + W <= nl.partner.size(); k += W) {
     ++vectors;
@@ -154,9 +153,11 @@ int main(int argc, char** argv) {
     std::printf("# N=%d: preparation (FIRE) %.2f s, Verlet skin %.4g, kernel path %s, engine heap %.0f bytes/particle\n",
                 n, prep_s, verlet_skin(job), to_string(sim.simd_path()),
                 static_cast<double>(sim.memory_bytes()) / n);
-    const VectorWindows vw = vector_windows(sim.internals().nl);
-    std::printf("# N=%d: vectors of 8 pairs with owners within 8 particles %.1f %%, partners in two windows of 8 %.1f %%\n",
-                n, 100.0 * vw.owners, 100.0 * vw.partners);
+    for (int W : {4, 8}) {
+      const VectorWindows vw = vector_windows(sim.internals().nl, W);
+      std::printf("# N=%d: vectors of %d pairs with owners within %d particles %.1f %%, partners in two windows of %d %.1f %%\n",
+                  n, W, W, 100.0 * vw.owners, W, 100.0 * vw.partners);
+    }
   }
   return 0;
 }

@@ -32,7 +32,8 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
     auto own = [&](const double* base) { return near ? V::span_permute(base + o0, own_idx) : V::gather(base, oi); };
     // The partners (the spatial sort keeps them in the owner's cell row and
     // the next) mostly lie in two windows of W particles: then two
-    // contiguous loads and a two-source permutation, where V has one.
+    // contiguous loads and a permutation of them (AVX-512: one two-source
+    // permutation; AVX2: one per window and a blend).
     const typename V::Windows win = V::partner_windows(pj, a.n);
     auto par = [&](const double* base) { return win.ok ? V::windows_permute(base, win) : V::gather(base, pj); };
     D dx = V::sub(own(a.x), par(a.x));

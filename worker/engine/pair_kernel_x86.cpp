@@ -40,18 +40,46 @@ struct V {
   // as 32-bit halves, 2 d_l and 2 d_l + 1.
   using I = __m256i;
   static I local_index(const std::int32_t* idx, std::int32_t o0) {
-    const __m256i d = _mm256_cvtepi32_epi64(
-        _mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)), _mm_set1_epi32(o0)));
-    const __m256i t = _mm256_slli_epi64(d, 1);
-    return _mm256_or_si256(t, _mm256_slli_epi64(_mm256_add_epi64(t, _mm256_set1_epi64x(1)), 32));
+    return halves(_mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)), _mm_set1_epi32(o0)));
   }
   static constexpr int kSpan = 4;
-  // No two-source permutation of doubles in AVX2: the partners are gathered.
+  // The partners j of a vector in [lo, lo + 4) or [hi - 3, hi], lo and hi
+  // their least and largest. AVX2 has no two-source permutation of doubles:
+  // each window is loaded and permuted on its own (lane l takes j - lo, or
+  // j - (hi - 3), as 32-bit halves), and a blend picks the second window
+  // for the lanes outside the first.
   struct Windows {
     bool ok = false;
+    std::int32_t lo = 0, hi3 = 0;
+    __m256i i1, i2;
+    __m256d second;  // all-ones lanes: from the second window
   };
-  static Windows partner_windows(const std::int32_t*, int) { return {}; }
-  static D windows_permute(const double*, const Windows&) { return zero(); }
+  static __m256i halves(__m128i d) {
+    const __m256i t = _mm256_slli_epi64(_mm256_cvtepi32_epi64(d), 1);
+    return _mm256_or_si256(t, _mm256_slli_epi64(_mm256_add_epi64(t, _mm256_set1_epi64x(1)), 32));
+  }
+  static Windows partner_windows(const std::int32_t* idx, int n) {
+    Windows w;
+    const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx));
+    __m128i mn = _mm_min_epi32(j, _mm_shuffle_epi32(j, _MM_SHUFFLE(1, 0, 3, 2)));
+    mn = _mm_min_epi32(mn, _mm_shuffle_epi32(mn, _MM_SHUFFLE(2, 3, 0, 1)));
+    __m128i mx = _mm_max_epi32(j, _mm_shuffle_epi32(j, _MM_SHUFFLE(1, 0, 3, 2)));
+    mx = _mm_max_epi32(mx, _mm_shuffle_epi32(mx, _MM_SHUFFLE(2, 3, 0, 1)));
+    w.lo = _mm_cvtsi128_si32(mn);
+    w.hi3 = _mm_cvtsi128_si32(mx) - 3;
+    const __m128i d1 = _mm_sub_epi32(j, _mm_set1_epi32(w.lo));   // >= 0: lo is the least
+    const __m128i d2 = _mm_sub_epi32(j, _mm_set1_epi32(w.hi3));  // <= 3: hi is the largest
+    const __m128i in1 = _mm_cmplt_epi32(d1, _mm_set1_epi32(4));
+    const __m128i in2 = _mm_cmpgt_epi32(d2, _mm_set1_epi32(-1));
+    w.ok = _mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(in1, in2))) == 0xF && w.hi3 >= 0 && w.lo + 4 <= n;
+    w.i1 = halves(d1);
+    w.i2 = halves(d2);
+    w.second = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_xor_si128(in1, _mm_set1_epi32(-1))));
+    return w;
+  }
+  static D windows_permute(const double* base, const Windows& w) {
+    return _mm256_blendv_pd(span_permute(base + w.lo, w.i1), span_permute(base + w.hi3, w.i2), w.second);
+  }
   static D span_permute(const double* p, I i) {
     return _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(_mm256_loadu_pd(p)), i));
   }

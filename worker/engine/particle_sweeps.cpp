@@ -6,7 +6,8 @@ namespace rheo::engine {
 
 // Scalar on purpose: vectorised with SSE2 selects for the wrap it measured
 // 6 % slower than these well-predicted branches (docs/performance.md); the
-// AVX-512 sweep does the same operations eight particles at a time.
+// AVX2 and AVX-512 sweeps do the same operations four and eight particles
+// at a time.
 template <bool Spin>
 double kick_drift_scalar(const KickDriftArgs& a, int i0, int i1) {
   double* __restrict x = a.x;
@@ -60,12 +61,16 @@ template void close_kick_scalar<false>(const CloseKickArgs&, int, int);
 CloseKick close_kick_for(SimdPath path, bool spin) {
   if (path == SimdPath::avx512)
     if (CloseKick k = close_kick_avx512(spin)) return k;
+  if (path == SimdPath::avx2)
+    if (CloseKick k = close_kick_avx2(spin)) return k;
   return spin ? close_kick_scalar<true> : close_kick_scalar<false>;
 }
 
 KickDrift kick_drift_for(SimdPath path, bool spin) {
   if (path == SimdPath::avx512)
     if (KickDrift k = kick_drift_avx512(spin)) return k;
+  if (path == SimdPath::avx2)
+    if (KickDrift k = kick_drift_avx2(spin)) return k;
   return spin ? kick_drift_scalar<true> : kick_drift_scalar<false>;
 }
 

@@ -5,7 +5,7 @@
 //    max |D|^2;
 //  - the closing one (step 5): drag and shear term added to the contact
 //    forces, then the second half kick.
-// One portable version of each and, on x86-64, AVX-512 ones
+// One portable version of each and, on x86-64, AVX2 and AVX-512 ones
 // (particle_sweeps_x86.cpp) doing the same operations in the same order per
 // particle (the wrap as selects with the same comparisons), so all give the
 // same bits; the path follows the pair kernel's (Execution::simd).
@@ -43,6 +43,7 @@ template <bool Spin>
 double kick_drift_scalar(const KickDriftArgs& a, int i0, int i1);
 
 // nullptr off x86-64.
+KickDrift kick_drift_avx2(bool spin);
 KickDrift kick_drift_avx512(bool spin);
 
 // The step's closing sweep (integrator.h, step 5) for particles [i0, i1):
@@ -66,6 +67,7 @@ using CloseKick = void (*)(const CloseKickArgs&, int i0, int i1);
 CloseKick close_kick_for(SimdPath path, bool spin);
 template <bool Spin>
 void close_kick_scalar(const CloseKickArgs& a, int i0, int i1);
+CloseKick close_kick_avx2(bool spin);
 CloseKick close_kick_avx512(bool spin);
 
 }  // namespace rheo::engine
