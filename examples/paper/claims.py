@@ -192,6 +192,34 @@ def claims(points):
                      f"z {fmt(*a[1])} at σ {fmt(a[2][0])} ({where(a[0])}); largest z {fmt(*b[1])} "
                      f"at σ {fmt(b[2][0])} ({where(b[0])})"))
 
+    # z(sigma) across phi: per N, z of each phi interpolated (linear in log
+    # sigma, between its own points, never extrapolated) at stresses that at
+    # least two phi cover, and the spread of those z.
+    for n in sorted({n for (_, n) in fr}):
+        curves = {}
+        for (phi, m), ps in fr.items():
+            if m != n:
+                continue
+            pts = sorted((math.log10(val(p, "sigma")[0]), val(p, "z")[0]) for p in ps if val(p, "z") and val(p, "sigma"))
+            if len(pts) >= 2:
+                curves[phi] = pts
+
+        def z_at(pts, ls):
+            for (a, za), (b, zb) in zip(pts, pts[1:]):
+                if a <= ls <= b and b > a:
+                    return za + (zb - za) * (ls - a) / (b - a)
+            return None
+
+        parts = []
+        for ls in (-6, -5.5, -5, -4.5, -4, -3.5, -3):
+            zs = {phi: z_at(pts, ls) for phi, pts in curves.items()}
+            zs = {phi: z for phi, z in zs.items() if z is not None}
+            if len(zs) >= 2:
+                parts.append(f"σ 1e{ls:g}: " + ", ".join(f"{z:.2f} (φ {phi})" for phi, z in sorted(zs.items()))
+                             + f", spread {max(zs.values()) - min(zs.values()):.2f}")
+        if parts:
+            rows.append(("z(σ) across φ", f"N {n}", "; ".join(parts)))
+
     # P(q) at phi 0.7935: weight above q = 3 and the position of the peak, per rate.
     for (phi, n), ps in fr.items():
         if abs(phi - 0.7935) > 1e-9:
