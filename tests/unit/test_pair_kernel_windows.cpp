@@ -4,7 +4,7 @@
 // per-particle array fills exactly one page between two inaccessible ones,
 // so a load that strays past either end of an array crashes the test, and
 // the pairs are chosen to sit on those ends: owners and partner windows
-// that fit exactly at index 0 and at n - 8, and the cases one particle
+// that fit exactly at index 0 and at n - W, and the cases one particle
 // beyond, which must fall back to gathers; for the AVX-512 kernel's windows
 // of 8 and the AVX2 kernel's windows of 4. Every path must give the scalar
 // kernel's bits: forces, histories, sliding flags and the sliding energy.
@@ -93,13 +93,20 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   add({30, 31, 32, 33, 34, 35, 36, 37}, {e + 7, e + 6, e + 5, e + 4, e + 3, e + 2, e + 1, e});
   // The AVX2 kernel's vectors are the halves of these (windows of 4). First
   // half: partners all below 3, so its second window would start at -1
-  // (gathered); second half: two windows that fit exactly at the end.
+  // (gathered); second half: one window that fits exactly at the end.
   const int f = n - 4;
   add({50, 51, 52, 53, 54, 55, 56, 57}, {0, 0, 1, 2, f + 3, f + 2, f, f + 1});
   // First half: the least partner at n - 3, so its first window would end one
   // past the array (gathered); second half: one window that fits exactly at
   // the start.
   add({60, 61, 62, 63, 64, 65, 66, 67}, {f + 1, f + 2, f + 3, f + 3, 3, 0, 2, 1});
+  // Both halves: two windows, one at each end of the array, so the blend
+  // takes lanes from both loads.
+  add({70, 71, 72, 73, 74, 75, 76, 77}, {0, f + 3, 1, f + 2, f, 2, f + 1, 3});
+  // Owners: the first half fits at n - 8, the second starts at n - 3 (its
+  // load would end one past the array: gathered on AVX2; for AVX-512 the
+  // eight fit exactly at the end).
+  add({e, e + 1, e + 2, e + 3, f + 1, f + 1, f + 2, f + 3}, {80, 81, 82, 83, 84, 85, 86, 87});
   // A remainder of 3 pairs for the scalar tail.
   owner.insert(owner.end(), {40, 41, 42});
   partner.insert(partner.end(), {e + 7, 0, 43});

@@ -41,19 +41,23 @@ double process_cpu_s() {
 }
 
 // Of the list's runs of W consecutive pairs (the vectors of the kernel of
-// width W: 4 for AVX2, 8 for AVX-512, from the list's start): the share whose
-// owners lie within W particles and the share whose partners lie in two
-// windows of W (pair_kernel_simd.inc loads those instead of gathering).
+// width W: 4 for AVX2, 8 for AVX-512): the share whose owners lie within W
+// particles and the share whose partners lie in two windows of W
+// (pair_kernel_simd.inc loads those instead of gathering), with the
+// kernel's guards at the arrays' ends. The runs are counted from the list's
+// start, the kernel's from each force chunk's first pair, so the shares are
+// those of the kernel's vectors to within the few vectors per chunk.
 struct VectorWindows {
   double owners = 0.0, partners = 0.0;
 };
 VectorWindows vector_windows(const NeighborList& nl, int W) {
   long vectors = 0, owners = 0, partners = 0;
+  const int n = static_cast<int>(nl.start.size()) - 1;
   for (std::size_t k = 0; k + W <= nl.partner.size(); k += W) {
     ++vectors;
-    if (nl.owner[k + W - 1] - nl.owner[k] < W) ++owners;
+    if (nl.owner[k + W - 1] - nl.owner[k] < W && nl.owner[k] + W <= n) ++owners;
     const auto [lo, hi] = std::minmax_element(nl.partner.begin() + k, nl.partner.begin() + k + W);
-    bool in = true;
+    bool in = *hi - W + 1 >= 0 && *lo + W <= n;
     for (std::size_t l = k; l < k + W; ++l) in = in && (nl.partner[l] - *lo < W || nl.partner[l] > *hi - W);
     if (in) ++partners;
   }

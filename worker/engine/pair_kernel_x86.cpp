@@ -2,11 +2,13 @@
 // any x86-64 target: only these functions carry the wider instruction sets
 // (GCC target pragmas), and they are called only when the CPU reports them
 // (simd_path.cpp), so the binary stays portable. The kernel is written once,
-// in pair_kernel_simd.inc, over a small traits class per instruction set.
-// Nothing from a shared header is instantiated inside the target regions
-// (which could leak wide instructions into baseline code through inline
-// functions the linker merges): the traits use intrinsics only, and the
-// remainder calls the baseline kernel of pair_kernel_scalar.cpp.
+// in pair_kernel_simd.inc, over a small traits class per instruction set
+// (simd_traits_avx2.inc, simd_traits_avx512.inc; the particle sweeps use the
+// same ones). Nothing from a shared header is instantiated inside the target
+// regions, and what they define has internal linkage (anonymous
+// namespaces), so no wide instruction can leak into baseline code through
+// inline functions the linker merges: the traits use intrinsics only, and
+// the remainder calls the baseline kernel of pair_kernel_scalar.cpp.
 #include "worker/engine/pair_kernel.h"
 
 #if defined(__x86_64__)
@@ -22,88 +24,11 @@ namespace rheo::engine {
 #pragma GCC target("avx2")
 namespace avx2_impl {
 
-struct V {
-  using D = __m256d;
-  using M = __m256d;  // all-ones lanes
-  static constexpr int W = 4;
-  static D set1(double a) { return _mm256_set1_pd(a); }
-  static D zero() { return _mm256_setzero_pd(); }
-  static D load(const double* p) { return _mm256_loadu_pd(p); }
-  static void store(double* p, D v) { _mm256_storeu_pd(p, v); }
-  static D gather(const double* base, const std::int32_t* idx) {
-    // The masked form with a zero source: the plain one reads an undefined
-    // source register (GCC 12 warns about it).
-    return _mm256_mask_i32gather_pd(zero(), base, _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)),
-                                    _mm256_castsi256_pd(_mm256_set1_epi64x(-1)), 8);
-  }
-  // Lane l takes element d_l = idx[l] - o0 (0 .. 3) of a contiguous load:
-  // as 32-bit halves, 2 d_l and 2 d_l + 1.
-  using I = __m256i;
-  static I local_index(const std::int32_t* idx, std::int32_t o0) {
-    return halves(_mm_sub_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(idx)), _mm_set1_epi32(o0)));
-  }
-  static constexpr int kSpan = 4;
-  // The partners j of a vector in [lo, lo + 4) or [hi - 3, hi], lo and hi
-  // their least and largest. AVX2 has no two-source permutation of doubles:
-  // each window is loaded and permuted on its own (lane l takes j - lo, or
-  // j - (hi - 3), as 32-bit halves), and a blend picks the second window
-  // for the lanes outside the first.
-  struct Windows {
-    bool ok = false;
-    std::int32_t lo = 0, hi3 = 0;
-    __m256i i1, i2;
-    __m256d second;  // all-ones lanes: from the second window
-  };
-  static __m256i halves(__m128i d) {
-    const __m256i t = _mm256_slli_epi64(_mm256_cvtepi32_epi64(d), 1);
-    return _mm256_or_si256(t, _mm256_slli_epi64(_mm256_add_epi64(t, _mm256_set1_epi64x(1)), 32));
-  }
-  static Windows partner_windows(const std::int32_t* idx, int n) {
-    Windows w;
-    const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx));
-    __m128i mn = _mm_min_epi32(j, _mm_shuffle_epi32(j, _MM_SHUFFLE(1, 0, 3, 2)));
-    mn = _mm_min_epi32(mn, _mm_shuffle_epi32(mn, _MM_SHUFFLE(2, 3, 0, 1)));
-    __m128i mx = _mm_max_epi32(j, _mm_shuffle_epi32(j, _MM_SHUFFLE(1, 0, 3, 2)));
-    mx = _mm_max_epi32(mx, _mm_shuffle_epi32(mx, _MM_SHUFFLE(2, 3, 0, 1)));
-    w.lo = _mm_cvtsi128_si32(mn);
-    w.hi3 = _mm_cvtsi128_si32(mx) - 3;
-    const __m128i d1 = _mm_sub_epi32(j, _mm_set1_epi32(w.lo));   // >= 0: lo is the least
-    const __m128i d2 = _mm_sub_epi32(j, _mm_set1_epi32(w.hi3));  // <= 3: hi is the largest
-    const __m128i in1 = _mm_cmplt_epi32(d1, _mm_set1_epi32(4));
-    const __m128i in2 = _mm_cmpgt_epi32(d2, _mm_set1_epi32(-1));
-    w.ok = _mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(in1, in2))) == 0xF && w.hi3 >= 0 && w.lo + 4 <= n;
-    w.i1 = halves(d1);
-    w.i2 = halves(d2);
-    w.second = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_xor_si128(in1, _mm_set1_epi32(-1))));
-    return w;
-  }
-  static D windows_permute(const double* base, const Windows& w) {
-    return _mm256_blendv_pd(span_permute(base + w.lo, w.i1), span_permute(base + w.hi3, w.i2), w.second);
-  }
-  static D span_permute(const double* p, I i) {
-    return _mm256_castsi256_pd(_mm256_permutevar8x32_epi32(_mm256_castpd_si256(_mm256_loadu_pd(p)), i));
-  }
-  static D add(D a, D b) { return _mm256_add_pd(a, b); }
-  static D sub(D a, D b) { return _mm256_sub_pd(a, b); }
-  static D mul(D a, D b) { return _mm256_mul_pd(a, b); }
-  static D div(D a, D b) { return _mm256_div_pd(a, b); }
-  static D sqrt(D a) { return _mm256_sqrt_pd(a); }
-  static D max(D a, D b) { return _mm256_max_pd(a, b); }
-  static D sign() { return _mm256_set1_pd(-0.0); }
-  static D abs(D a) { return _mm256_andnot_pd(sign(), a); }
-  static D copysign(D mag, D s) { return _mm256_or_pd(_mm256_andnot_pd(sign(), mag), _mm256_and_pd(sign(), s)); }
-  static M gt(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_GT_OQ); }
-  static M lt(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_LT_OQ); }
-  static M nge(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_NGE_UQ); }
-  static M neq(D a, D b) { return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ); }
-  static M mand(M a, M b) { return _mm256_and_pd(a, b); }
-  static M mandnot(M a, M b) { return _mm256_andnot_pd(a, b); }  // ~a & b
-  static D blend(M m, D a, D b) { return _mm256_blendv_pd(a, b, m); }  // m ? b : a
-  static D zero_unless(M m, D a) { return _mm256_and_pd(m, a); }
-  static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
-};
+namespace {
+#include "worker/engine/simd_traits_avx2.inc"
 
 #include "worker/engine/pair_kernel_simd.inc"
+}  // namespace
 
 PairKernel kernel(bool friction, bool dashpot) { return pair_kernel_vec_for<V>(friction, dashpot); }
 
@@ -114,76 +39,11 @@ PairKernel kernel(bool friction, bool dashpot) { return pair_kernel_vec_for<V>(f
 #pragma GCC target("avx512f")
 namespace avx512_impl {
 
-struct V {
-  using D = __m512d;
-  using M = __mmask8;
-  static constexpr int W = 8;
-  static D set1(double a) { return _mm512_set1_pd(a); }
-  static D zero() { return _mm512_setzero_pd(); }
-  static D load(const double* p) { return _mm512_loadu_pd(p); }
-  static void store(double* p, D v) { _mm512_storeu_pd(p, v); }
-  static D gather(const double* base, const std::int32_t* idx) {
-    return _mm512_mask_i32gather_pd(zero(), 0xFF, _mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), base, 8);
-  }
-  // Lane l takes element idx[l] - o0 (0 .. 7) of a contiguous load. (A
-  // span of 16 from two loads and _mm512_permutex2var_pd measured 6 % slower
-  // at N = 2500 and no faster at N = 10000.)
-  using I = __m512i;
-  static I local_index(const std::int32_t* idx, std::int32_t o0) {
-    return _mm512_cvtepi32_epi64(
-        _mm256_sub_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)), _mm256_set1_epi32(o0)));
-  }
-  static constexpr int kSpan = 8;
-  static D span_permute(const double* p, I i) { return _mm512_permutexvar_pd(i, _mm512_loadu_pd(p)); }
-  // The partners j of a vector in [lo, lo + 8) or [hi - 7, hi], lo and hi
-  // their least and largest: lane l takes j - lo from the first window, or
-  // 8 + j - (hi - 7) from the second.
-  struct Windows {
-    bool ok = false;
-    std::int32_t lo = 0, hi7 = 0;
-    __m512i idx;
-  };
-  static Windows partner_windows(const std::int32_t* idx, int n) {
-    Windows w;
-    const __m512i j = _mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)));
-    w.lo = static_cast<std::int32_t>(_mm512_reduce_min_epi64(j));
-    w.hi7 = static_cast<std::int32_t>(_mm512_reduce_max_epi64(j)) - 7;
-    const __m512i d1 = _mm512_sub_epi64(j, _mm512_set1_epi64(w.lo));
-    const __m512i d2 = _mm512_sub_epi64(j, _mm512_set1_epi64(w.hi7));
-    const __m512i eight = _mm512_set1_epi64(8);
-    const __mmask8 in1 = _mm512_cmplt_epu64_mask(d1, eight), in2 = _mm512_cmplt_epu64_mask(d2, eight);
-    w.idx = _mm512_mask_blend_epi64(in1, _mm512_add_epi64(d2, eight), d1);
-    w.ok = static_cast<__mmask8>(in1 | in2) == 0xFF && w.hi7 >= 0 && w.lo + 8 <= n;
-    return w;
-  }
-  static D windows_permute(const double* base, const Windows& w) {
-    return _mm512_permutex2var_pd(_mm512_loadu_pd(base + w.lo), w.idx, _mm512_loadu_pd(base + w.hi7));
-  }
-  static D add(D a, D b) { return _mm512_add_pd(a, b); }
-  static D sub(D a, D b) { return _mm512_sub_pd(a, b); }
-  static D mul(D a, D b) { return _mm512_mul_pd(a, b); }
-  static D div(D a, D b) { return _mm512_div_pd(a, b); }
-  static D sqrt(D a) { return _mm512_sqrt_pd(a); }
-  static D max(D a, D b) { return _mm512_max_pd(a, b); }
-  // Sign-bit logic through the integer unit (AVX-512F has no and/or on pd).
-  static __m512i sign() { return _mm512_set1_epi64(static_cast<long long>(0x8000000000000000ull)); }
-  static D abs(D a) { return _mm512_castsi512_pd(_mm512_andnot_si512(sign(), _mm512_castpd_si512(a))); }
-  static D copysign(D mag, D s) {
-    return _mm512_castsi512_pd(_mm512_or_si512(_mm512_andnot_si512(sign(), _mm512_castpd_si512(mag)),
-                                               _mm512_and_si512(sign(), _mm512_castpd_si512(s))));
-  }
-  static M gt(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_GT_OQ); }
-  static M lt(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_LT_OQ); }
-  static M nge(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_NGE_UQ); }
-  static M neq(D a, D b) { return _mm512_cmp_pd_mask(a, b, _CMP_NEQ_UQ); }
-  static M mand(M a, M b) { return static_cast<M>(a & b); }
-  static M mandnot(M a, M b) { return static_cast<M>(~a & b); }
-  static D blend(M m, D a, D b) { return _mm512_mask_blend_pd(m, a, b); }  // m ? b : a
-  static D zero_unless(M m, D a) { return _mm512_maskz_mov_pd(m, a); }
-  static unsigned bits(M m) { return static_cast<unsigned>(m); }
-};
+namespace {
+#include "worker/engine/simd_traits_avx512.inc"
 
 #include "worker/engine/pair_kernel_simd.inc"
+}  // namespace
 
 PairKernel kernel(bool friction, bool dashpot) { return pair_kernel_vec_for<V>(friction, dashpot); }
 

@@ -1,15 +1,17 @@
 #pragma once
-// Which implementation of the contact-pair kernel runs (docs/model.md
-// "Contact kernel and threads"). One portable binary: the AVX2 and AVX-512
-// kernels are compiled with GCC target attributes and chosen at run time
-// from what the CPU reports. All paths perform the same IEEE operations in
-// the same order per pair and sum per-pair energies in the same order, so
-// they give the same bits; the choice is a matter of speed only.
+// Which implementation of the contact-pair kernel, and of the particle
+// sweeps that follow its path, runs (docs/model.md "Contact kernel and
+// threads"). One portable binary: the AVX2 and AVX-512 code is compiled
+// with GCC target pragmas and chosen at run time from what the CPU reports.
+// All paths perform the same IEEE operations in the same order per pair or
+// particle and sum per-pair energies in the same order, so they give the
+// same bits; the choice is a matter of speed only.
 //
 //   plain     the portable C++ kernel (the only path off x86-64)
 //   baseline  the same kernel on x86-64 (SSE2, any x86-64 CPU)
-//   avx2      4 pairs per instruction (AVX2 gathers)
-//   avx512    8 pairs per instruction (AVX-512F gathers and masks)
+//   avx2      4 pairs or particles per instruction (contiguous loads and
+//             permutations where the list's order allows, else gathers)
+//   avx512    8 per instruction (likewise, with AVX-512F masks)
 //
 // The environment variable RHEO_SIMD (baseline|avx2|avx512, or plain off
 // x86-64) forces a path, for tests and benchmarks; unset or "auto", the
