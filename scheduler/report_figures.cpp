@@ -32,6 +32,9 @@ constexpr const char* kXiV = "xi_v";
 constexpr const char* kXiOmega = "xi_omega";
 constexpr const char* kPq = "P_q";
 constexpr const char* kCAbsOmega = "C_absomega";
+// The correlation figures are drawn at the lowest rate that this many groups
+// share, as the paper's C_|omega|(x): four phi at its lowest rate, 1e-6.
+constexpr std::size_t kCorrelationGroups = 4;
 constexpr const char* kCOmega = "C_omega";
 // The paper's own lines (Maiti, Zippelius, Heussinger):
 // delta_v ~ 1.7 xi_v gdot, delta_v / delta_omega ~ 0.32 d.
@@ -292,14 +295,14 @@ std::optional<double> common_rate(const std::vector<Point>& points, const char* 
   std::map<double, std::set<GroupKey>> groups_at;
   for (const auto& p : points)
     if (function_of(p, name)) groups_at[p.rate].insert(group_of(p));
-  std::optional<double> best;
   std::size_t most = 0;
+  for (const auto& [rate, g] : groups_at) most = std::max(most, g.size());
+  // The lowest rate with at least kCorrelationGroups groups (or with the most,
+  // where no rate has that many).
+  const std::size_t enough = std::min(most, kCorrelationGroups);
   for (const auto& [rate, g] : groups_at)
-    if (g.size() > most) {
-      most = g.size();
-      best = rate;
-    }
-  return best;
+    if (g.size() >= enough && enough > 0) return rate;
+  return std::nullopt;
 }
 
 // The amplitude of the fitted exp(-x / xi) over the fit window the result

@@ -270,6 +270,28 @@ TEST_CASE("C_|omega|(x) at the rate most phi share, with the fitted exponential'
   CHECK(figure(figs, "c_omega").series.size() == 2);
 }
 
+TEST_CASE("the correlation figures: the lowest rate that four groups share, as the paper's at 1e-6", "[report]") {
+  Function1D c;
+  c.x = {0.5, 1.5};
+  c.value = {0.5, 0.2};
+  c.err = {0.01, 0.01};
+  auto with_c = [&](double phi, double rate) {
+    Point p = point(phi, rate, {});
+    p.functions["C_absomega"] = c;
+    return p;
+  };
+  std::vector<Point> pts;
+  for (double phi : {0.77, 0.78, 0.79, 0.7935, 0.80}) pts.push_back(with_c(phi, 1e-5));
+  for (double phi : {0.77, 0.78, 0.7935}) pts.push_back(with_c(phi, 1e-6));
+  pts.push_back(with_c(0.7935, 2e-7));
+  // Three groups at 1e-6: fewer than four, so the lowest rate with four or more.
+  CHECK_THAT(figure(build_figures(pts), "c_absomega").title, Catch::Contains("10^{-5}"));
+  pts.push_back(with_c(0.80, 1e-6));
+  const auto f = figure(build_figures(pts), "c_absomega");
+  CHECK_THAT(f.title, Catch::Contains("10^{-6}"));
+  CHECK(f.series.size() == 4);
+}
+
 TEST_CASE("caption: every distinct parameter value, job counts by state, the units", "[report]") {
   rheo::report::Dataset d;
   Point a = point(0.8, 1e-3, {});
