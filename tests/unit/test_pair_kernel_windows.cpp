@@ -6,13 +6,16 @@
 // the pairs are chosen to sit on those ends: owners and partner windows
 // that fit exactly at index 0 and at n - W, and the cases one particle
 // beyond, which must fall back to gathers; for the AVX-512 kernel's windows
-// of 8 and the AVX2 kernel's windows of 4. Every path must give the scalar
+// of 8 and the AVX2 kernel's windows of 4. The per-pair arrays end at their
+// page's end too, after a scalar remainder of 3 pairs, so no vector load or
+// store may run past the range. Every path must give the scalar
 // kernel's bits: forces, histories, sliding flags and the sliding energy.
 #include <catch2/catch.hpp>
 
 #include <sys/mman.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
 #include <random>
@@ -115,13 +118,23 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   std::uniform_real_distribution<double> hist(-0.05, 0.05);
   for (double& h : xi0) h = hist(rng);
 
+  // The per-pair arrays end where their page ends, so a vector that ran
+  // past the range would crash.
+  REQUIRE(pairs % 8 != 0);
+  GuardedArray gfx(page), gfy(page), gft(page), gxi(page), gsliding(page);
+  auto at_end = [&](const GuardedArray& g) { return g.data() + (n - pairs); };
   auto run = [&](PairKernel kernel) {
+    double* fx = at_end(gfx);
+    double* fy = at_end(gfy);
+    double* ft = at_end(gft);
+    double* xi = at_end(gxi);
+    std::fill(fx, fx + pairs, 0.0);
+    std::fill(fy, fy + pairs, 0.0);
+    std::fill(ft, ft + pairs, 0.0);
+    std::copy(xi0.begin(), xi0.end(), xi);
+    std::uint8_t* sliding = reinterpret_cast<std::uint8_t*>(gsliding.data()) + (page - pairs);
+    std::fill(sliding, sliding + pairs, std::uint8_t{2});
     Output out;
-    out.fx.assign(pairs, 0.0);
-    out.fy.assign(pairs, 0.0);
-    out.ft.assign(pairs, 0.0);
-    out.xi = xi0;
-    out.sliding.assign(pairs, 2);
     PairKernelArgs a;
     a.n = n;
     a.x = x.data();
@@ -132,17 +145,22 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     a.R = R.data();
     a.owner = owner.data();
     a.partner = partner.data();
-    a.xi = out.xi.data();
-    a.sliding = out.sliding.data();
-    a.fx = out.fx.data();
-    a.fy = out.fy.data();
-    a.ft = out.ft.data();
+    a.xi = xi;
+    a.sliding = sliding;
+    a.fx = fx;
+    a.fy = fy;
+    a.ft = ft;
     a.box = LeesEdwardsBox(L, 0.7);
     a.gdot = 1e-3;
     a.p = ContactParams{};
     a.p.mu = 0.1;  // small, so that some contacts slide
     a.hist_dt = 0.05;
     out.slide = kernel(a, 0, pairs);
+    out.fx.assign(fx, fx + pairs);
+    out.fy.assign(fy, fy + pairs);
+    out.ft.assign(ft, ft + pairs);
+    out.xi.assign(xi, xi + pairs);
+    out.sliding.assign(sliding, sliding + pairs);
     return out;
   };
   const Output ref = run(pair_kernel(SimdPath::baseline, true, true));
