@@ -134,6 +134,20 @@ def claims(points):
                          f"{k:.1f} combined errors")
             rows.append((label, f"N {n}, φ {phi}", text))
 
+    # Finite size: eta at N = 1000 against N = 2500 where both ran (same phi,
+    # rate, mu), apart in combined errors.
+    by_point = defaultdict(dict)
+    for p in points:
+        if val(p, "eta"):
+            by_point[(p["phi"], p["rate"], p["mu"])][p["n"]] = p
+    for (phi, rate, mu), ns in sorted(by_point.items()):
+        if 1000 in ns and 2500 in ns:
+            a, b = val(ns[2500], "eta"), val(ns[1000], "eta")
+            k = abs(a[0] - b[0]) / math.hypot(a[1], b[1]) if a[1] or b[1] else float("inf")
+            rows.append(("finite size", f"φ {phi}, γ̇ {rate:g}, μ {mu:g}",
+                         f"η {fmt(*a)} (N 2500{'' if ns[2500]['ok'] else '*'}), {fmt(*b)} "
+                         f"(N 1000{'' if ns[1000]['ok'] else '*'}), {k:.1f} combined errors apart"))
+
     # Yield stress: sigma at the two lowest rates of the densest phi.
     if fr:
         (phi, n), ps = max(fr.items(), key=lambda kv: (kv[0][0], kv[0][1]))
