@@ -183,10 +183,10 @@ def claims(points):
                 dv.append((p, d[0] / (xi[0] * p["rate"])))
             g = val(p, "gamma_visc")
             if g and g[0] > 0:
-                gv.append((xi[0], g[0] / (p["n"] * p["rate"] ** 2)))
+                gv.append((xi[0], g[0] / (p["n"] * p["rate"] ** 2), p["n"]))
             g = val(p, "gamma_fric")
             if g and g[0] > 0:
-                gf.append((xi[0], g[0] / (p["n"] * p["rate"] ** 2)))
+                gf.append((xi[0], g[0] / (p["n"] * p["rate"] ** 2), p["n"]))
     if dv:
         r = sorted(v for _, v in dv)
         rows.append(("δv/(ξ_v γ̇)", f"{len(dv)} points with a ξ_v fit",
@@ -194,8 +194,10 @@ def claims(points):
     else:
         rows.append(("δv/(ξ_v γ̇)", "-", "no result has a ξ_v fit"))
     for name, pts in (("Γ_visc/(N γ̇²) ∝ ξ_v^a", gv), ("Γ_fric/(N γ̇²) ∝ ξ_v^a", gf)):
-        s = slope([x for x, _ in pts], [y for _, y in pts]) if pts else None
-        rows.append((name, f"{len(pts)} points", f"a = {s[0]:.2f} ± {s[1]:.2f}" if s else "fewer than 3 points"))
+        for label, keep in (("all N", lambda n: True), ("N 2500", lambda n: n == 2500), ("N 1000", lambda n: n == 1000)):
+            sel = [(x, y) for x, y, n in pts if keep(n)]
+            s = slope([x for x, _ in sel], [y for _, y in sel]) if len(sel) >= 3 else None
+            rows.append((name, f"{label}, {len(sel)} points", f"a = {s[0]:.2f} ± {s[1]:.2f}" if s else "fewer than 3 points"))
 
     # z at small stress and at the densest, slowest point; z spread across phi.
     zs = [(p, val(p, "z"), val(p, "sigma")) for ps in fr.values() for p in ps if val(p, "z") and val(p, "sigma")]
