@@ -301,7 +301,7 @@ std::optional<double> common_rate(const std::vector<Point>& points, const char* 
   // where no rate has that many).
   const std::size_t enough = std::min(most, kCorrelationGroups);
   for (const auto& [rate, g] : groups_at)
-    if (g.size() >= enough && enough > 0) return rate;
+    if (g.size() >= enough) return rate;  // enough >= 1 whenever a rate is listed
   return std::nullopt;
 }
 
