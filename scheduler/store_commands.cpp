@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/duration_text.h"
 #include "common/job_json.h"
 #include "common/protocol.h"
 #include "scheduler/job_identity.h"
@@ -40,12 +41,6 @@ std::string fmt(const char* f, double x) {
   return buf;
 }
 
-std::string duration(double s) {
-  if (s < 120) return fmt("%.0f s", s);
-  if (s < 7200) return fmt("%.0f min", s / 60);
-  if (s < 172800) return fmt("%.1f h", s / 3600);
-  return fmt("%.1f days", s / 86400);
-}
 
 std::string jobs(std::int64_t n) { return std::to_string(n) + (n == 1 ? " job" : " jobs"); }
 
@@ -244,15 +239,15 @@ int status_command(const std::string& db, const StatusOptions& o) {
                             static_cast<std::int64_t>(running.size()) == r.running_total;
     if (r.jobs_per_hour > 0.0)
       std::cout << "throughput: " << fmt("%.3g", r.jobs_per_hour) << " jobs/h from " << r.completed_in_window
-                << " completions in the last " << duration(r.window_s) << " (latest "
-                << duration(r.now - *r.last_completion) << " ago)\n";
+                << " completions in the last " << duration_text(r.window_s) << " (latest "
+                << duration_text(r.now - *r.last_completion) << " ago)\n";
     if (remaining == 0) {
       std::cout << "nothing left to run\n";
     } else if (all_silent) {
       std::cout << "ETA unknown for " << jobs(remaining) << ": every running job's worker is silent\n";
     } else if (eta.has_value()) {
       const Eta e = eta.value();  // a copy: GCC 12 misreads the optional's storage here (-Wmaybe-uninitialized)
-      std::cout << "ETA " << duration(e.seconds) << " for " << remaining << " jobs: "
+      std::cout << "ETA " << duration_text(e.seconds) << " for " << remaining << " jobs: "
                 << fmt("%.3g", e.particle_steps_left) << " particle-steps predicted on " << e.workers
                 << " workers at " << fmt("%.3g", e.particle_steps_per_s) << " particle-steps/s each ("
                 << (e.measured_speed ? "as reported" : "prior, no worker has reported yet") << "; model from "
@@ -274,8 +269,8 @@ int status_command(const std::string& db, const StatusOptions& o) {
         const std::string strain = fmt("%.3g", j.progress.strain) + " / " + fmt("%.3g", j.progress.strain_target);
         const std::string err = j.progress.rel_error < 0 ? "-" : fmt("%.3g", j.progress.rel_error);
         const std::string heard =
-            v.silent() ? "silent for " + duration(v.silent_s) + ", lease expires in " + duration(v.lease_left_s)
-                       : "heard " + duration(v.silent_s) + " ago, lease " + duration(v.lease_left_s);
+            v.silent() ? "silent for " + duration_text(v.silent_s) + ", lease expires in " + duration_text(v.lease_left_s)
+                       : "heard " + duration_text(v.silent_s) + " ago, lease " + duration_text(v.lease_left_s);
         std::printf("  %-12s  %-16s  %-8.6g  %-9.4g  %-10s  %-19s  %-9s  %s\n", j.id.substr(0, 12).c_str(),
                     j.worker.substr(0, 16).c_str(), j.phi, j.rate, j.progress.phase.empty() ? "-" : j.progress.phase.c_str(),
                     strain.c_str(), err.c_str(), heard.c_str());

@@ -2,6 +2,8 @@
 // only parses its options and calls a function from its own library.
 // docs/cli.md is generated from these definitions (`--help-markdown`).
 #include <iostream>
+#include <stdexcept>
+#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -41,6 +43,21 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--resume", run.resume_path, "continue from this checkpoint");
   run_cmd->add_option("--threads", run.threads, "engine threads for the job, 1 .. 1024 (same bits for every count)")
       ->check(CLI::Range(1, 1024));
+  run_cmd
+      ->add_option("--progress", run.progress_interval_s,
+                   "a progress line on stderr every this many seconds, with when strain_max is reached at the "
+                   "speed so far; 0: never (default: every 5 s on a terminal, rewritten in place; none when "
+                   "stderr is redirected)")
+      ->check(CLI::Validator(
+          [](const std::string& v) {
+            double s = -1.0;
+            try {
+              s = std::stod(v);
+            } catch (const std::exception&) {
+            }
+            return s >= 0.0 && s <= 1e9 ? std::string() : "must be 0 .. 1e9 seconds (got " + v + ")";
+          },
+          "SECONDS"));
   run_cmd->add_option("--snapshot", run.snapshot_prefix,
                       "prefix of the snapshot files of a job asking for \"snapshot\" (default: beside --out)");
 

@@ -6,7 +6,9 @@
 #  3. SIGKILL 4 s into a long job: checkpoints kept coming, the last one
 #     well under the 4 s before the kill (the interval adapts: worker/run/
 #     checkpoint_pacing.h, 0.5 s this early), where the old fixed 60 s lost
-#     everything, and resuming from it finishes the job.
+#     everything, and resuming from it finishes the job;
+#  4. --progress prints its lines to a redirected stderr, and nothing
+#     does without it.
 # Args: $1 source dir, $2 build dir.
 set -euo pipefail
 build=$(cd "${2:?build dir}" && pwd)
@@ -83,4 +85,24 @@ PY
 wait "$pid" 2>/dev/null || true
 "$worker" run "$base/job.json" --resume "$base/cp.bin" --set run.strain_max=2001 --set run.sample_strain=2 --out "$base/resumed.json" 2>/dev/null ||
   fail "resuming from the checkpoint failed"
+
+# 4. --progress with stderr redirected: one line per report (phase, strain,
+#    steps, error, speed, and when strain_max comes at that speed), the
+#    strain never falling, the last line the finished job's. Without
+#    --progress a redirected stderr gets none.
+"$worker" run "$base/job.json" --progress 0.2 --out "$base/r4.json" 2>"$base/run4.log" || fail "run 4 failed"
+python3 - "$base/run4.log" <<'PY' || fail "run 4: progress lines: $(cat "$base/run4.log")"
+import re, sys
+lines = open(sys.argv[1]).read().splitlines()
+pat = re.compile(r"^(preparing|transient|measuring|done) +strain ([0-9.]+) / 300  steps (\d+)  rel\.err (-|[0-9.]+)"
+                 r"  ([0-9.e+]+) p-steps/s(  strain_max in [0-9.]+ (s|min|h|days))?$")
+m = [pat.match(l) for l in lines]
+assert len(lines) >= 3 and all(m), lines
+assert m[-1].group(1) == "done" and float(m[-1].group(2)) == 300.0 and not m[-1].group(6), lines[-1]
+strains = [float(x.group(2)) for x in m]
+assert strains == sorted(strains), strains
+assert any(x.group(1) == "measuring" and x.group(6) for x in m), "no measuring line says when strain_max comes"
+PY
+"$worker" run "$base/job.json" --set run.strain_max=20 --out "$base/r5.json" 2>"$base/run5.log" || fail "run 5 failed"
+[[ ! -s $base/run5.log ]] || fail "run 5: progress on a redirected stderr without --progress: $(cat "$base/run5.log")"
 echo ok

@@ -18,6 +18,7 @@
 #include "worker/engine/simd_path.h"
 #include "worker/run/job_runner.h"
 #include "worker/run/microstructure.h"
+#include "worker/run/progress_line.h"
 #include "worker/run/result_table.h"
 
 namespace rheo {
@@ -140,13 +141,19 @@ int run_command(const RunCommandOptions& o) {
       if (!write_checkpoint(o.checkpoint_path, b, &checkpoint_error)) checkpoint_failed = true;
     };
   }
-  if (isatty(STDERR_FILENO)) {
-    hooks.progress_interval_s = 5.0;
-    hooks.on_progress = [](const Progress& p) {
-      std::fprintf(stderr, "\r%-9s strain %.3f / %.3g  steps %lld  rel.err %s  %.3g p-steps/s   ", to_string(p.phase),
-                   p.strain, p.strain_target, static_cast<long long>(p.steps),
-                   p.rel_error ? std::to_string(*p.rel_error).substr(0, 6).c_str() : "-", p.particle_steps_per_s);
-      if (p.phase == Phase::done) std::fprintf(stderr, "\n");
+  const bool tty = isatty(STDERR_FILENO);
+  const double progress_every = o.progress_interval_s >= 0.0 ? o.progress_interval_s : (tty ? 5.0 : 0.0);
+  if (progress_every > 0.0) {
+    hooks.progress_interval_s = progress_every;
+    const double particle_steps_per_strain = job.n / (job.rate * job.numerics.dt);
+    hooks.on_progress = [tty, particle_steps_per_strain](const Progress& p) {
+      const std::string line = progress_line(p, particle_steps_per_strain);
+      if (tty) {
+        std::fprintf(stderr, "\r%s   ", line.c_str());
+        if (p.phase == Phase::done) std::fprintf(stderr, "\n");
+      } else {
+        std::fprintf(stderr, "%s\n", line.c_str());
+      }
     };
   }
 

@@ -24,6 +24,10 @@ struct RunCommandOptions {
   // ./snapshot.
   std::string snapshot_prefix;
   int threads = 1;                    // engine threads (--threads); the bits do not depend on it
+  // --progress: seconds between progress lines on stderr; 0 never; below 0
+  // (the default) every 5 s on a terminal, where the line is rewritten in
+  // place, and never when stderr is redirected.
+  double progress_interval_s = -1.0;
 };
 
 int run_command(const RunCommandOptions& o);
