@@ -38,6 +38,10 @@ struct Progress {
   std::int64_t steps = 0;
   std::optional<double> rel_error;  // current relative stderr of sigma; unset while unknown
   double particle_steps_per_s = 0.0;
+  // The step count at which the job's first budget ends (strain_max at the
+  // dt being run, steps_max or particle_steps_max); 0 while unknown. For the
+  // worker's own progress line: messages do not carry it (common/messages.cpp).
+  std::int64_t budget_steps = 0;
 };
 
 }  // namespace rheo

@@ -45,9 +45,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   run_cmd
       ->add_option("--progress", run.progress_interval_s,
-                   "a progress line on stderr every this many seconds, with when strain_max is reached at the "
-                   "speed so far; 0: never (default: every 5 s on a terminal, rewritten in place; none when "
-                   "stderr is redirected)")
+                   "a progress line on stderr every this many seconds (0.1 .. 1e9; 0: never), with when the job's "
+                   "budget ends at the speed so far; on a terminal the line is rewritten in place (default: "
+                   "every 5 s on a terminal, none when stderr is redirected)")
       ->check(CLI::Validator(
           [](const std::string& v) {
             double s = -1.0;
@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
               s = std::stod(v);
             } catch (const std::exception&) {
             }
-            return s >= 0.0 && s <= 1e9 ? std::string() : "must be 0 .. 1e9 seconds (got " + v + ")";
+            return s == 0.0 || (s >= 0.1 && s <= 1e9) ? std::string() : "must be 0 (never) or 0.1 .. 1e9 seconds (got " + v + ")";
           },
           "SECONDS"));
   run_cmd->add_option("--snapshot", run.snapshot_prefix,

@@ -87,21 +87,27 @@ wait "$pid" 2>/dev/null || true
   fail "resuming from the checkpoint failed"
 
 # 4. --progress with stderr redirected: one line per report (phase, strain,
-#    steps, error, speed, and when strain_max comes at that speed), the
-#    strain never falling, the last line the finished job's. Without
-#    --progress a redirected stderr gets none.
+#    steps, error, speed, and when the budget ends at that speed), the
+#    strain never falling, the last line the finished job's, and lines at
+#    the interval between the phase changes (at most one per 0.2 s of wall
+#    time beside the four phase changes). Without --progress a redirected
+#    stderr gets none.
+t0=$(date +%s.%N)
 "$worker" run "$base/job.json" --progress 0.2 --out "$base/r4.json" 2>"$base/run4.log" || fail "run 4 failed"
-python3 - "$base/run4.log" <<'PY' || fail "run 4: progress lines: $(cat "$base/run4.log")"
+t1=$(date +%s.%N)
+python3 - "$base/run4.log" "$t0" "$t1" <<'PY' || fail "run 4: progress lines: $(cat "$base/run4.log")"
 import re, sys
 lines = open(sys.argv[1]).read().splitlines()
-pat = re.compile(r"^(preparing|transient|measuring|done) +strain ([0-9.]+) / 300  steps (\d+)  rel\.err (-|[0-9.]+)"
-                 r"  ([0-9.e+]+) p-steps/s(  strain_max in [0-9.]+ (s|min|h|days))?$")
+wall = float(sys.argv[3]) - float(sys.argv[2])
+pat = re.compile(r"^(preparing|transient|measuring|done) +strain ([0-9.]+) / 300  steps (\d+)  rel\.err (-|[0-9.e+-]+)"
+                 r"  ([0-9.e+]+) p-steps/s(  budget ends in [0-9.]+ (s|min|h|days))?$")
 m = [pat.match(l) for l in lines]
-assert len(lines) >= 3 and all(m), lines
+assert all(m), [l for l, x in zip(lines, m) if not x]
 assert m[-1].group(1) == "done" and float(m[-1].group(2)) == 300.0 and not m[-1].group(6), lines[-1]
 strains = [float(x.group(2)) for x in m]
 assert strains == sorted(strains), strains
-assert any(x.group(1) == "measuring" and x.group(6) for x in m), "no measuring line says when strain_max comes"
+assert any(x.group(1) == "measuring" and x.group(6) for x in m), "no measuring line says when the budget ends"
+assert 4 + 2 <= len(lines) <= 4 + wall / 0.2 + 2, (len(lines), wall)
 PY
 "$worker" run "$base/job.json" --set run.strain_max=20 --out "$base/r5.json" 2>"$base/run5.log" || fail "run 5 failed"
 [[ ! -s $base/run5.log ]] || fail "run 5: progress on a redirected stderr without --progress: $(cat "$base/run5.log")"

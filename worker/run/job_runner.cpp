@@ -421,6 +421,7 @@ class Runner {
     p.strain = sim_ ? strain_done() : 0.0;
     p.strain_target = job_.run.strain_max;
     p.steps = counters_.steps;
+    p.budget_steps = budget_steps_;
     if (st_.rel_error >= 0.0) p.rel_error = st_.rel_error;
     const double t = seconds_since(loop_start_);
     p.particle_steps_per_s = t > 0.0 ? static_cast<double>(job_.n) * static_cast<double>(counters_.steps - loop_steps0_) / t : 0.0;

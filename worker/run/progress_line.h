@@ -1,8 +1,9 @@
 #pragma once
 // The progress line `rheosweep-worker run` prints on stderr (--progress):
-//   measuring strain 0.314 / 2  steps 6280000  rel.err 0.1234  7.1e+07 p-steps/s  strain_max in 1.3 h
-// The last part is when the strain budget ends at the speed so far and the
-// job's dt (a job may end sooner, on its error target or another budget).
+//   measuring strain 0.314 / 2  steps 6280000  rel.err 0.123  7.1e+07 p-steps/s  budget ends in 1.3 h
+// The last part is when the job's first budget (strain_max, steps_max or
+// particle_steps_max) ends at the speed so far; the job may end sooner, on
+// its error target.
 
 #include <string>
 
@@ -10,7 +11,7 @@
 
 namespace rheo {
 
-// particle_steps_per_strain: N / (rate dt), the work of one strain unit.
-std::string progress_line(const Progress& p, double particle_steps_per_strain);
+// n: the job's particle count.
+std::string progress_line(const Progress& p, int n);
 
 }  // namespace rheo

@@ -145,11 +145,10 @@ int run_command(const RunCommandOptions& o) {
   const double progress_every = o.progress_interval_s >= 0.0 ? o.progress_interval_s : (tty ? 5.0 : 0.0);
   if (progress_every > 0.0) {
     hooks.progress_interval_s = progress_every;
-    const double particle_steps_per_strain = job.n / (job.rate * job.numerics.dt);
-    hooks.on_progress = [tty, particle_steps_per_strain](const Progress& p) {
-      const std::string line = progress_line(p, particle_steps_per_strain);
+    hooks.on_progress = [tty, n = job.n](const Progress& p) {
+      const std::string line = progress_line(p, n);
       if (tty) {
-        std::fprintf(stderr, "\r%s   ", line.c_str());
+        std::fprintf(stderr, "\r%s\033[K", line.c_str());  // the rest of a longer line before it erased
         if (p.phase == Phase::done) std::fprintf(stderr, "\n");
       } else {
         std::fprintf(stderr, "%s\n", line.c_str());
