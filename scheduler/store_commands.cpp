@@ -41,7 +41,6 @@ std::string fmt(const char* f, double x) {
   return buf;
 }
 
-
 std::string jobs(std::int64_t n) { return std::to_string(n) + (n == 1 ? " job" : " jobs"); }
 
 // Runs a command body with the exit-code contract of store_commands.h.
@@ -268,9 +267,9 @@ int status_command(const std::string& db, const StatusOptions& o) {
         const JobRow& j = *v.job;
         const std::string strain = fmt("%.3g", j.progress.strain) + " / " + fmt("%.3g", j.progress.strain_target);
         const std::string err = j.progress.rel_error < 0 ? "-" : fmt("%.3g", j.progress.rel_error);
+        const std::string silent = duration_text(v.silent_s), lease = duration_text(v.lease_left_s);
         const std::string heard =
-            v.silent() ? "silent for " + duration_text(v.silent_s) + ", lease expires in " + duration_text(v.lease_left_s)
-                       : "heard " + duration_text(v.silent_s) + " ago, lease " + duration_text(v.lease_left_s);
+            v.silent() ? "silent for " + silent + ", lease expires in " + lease : "heard " + silent + " ago, lease " + lease;
         std::printf("  %-12s  %-16s  %-8.6g  %-9.4g  %-10s  %-19s  %-9s  %s\n", j.id.substr(0, 12).c_str(),
                     j.worker.substr(0, 16).c_str(), j.phi, j.rate, j.progress.phase.empty() ? "-" : j.progress.phase.c_str(),
                     strain.c_str(), err.c_str(), heard.c_str());
