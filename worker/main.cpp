@@ -2,8 +2,6 @@
 // only parses its options and calls a function from its own library.
 // docs/cli.md is generated from these definitions (`--help-markdown`).
 #include <iostream>
-#include <stdexcept>
-#include <string>
 
 #include <CLI/CLI.hpp>
 
@@ -48,16 +46,7 @@ int main(int argc, char** argv) {
                    "a progress line on stderr every this many seconds (0.1 .. 1e9; 0: never), with when the job's "
                    "budget ends at the speed so far; on a terminal the line is rewritten in place (default: "
                    "every 5 s on a terminal, none when stderr is redirected)")
-      ->check(CLI::Validator(
-          [](const std::string& v) {
-            double s = -1.0;
-            try {
-              s = std::stod(v);
-            } catch (const std::exception&) {
-            }
-            return s == 0.0 || (s >= 0.1 && s <= 1e9) ? std::string() : "must be 0 (never) or 0.1 .. 1e9 seconds (got " + v + ")";
-          },
-          "SECONDS"));
+      ->type_name("SECONDS");
   run_cmd->add_option("--snapshot", run.snapshot_prefix,
                       "prefix of the snapshot files of a job asking for \"snapshot\" (default: beside --out)");
 

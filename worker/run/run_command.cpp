@@ -99,6 +99,11 @@ int run_command(const RunCommandOptions& o) {
     std::cerr << "--format: must be json or table (got " << o.format << ")\n";
     return 2;
   }
+  if (o.progress_interval_s && !(*o.progress_interval_s == 0.0 ||
+                                 (*o.progress_interval_s >= 0.1 && *o.progress_interval_s <= 1e9))) {
+    std::cerr << "--progress: must be 0 (never) or 0.1 .. 1e9 seconds (got " << *o.progress_interval_s << ")\n";
+    return 2;
+  }
   try {
     (void)engine::default_simd_path();  // a bad RHEO_SIMD is bad input, refused before the job runs
   } catch (const std::invalid_argument& e) {
@@ -142,7 +147,7 @@ int run_command(const RunCommandOptions& o) {
     };
   }
   const bool tty = isatty(STDERR_FILENO);
-  const double progress_every = o.progress_interval_s >= 0.0 ? o.progress_interval_s : (tty ? 5.0 : 0.0);
+  const double progress_every = o.progress_interval_s.value_or(tty ? 5.0 : 0.0);
   if (progress_every > 0.0) {
     hooks.progress_interval_s = progress_every;
     hooks.on_progress = [tty, n = job.n](const Progress& p) {

@@ -6,6 +6,7 @@
 //   2  a bad job (the one-line reason on stderr, nothing else written)
 //   3  the result or checkpoint could not be written
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,10 +25,10 @@ struct RunCommandOptions {
   // ./snapshot.
   std::string snapshot_prefix;
   int threads = 1;                    // engine threads (--threads); the bits do not depend on it
-  // --progress: seconds between progress lines on stderr; 0 never; below 0
-  // (the default) every 5 s on a terminal, where the line is rewritten in
-  // place, and never when stderr is redirected.
-  double progress_interval_s = -1.0;
+  // --progress: seconds between progress lines on stderr, 0 never; unset,
+  // every 5 s on a terminal (the line rewritten in place) and never when
+  // stderr is redirected.
+  std::optional<double> progress_interval_s;
 };
 
 int run_command(const RunCommandOptions& o);
