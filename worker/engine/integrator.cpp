@@ -53,14 +53,14 @@ double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w
                    s.inv_mass.data(), s.inv_inertia.data(), LeesEdwardsBox(s.L, s.offset()), h, d.dt, s.rate};
   team.parallel_for(nc, [&](int c0, int c1) {
     for (int c = c0; c < c1; ++c) w.chunk_max[c] = kick_drift(ka, c * kForceChunk, chunk_end(c, n));
-  });
+  }, &w.kick_drift_split);
   double max_d2 = 0.0;
   for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
   if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d), &team);
   w.pass.bind(s, nl, d.contact, d.dt, ex.simd);
   team.parallel_for(nc, [&](int c0, int c1) {
     for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
-  });
+  }, &w.pair_split);
   const CloseKick close_kick = close_kick_for(ex.simd, spin);
   const CloseKickArgs ca{s.fx.data(), s.fy.data(),       s.ux.data(),          s.uy.data(), s.omega.data(),
                          s.torque.data(), s.mass.data(), s.inv_mass.data(), s.inv_inertia.data(), d.zeta, s.rate, h};
@@ -68,7 +68,7 @@ double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w
     const int i0 = c0 * kForceChunk, i1 = chunk_end(c1 - 1, n);
     w.pass.gather(s, nl, i0, i1);
     close_kick(ca, i0, i1);
-  });
+  }, &w.close_split);
   ++s.step;
   return w.pass.slide_energy();
 }

@@ -42,12 +42,14 @@ struct Execution {
   SimdPath simd = SimdPath::baseline;
 };
 
-// The scratch a step reuses (per-pair forces, per-chunk maxima) and the
-// thread team, (re)made for Execution::threads when that changes.
+// The scratch a step reuses (per-pair forces, per-chunk maxima), the
+// thread team, (re)made for Execution::threads when that changes, and the
+// split of each of a step's three sweeps over it.
 struct StepScratch {
   ContactPass pass;
   std::vector<double> chunk_max;
   std::unique_ptr<ThreadTeam> team;
+  Balance kick_drift_split, pair_split, close_split;
   ThreadTeam& team_for(int threads) {
     if (!team || team->size() != threads) team = std::make_unique<ThreadTeam>(threads);
     return *team;
