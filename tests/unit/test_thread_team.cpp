@@ -90,7 +90,7 @@ TEST_CASE("balance: timing noise of a few per cent leaves the boundary where it 
   }
 }
 
-TEST_CASE("balance: a very slow thread keeps a least share; no measurement, no change; new sizes start even",
+TEST_CASE("balance: a very slow thread keeps a least share, a missing measurement changes nothing, new sizes start even",
           "[team]") {
   Balance b;
   std::vector<int> begin;
