@@ -24,9 +24,10 @@ constexpr int kMaxThreadGrant = 1024;
 
 namespace {
 
-// A worker's report as the store keeps it (its row has no speed column).
+// A worker's report as the store keeps it.
 JobProgress stored_progress(const Progress& p) {
-  return {to_string(p.phase), p.strain, p.strain_target, p.rel_error.value_or(-1.0), p.steps};
+  return {to_string(p.phase), p.strain, p.strain_target, p.rel_error.value_or(-1.0), p.steps,
+          p.particle_steps_per_s};
 }
 
 }  // namespace

@@ -49,7 +49,8 @@ std::vector<cost::Observation> Store::cost_observations() const {
 std::vector<UnfinishedJob> Store::unfinished_jobs(const std::optional<std::string>& sweep) const {
   std::string sql =
       "SELECT j.id, j.state, j.spec, EXISTS (SELECT 1 FROM sweep_jobs sj JOIN sweeps s ON s.id = sj.sweep_id "
-      "WHERE sj.job_id = j.id AND s.warm_start = 1), j.phase, j.strain, j.strain_target, j.rel_error, j.steps "
+      "WHERE sj.job_id = j.id AND s.warm_start = 1), j.phase, j.strain, j.strain_target, j.rel_error, j.steps, "
+      "j.particle_steps_per_s "
       "FROM jobs j WHERE j.state IN ('queued', 'running')";
   if (sweep)
     sql += " AND EXISTS (SELECT 1 FROM sweep_jobs sj JOIN sweeps s ON s.id = sj.sweep_id "
@@ -69,6 +70,7 @@ std::vector<UnfinishedJob> Store::unfinished_jobs(const std::optional<std::strin
     u.progress.strain_target = q.is_null(6) ? 0.0 : q.real(6);
     u.progress.rel_error = q.is_null(7) ? -1.0 : q.real(7);
     u.progress.steps = q.is_null(8) ? 0 : q.int64(8);
+    u.progress.particle_steps_per_s = q.is_null(9) ? 0.0 : q.real(9);
     out.push_back(std::move(u));
   }
   return out;

@@ -45,16 +45,48 @@ Plan make_plan(const cost::Model& model, std::vector<PlanItem> items, int worker
   return plan;
 }
 
+namespace {
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
+
+// The speeds the running jobs' workers report (their threads included).
+std::vector<double> running_speeds(const std::vector<UnfinishedJob>& left) {
+  std::vector<double> v;
+  for (const UnfinishedJob& u : left)
+    if (u.state == JobState::running && u.progress.particle_steps_per_s > 0.0)
+      v.push_back(u.progress.particle_steps_per_s);
+  return v;
+}
+
+}  // namespace
+
 std::optional<Eta> predict_eta(const Store& store, const std::optional<std::string>& sweep, int workers,
                                schedule::Order order) {
   const std::vector<UnfinishedJob> left = store.unfinished_jobs(sweep);
   std::vector<cost::Observation> obs = store.cost_observations();
   std::set<double> started;
   for (const auto& o : obs) started.insert(o.phi);
-  const cost::Model model(std::move(obs));
+  // The speed: learned from finished jobs when any reported one; before
+  // that, the median of what the running jobs' workers report; the prior
+  // only when neither has.
+  const std::vector<double> live = running_speeds(left);
+  cost::Model model(obs);
   Eta eta;
+  eta.speed_from = SpeedSource::finished_jobs;
+  if (model.speed_observations() == 0) {
+    eta.speed_from = SpeedSource::prior;
+    if (!live.empty()) {
+      cost::Prior prior;
+      prior.particle_steps_per_s = median(live);
+      model = cost::Model(std::move(obs), prior);
+      eta.speed_from = SpeedSource::running_jobs;
+    }
+  }
   eta.observations = model.observations();
-  eta.measured_speed = model.speed_observations() > 0;
   eta.particle_steps_per_s = model.particle_steps_per_s();
   if (left.empty()) return eta;
   std::vector<PlanItem> items;

@@ -51,11 +51,18 @@ Plan make_plan(const cost::Model& model, std::vector<PlanItem> items, int worker
 // What is left of `sweep` (all sweeps if none) as the store has it: its
 // queued and running jobs, predicted by a model learned from every finished
 // job of the store. workers: 0 means as many as jobs are running now.
+// Where the ETA's speed comes from.
+enum class SpeedSource {
+  finished_jobs,  // the cost model's fit to the speeds finished jobs reported
+  running_jobs,   // none yet: the median speed the running jobs' workers report
+  prior,          // neither: the prior's (cost::Prior::particle_steps_per_s)
+};
+
 struct Eta {
   double seconds = 0.0;              // the plan's makespan
   double particle_steps_left = 0.0;
-  double particle_steps_per_s = 0.0; // of one worker, as learned (prior until a worker reported)
-  bool measured_speed = false;       // some finished job reported its speed
+  double particle_steps_per_s = 0.0; // of one worker
+  SpeedSource speed_from = SpeedSource::prior;
   int workers = 0;
   std::size_t observations = 0;      // finished jobs the model learned from
 };

@@ -181,6 +181,13 @@ UPDATE jobs SET
                    WHERE e.job_id = jobs.id AND e.kind = 'retry-halve-dt' ORDER BY e.seq LIMIT 1)
   WHERE EXISTS (SELECT 1 FROM events e WHERE e.job_id = jobs.id AND e.kind = 'retry-halve-dt');
 )SQL"},
+      {7, "a running job's speed, as its worker last reported it", R"SQL(
+-- progress.particle_steps_per_s of the latest heartbeat or checkpoint
+-- (0: none yet). The ETA's speed until a finished job has reported one
+-- (scheduler/plan.h, predict_eta), so a worker's threads count from its
+-- first heartbeat instead of from its first result.
+ALTER TABLE jobs ADD COLUMN particle_steps_per_s REAL NOT NULL DEFAULT 0;
+)SQL"},
   };
   return steps;
 }

@@ -11,7 +11,7 @@ namespace rheo {
 
 class Db;
 
-constexpr int kSchemaVersion = 6;
+constexpr int kSchemaVersion = 7;
 
 struct Migration {
   int to_version;

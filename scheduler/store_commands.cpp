@@ -155,6 +155,15 @@ int submit_command(const std::string& db, const GridArgs& grid, bool warm_start,
 
 namespace {
 
+const char* speed_words(SpeedSource s) {
+  switch (s) {
+    case SpeedSource::finished_jobs: return "as finished jobs reported";
+    case SpeedSource::running_jobs: return "as the running jobs report, none finished yet";
+    case SpeedSource::prior: return "prior, no worker has reported yet";
+  }
+  return "";
+}
+
 struct RunningView {
   const JobRow* job;
   double silent_s, lease_left_s;
@@ -249,7 +258,7 @@ int status_command(const std::string& db, const StatusOptions& o) {
       std::cout << "ETA " << duration_text(e.seconds) << " for " << remaining << " jobs: "
                 << fmt("%.3g", e.particle_steps_left) << " particle-steps predicted on " << e.workers
                 << " workers at " << fmt("%.3g", e.particle_steps_per_s) << " particle-steps/s each ("
-                << (e.measured_speed ? "as reported" : "prior, no worker has reported yet") << "; model from "
+                << speed_words(e.speed_from) << "; model from "
                 << e.observations << " finished jobs)\n";
     } else {
       std::cout << "ETA unknown for " << jobs(remaining) << ": nothing is running (is a scheduler serving " << db

@@ -100,20 +100,23 @@ void Store::set_warm_start(const std::string& sweep, bool on) {
 
 Verdict Store::renew(const std::string& job_id, std::int64_t attempt, const JobProgress& p, double lease_seconds) {
   check_lease_seconds(lease_seconds);
-  if (!finite_all({p.strain, p.strain_target, p.rel_error}) || p.steps < 0)
-    return Verdict::refused("progress: strain, strain_target and rel_error must be finite, steps >= 0");
+  if (!finite_all({p.strain, p.strain_target, p.rel_error, p.particle_steps_per_s}) || p.steps < 0 ||
+      p.particle_steps_per_s < 0)
+    return Verdict::refused(
+        "progress: strain, strain_target, rel_error and particle_steps_per_s must be finite, steps and "
+        "particle_steps_per_s >= 0");
   const double t = now();
   Transaction tx(*db_);
   if (auto why = staleness(live(*db_, job_id), job_id, attempt); !why.empty()) return Verdict::refused(why);
   auto q = db_->prepare(
       "UPDATE jobs SET lease_deadline = ?, strain = ?, strain_target = ?, phase = ?, rel_error = ?, steps = ?, "
-      "updated = ? WHERE id = ?");
+      "particle_steps_per_s = ?, updated = ? WHERE id = ?");
   q.bind(1, t + lease_seconds).bind(2, p.strain).bind(3, p.strain_target).bind(4, p.phase.substr(0, 32));
   if (p.rel_error < 0)
     q.bind_null(5);
   else
     q.bind(5, p.rel_error);
-  q.bind(6, p.steps).bind(7, t).bind(8, job_id).run();
+  q.bind(6, p.steps).bind(7, p.particle_steps_per_s).bind(8, t).bind(9, job_id).run();
   tx.commit();
   return Verdict::ok();
 }

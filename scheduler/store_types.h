@@ -40,6 +40,7 @@ struct JobProgress {
   double strain_target = 0.0;  // job.run.strain_max
   double rel_error = -1.0;     // current relative stderr of sigma; < 0 while unknown
   std::int64_t steps = 0;
+  double particle_steps_per_s = 0.0;  // the worker's speed on this job so far; 0 while unknown
 };
 
 struct SubmitCounts {

@@ -1,12 +1,14 @@
 // The cost model (scheduler/cost_model.h): the prior's prediction worked out
 // by hand, the budgets that cap it, and learning from a seeded store (a real
-// SQLite file with results stored through Store::complete).
+// SQLite file with results stored through Store::complete); the ETA's speed
+// from running jobs' reports before any job finished (scheduler/plan.h).
 #include <cmath>
 
 #include <catch2/catch.hpp>
 
 #include "common/stopping_rule.h"
 #include "scheduler/cost_model.h"
+#include "scheduler/plan.h"
 #include "test_store_fixture.h"
 #include "common/student_t.h"
 
@@ -222,4 +224,53 @@ TEST_CASE("cost model: a running job's own error refines its measure strain", "[
   const cost::Prediction worse = m.predict_running(j, fresh.transient_strain + 10.0, 0.04);
   CHECK(worse.error_strain == Approx(0.004 * std::pow(4.0, 5.0 / 6.0)));
   CHECK(worse.strain > fresh.strain);
+}
+
+TEST_CASE("ETA: before any job finished, the speed is what the running jobs' workers report", "[cost]") {
+  TempDir dir;
+  Store store(dir.file("eta.db"));
+  std::vector<nlohmann::json> specs;
+  for (int seed = 1; seed <= 2; ++seed) specs.push_back({{"phi", 0.80}, {"rate", 1e-3}, {"n", 100}, {"seed", seed}});
+  store.submit("s", specs);
+  const auto lease = store.lease_next("w", 60.0);
+  REQUIRE(lease);
+  JobProgress p{"measuring", 2.0, 50.0, -1.0, 40000, 0.0};
+
+  // No speed reported yet: the prior's.
+  REQUIRE(store.renew(lease->job_id, lease->attempt, p, 60.0));
+  const auto prior = predict_eta(store, std::string("s"), 1);
+  REQUIRE(prior);
+  CHECK(prior->speed_from == SpeedSource::prior);
+  CHECK(prior->particle_steps_per_s == Approx(cost::Prior{}.particle_steps_per_s));
+
+  // The worker reports 9e7 particle-steps/s (three times the prior: two
+  // threads of a fast core, say): the same work left, at that speed. On one
+  // worker the makespan is the sum of the seconds left; only the queued
+  // job's overhead (0.2 s, the prior's) does not scale.
+  p.particle_steps_per_s = 9.0e7;
+  REQUIRE(store.renew(lease->job_id, lease->attempt, p, 60.0));
+  const auto live = predict_eta(store, std::string("s"), 1);
+  REQUIRE(live);
+  CHECK(live->speed_from == SpeedSource::running_jobs);
+  CHECK(live->particle_steps_per_s == Approx(9.0e7));
+  CHECK(live->particle_steps_left == Approx(prior->particle_steps_left));
+  const double overhead = cost::Prior{}.overhead_s;
+  CHECK(live->seconds - overhead == Approx((prior->seconds - overhead) / 3.0).epsilon(1e-9));
+
+  // A report that is not a speed is refused and changes nothing stored.
+  for (const double bad : {-1.0, std::nan("")}) {
+    JobProgress q = p;
+    q.particle_steps_per_s = bad;
+    CHECK_FALSE(store.renew(lease->job_id, lease->attempt, q, 60.0));
+  }
+  CHECK(predict_eta(store, std::string("s"), 1)->particle_steps_per_s == Approx(9.0e7));
+
+  // Once a job finished with its speed (1e7), the model's fit to finished
+  // jobs takes over.
+  REQUIRE(store.complete(lease->job_id, lease->attempt, seeded_result(specs[0], 21.0, 1.0, 0.025, 50.0, 1.0e7)));
+  const auto learned = predict_eta(store, std::string("s"), 1);
+  REQUIRE(learned);
+  CHECK(learned->speed_from == SpeedSource::finished_jobs);
+  CHECK(learned->particle_steps_per_s == Approx(cost::Model(store.cost_observations()).particle_steps_per_s()));
+  CHECK(learned->particle_steps_per_s < 2.0e7);
 }
