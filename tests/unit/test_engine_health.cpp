@@ -1,6 +1,7 @@
 // The blow-up detector names what went wrong (docs/model.md "Numerical
 // stability"): a non-finite number, an overlap above numerics.max_overlap *
-// R_small, or a particle whose kinetic energy exceeds k_n d^2.
+// R_small, or a particle whose kinetic energy exceeds k_n d^2. The energy
+// audit's one-pass terms are measure()'s and stored_energy()'s, bit for bit.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -8,6 +9,7 @@
 
 #include "tests/unit/test_engine_support.h"
 #include "worker/engine/simulation.h"
+#include "worker/engine/simulation_impl.h"
 
 using namespace rheo;
 using namespace rheo::engine;
@@ -88,5 +90,29 @@ TEST_CASE("numerical heating beyond the Verlet limit is caught by the energy aud
   for (int k = 0; k < 100; ++k) {
     sound.run(100);
     REQUIRE(sound.health() == Health::ok);
+  }
+}
+
+TEST_CASE("the energy audit's one-pass terms are measure()'s and stored_energy()'s, bit for bit", "[engine][health]") {
+  // Sheared at 1e-2 for 600 steps: contacts of every age, sliding ones
+  // included; also frictionless (no tangential force) and without dashpot.
+  JobSpec full = small_job(256, 0.82, 1e-2);
+  JobSpec frictionless = full;
+  frictionless.model.mu = 0.0;
+  JobSpec no_dashpot = full;
+  no_dashpot.model.gamma_n = 0.0;
+  for (const JobSpec& job : {full, frictionless, no_dashpot}) {
+    Simulation sim = Simulation::prepare(job);
+    for (int round = 0; round < 3; ++round) {
+      sim.run(200);
+      const InstantSample m = sim.measure();
+      const auto a = sim.internals().audit_terms();
+      REQUIRE(m.n_contacts > 100);
+      CHECK(a.pyx == m.pyx);
+      CHECK(a.gamma_visc == m.gamma_visc);
+      CHECK(a.gamma_dashpot == m.gamma_dashpot);
+      CHECK(a.stored == sim.stored_energy());
+      if (job.model.gamma_n > 0.0) CHECK(a.gamma_dashpot > 0.0);
+    }
   }
 }

@@ -82,9 +82,9 @@ Finding examine(const Simulation::Impl& m) {
 
 }  // namespace
 
-void Simulation::Impl::audit_energy(const Simulation& sim) {
-  const InstantSample m = sim.measure();
-  const double stored = sim.stored_energy();
+void Simulation::Impl::audit_energy() {
+  const AuditTerms m = audit_terms();
+  const double stored = m.stored;
   if (audit.samples > 0) {
     const double interval = st.time - audit.time_last;
     const double L2 = st.L * st.L;

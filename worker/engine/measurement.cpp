@@ -130,6 +130,39 @@ Configuration Simulation::configuration() const {
   return c;
 }
 
+Simulation::Impl::AuditTerms Simulation::Impl::audit_terms() const {
+  const State& s = st;
+  const ContactParams& p = dyn.contact;
+  double kxy = 0.0, sum_u2 = 0.0, kinetic = 0.0;
+  for (int i = 0; i < s.size(); ++i) {
+    kxy += s.mass[i] * s.ux[i] * s.uy[i];
+    sum_u2 += s.ux[i] * s.ux[i] + s.uy[i] * s.uy[i];
+    kinetic += s.kinetic_energy(i);
+  }
+  double vyx = 0.0, dashpot = 0.0, springs = 0.0;
+  for_each_overlapping_pair(s, nl, [&](int i, int j, int k, double dx, double dy, double r2, double sum_r) {
+    // As for_each_contact and stored_energy() compute them.
+    const double r = std::sqrt(r2);
+    const double nx = dx / r, ny = dy / r;
+    const double vx = s.ux[i] - s.ux[j] + s.rate * dy;
+    const double vy = s.uy[i] - s.uy[j];
+    const double vn = vx * nx + vy * ny;
+    const double fn = normal_force(p, sum_r - r, vn);
+    const double ft = p.friction() ? tangential_force(p, nl.xi[k]) : 0.0;
+    double Fx, Fy;
+    pair_force(fn, ft, nx, ny, Fx, Fy);
+    vyx += dy * Fx;
+    dashpot += dashpot_power(p, vn);
+    springs += spring_energy(p, sum_r - std::sqrt(r2), nl.xi[k]);
+  });
+  AuditTerms a;
+  a.pyx = (kxy + vyx) * (1.0 / (s.L * s.L));
+  a.gamma_visc = dyn.zeta * sum_u2;
+  a.gamma_dashpot = dashpot;
+  a.stored = kinetic + springs;
+  return a;
+}
+
 }  // namespace rheo::engine
 
 namespace rheo::engine {

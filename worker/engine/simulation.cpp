@@ -125,7 +125,7 @@ Blob Simulation::save() const {
 
 void Simulation::step() {
   impl_->slide_energy += verlet_step(impl_->st, impl_->nl, impl_->dyn, impl_->scratch, impl_->exec);
-  if (impl_->st.step % Impl::kAuditInterval == 0) impl_->audit_energy(*this);
+  if (impl_->st.step % Impl::kAuditInterval == 0) impl_->audit_energy();
 }
 
 void Simulation::run(std::int64_t steps) {

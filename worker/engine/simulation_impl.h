@@ -33,10 +33,18 @@ struct Simulation::Impl {
     double slide_last = 0.0, time_last = 0.0;
   } audit;
   static constexpr std::int64_t kAuditInterval = 100;
-  // measure()'s per-particle contact count, kept so that measuring (also by
-  // the audit inside step()) allocates nothing once warmed up.
+  // What the audit reads: measure()'s pyx, gamma_visc and gamma_dashpot and
+  // stored_energy(), the same sums term by term in the same order (so the
+  // same bits), from one pass over the particles and one over the contacts
+  // instead of their five and three (measurement.cpp).
+  struct AuditTerms {
+    double pyx = 0.0, gamma_visc = 0.0, gamma_dashpot = 0.0, stored = 0.0;
+  };
+  AuditTerms audit_terms() const;
+  // measure()'s per-particle contact count, kept so that measuring
+  // allocates nothing once warmed up.
   mutable std::vector<int> degree_scratch;
-  void audit_energy(const Simulation& sim);
+  void audit_energy();
 
   Impl(const JobSpec& j, State s);
 };
