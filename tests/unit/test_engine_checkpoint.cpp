@@ -60,7 +60,7 @@ TEST_CASE("the same job run twice gives identical bits", "[engine][determinism]"
 }
 
 TEST_CASE("run(k) gives the bits of k single steps", "[engine][determinism]") {
-  // run() shares a sweep between consecutive steps (integrator.h, StepEnds);
+  // run() shares a sweep between consecutive steps (integrator.h, verlet_steps);
   // 1537 steps cross energy-audit points (every 100 steps), list rebuilds and
   // sorts, and end off an audit point.
   const JobSpec job = sheared_job();

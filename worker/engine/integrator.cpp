@@ -34,43 +34,72 @@ void compute_forces(State& s, NeighborList& nl, const Dynamics& d, StepScratch& 
   }
 }
 
-double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex) {
+void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex,
+                  std::int64_t steps, double& slide) {
+  if (steps <= 0) return;
   const double h = 0.5 * d.dt;
   const bool spin = d.contact.friction();
   const int n = s.size();
   const int nc = force_chunks(n);
-  s.strain += s.rate * d.dt;
-  s.time += d.dt;
   w.chunk_max.resize(static_cast<std::size_t>(nc));
   ThreadTeam& team = w.team_for(ex.threads);
-  // Three sweeps over chunks; the list build (when due) between the first two.
-  // The force arrays are assigned by the gather, so they need no zeroing.
-  // (Doing the previous step's closing kick in this same sweep gives the
-  // same bits but measured 4-6 % slower, docs/performance.md.)
   const KickDrift kick_drift = kick_drift_for(ex.simd, spin);
-  KickDriftArgs ka{s.x.data(),      s.y.data(),         s.ux.data(), s.uy.data(), s.omega.data(),
-                   nl.disp_x.data(), nl.disp_y.data(),   s.fx.data(), s.fy.data(), s.torque.data(),
-                   s.inv_mass.data(), s.inv_inertia.data(), LeesEdwardsBox(s.L, s.offset()), h, d.dt, s.rate};
-  team.parallel_for(nc, [&](int c0, int c1) {
-    for (int c = c0; c < c1; ++c) w.chunk_max[c] = kick_drift(ka, c * kForceChunk, chunk_end(c, n));
-  }, &w.kick_drift_split);
-  double max_d2 = 0.0;
-  for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
-  if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d), &team);
-  w.pass.bind(s, nl, d.contact, d.dt, ex.simd);
-  team.parallel_for(nc, [&](int c0, int c1) {
-    for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
-  }, &w.pair_split);
   const CloseKick close_kick = close_kick_for(ex.simd, spin);
-  const CloseKickArgs ca{s.fx.data(), s.fy.data(),       s.ux.data(),          s.uy.data(), s.omega.data(),
-                         s.torque.data(), s.mass.data(), s.inv_mass.data(), s.inv_inertia.data(), d.zeta, s.rate, h};
-  team.parallel_for(nc, [&](int c0, int c1) {
+  // A step's three sweeps over chunks: half kick and drift; the pair
+  // kernel (after the list build, when due); the gather and the closing
+  // kick. The force arrays are assigned by the gather, so they need no
+  // zeroing. The closing sweep of one step and the first sweep of the next
+  // run as one sweep of the team: a thread closes its chunks, then kicks and
+  // drifts the same chunks, which needs nothing of the other threads'
+  // chunks, so a step waits for the team twice instead of three times. Each
+  // particle sees the same operations in the same order as with three
+  // sweeps, so the bits are those of one thread. (Doing the closing kick
+  // inside the first sweep's per-chunk loop, or the gather right after each
+  // chunk's pair kernel, measured 4-10 % slower on one thread:
+  // docs/performance.md.)
+  // The arguments are taken afresh for every sweep: a list build with a
+  // spatial sort swaps the state's arrays for permuted ones.
+  CloseKickArgs ca{};
+  auto close_args = [&] {
+    ca = CloseKickArgs{s.fx.data(),     s.fy.data(),   s.ux.data(),       s.uy.data(),          s.omega.data(),
+                       s.torque.data(), s.mass.data(), s.inv_mass.data(), s.inv_inertia.data(), d.zeta,
+                       s.rate,          h};
+  };
+  auto close = [&](int c0, int c1) {
     const int i0 = c0 * kForceChunk, i1 = chunk_end(c1 - 1, n);
     w.pass.gather(s, nl, i0, i1);
     close_kick(ca, i0, i1);
-  }, &w.close_split);
-  ++s.step;
-  return w.pass.slide_energy();
+  };
+  for (std::int64_t k = 0; k < steps; ++k) {
+    s.strain += s.rate * d.dt;
+    s.time += d.dt;
+    const KickDriftArgs ka{s.x.data(),       s.y.data(),       s.ux.data(), s.uy.data(), s.omega.data(),
+                           nl.disp_x.data(), nl.disp_y.data(), s.fx.data(), s.fy.data(), s.torque.data(),
+                           s.inv_mass.data(), s.inv_inertia.data(), LeesEdwardsBox(s.L, s.offset()), h, d.dt, s.rate};
+    auto drift = [&](int c0, int c1) {
+      for (int c = c0; c < c1; ++c) w.chunk_max[c] = kick_drift(ka, c * kForceChunk, chunk_end(c, n));
+    };
+    if (k == 0) {
+      team.parallel_for(nc, drift, &w.kick_drift_split);
+    } else {
+      close_args();
+      team.parallel_for(nc, [&](int c0, int c1) {
+        close(c0, c1);  // of step k - 1
+        drift(c0, c1);
+      }, &w.close_drift_split);
+    }
+    double max_d2 = 0.0;
+    for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
+    if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d), &team);
+    w.pass.bind(s, nl, d.contact, d.dt, ex.simd);
+    team.parallel_for(nc, [&](int c0, int c1) {
+      for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
+    }, &w.pair_split);
+    slide += w.pass.slide_energy();
+  }
+  close_args();
+  team.parallel_for(nc, close, &w.close_split);
+  s.step += steps;  // every step is whole only now
 }
 
 }  // namespace rheo::engine

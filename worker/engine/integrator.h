@@ -44,12 +44,13 @@ struct Execution {
 
 // The scratch a step reuses (per-pair forces, per-chunk maxima), the
 // thread team, (re)made for Execution::threads when that changes, and the
-// split of each of a step's three sweeps over it.
+// split of each of its sweeps over the team (the closing sweep of one step
+// fused with the first of the next being one of them).
 struct StepScratch {
   ContactPass pass;
   std::vector<double> chunk_max;
   std::unique_ptr<ThreadTeam> team;
-  Balance kick_drift_split, pair_split, close_split;
+  Balance kick_drift_split, pair_split, close_split, close_drift_split;
   ThreadTeam& team_for(int threads) {
     if (!team || team->size() != threads) team = std::make_unique<ThreadTeam>(threads);
     return *team;
@@ -60,7 +61,9 @@ struct StepScratch {
 // without advancing the histories (used at the start of a run).
 void compute_forces(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex);
 
-// One step; returns the sliding energy dissipated during it.
-double verlet_step(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex);
+// `steps` steps, adding the sliding energy each dissipates to `slide` in
+// step order (the same sum as step by step).
+void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex,
+                  std::int64_t steps, double& slide);
 
 }  // namespace rheo::engine

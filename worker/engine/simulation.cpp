@@ -123,13 +123,18 @@ Blob Simulation::save() const {
                            a.slide_last, a.time_last});
 }
 
-void Simulation::step() {
-  impl_->slide_energy += verlet_step(impl_->st, impl_->nl, impl_->dyn, impl_->scratch, impl_->exec);
-  if (impl_->st.step % Impl::kAuditInterval == 0) impl_->audit_energy();
-}
+void Simulation::step() { run(1); }
 
 void Simulation::run(std::int64_t steps) {
-  for (std::int64_t k = 0; k < steps; ++k) step();
+  // In runs of steps up to each audit (every kAuditInterval steps).
+  Impl& m = *impl_;
+  while (steps > 0) {
+    const std::int64_t to_audit = Impl::kAuditInterval - m.st.step % Impl::kAuditInterval;
+    const std::int64_t k = std::min(steps, to_audit);
+    verlet_steps(m.st, m.nl, m.dyn, m.scratch, m.exec, k, m.slide_energy);
+    steps -= k;
+    if (m.st.step % Impl::kAuditInterval == 0) m.audit_energy();
+  }
 }
 
 double Simulation::slide_energy() const { return impl_->slide_energy; }

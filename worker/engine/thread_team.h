@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <mutex>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 namespace rheo::engine {
@@ -70,7 +71,9 @@ class ThreadTeam {
       f(0, count);
       return;
     }
-    run(count, [](void* ctx, int b, int e) { (*static_cast<F*>(ctx))(b, e); }, &f, balance);
+    using Fn = std::remove_reference_t<F>;
+    void* ctx = const_cast<void*>(static_cast<const void*>(&f));
+    run(count, [](void* c, int b, int e) { (*static_cast<Fn*>(c))(b, e); }, ctx, balance);
   }
 
  private:
