@@ -6,7 +6,7 @@
 //
 // Waiting spins briefly (about 10-20 microseconds), then sleeps on a
 // condition variable, workers and caller alike: on cores of its own a step's
-// three sweeps synchronise in microseconds, and on a shared, oversubscribed
+// sweeps synchronise in microseconds, and on a shared, oversubscribed
 // machine a waiting thread gives its core to the teammate it waits for
 // instead of spinning through its timeslice (docs/performance.md).
 //
