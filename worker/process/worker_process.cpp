@@ -87,11 +87,14 @@ class Session {
     idle_since_ = steady::now();
     last_turn_ = steady::now();
     for (;;) {
-      notice_suspension();
       poll_socket();
       pump_job();
       pump_outbox();
       beat();
+      // Right before the silence is judged: a stop lands in the poll far
+      // more often than anywhere else, and noticed only at the next turn it
+      // would count as the scheduler's silence (and end the worker).
+      notice_suspension();
       check_liveness();
       if (auto code = maybe_exit()) return *code;
       ask_for_work();
