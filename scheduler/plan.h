@@ -48,9 +48,6 @@ struct Plan {
 Plan make_plan(const cost::Model& model, std::vector<PlanItem> items, int workers, schedule::Order order,
                const std::set<double>& started = {});
 
-// What is left of `sweep` (all sweeps if none) as the store has it: its
-// queued and running jobs, predicted by a model learned from every finished
-// job of the store. workers: 0 means as many as jobs are running now.
 // Where the ETA's speed comes from.
 enum class SpeedSource {
   finished_jobs,  // the cost model's fit to the speeds finished jobs reported
@@ -66,6 +63,9 @@ struct Eta {
   int workers = 0;
   std::size_t observations = 0;      // finished jobs the model learned from
 };
+// What is left of `sweep` (all sweeps if none) as the store has it: its
+// queued and running jobs, predicted by a model learned from every finished
+// job of the store. workers: 0 means as many as jobs are running now.
 // None when nothing would move: jobs left but no worker (workers 0 and
 // nothing running). Zero seconds when nothing is left.
 std::optional<Eta> predict_eta(const Store& store, const std::optional<std::string>& sweep, int workers = 0,

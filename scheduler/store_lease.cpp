@@ -128,7 +128,7 @@ std::optional<Lease> Store::lease_next(const std::string& worker_id, double leas
     lease.deadline = t + lease_seconds;
     db_->prepare(
            "UPDATE jobs SET state = 'running', attempt = attempt + 1, worker = ?, lease_deadline = ?, "
-           "reason = '', updated = ? WHERE id = ? AND state = 'queued' AND attempt = ?")
+           "reason = '', particle_steps_per_s = 0, updated = ? WHERE id = ? AND state = 'queued' AND attempt = ?")
         .bind(1, worker_id)
         .bind(2, lease.deadline)
         .bind(3, t)

@@ -115,6 +115,28 @@ TEST_CASE("balance: a very slow thread keeps a least share, a missing measuremen
   CHECK(begin == std::vector<int>{0, 16, 32, 48, 64});
 }
 
+TEST_CASE("balance: a very slow thread of four over few items keeps an item, so the split goes on moving", "[team]") {
+  // 4 threads, 16 items: the least share (a tenth of a quarter) is 0.4 of
+  // an item, which would round to nothing; thread 2 then could not be
+  // measured and the split would stop for good. When thread 2 speeds up
+  // again, its share must grow back.
+  Balance b;
+  std::vector<int> begin;
+  b.split(4, 16, begin);
+  for (int k = 0; k < 300; ++k) {
+    b.record(ends(begin, {1.0, 1.0, 100.0, 1.0}, {0.0, 0.0, 0.0, 0.0}));
+    b.split(4, 16, begin);
+    check_cover(begin, 16);
+    for (int t = 0; t < 4; ++t) REQUIRE(begin[t + 1] - begin[t] >= 1);
+  }
+  CHECK(begin[3] - begin[2] == 1);
+  for (int k = 0; k < 300; ++k) {
+    b.record(ends(begin, {1.0, 1.0, 1.0, 1.0}, {0.0, 0.0, 0.0, 0.0}));
+    b.split(4, 16, begin);
+  }
+  CHECK(begin == std::vector<int>{0, 4, 8, 12, 16});
+}
+
 TEST_CASE("a team with a slow worker runs every item once per sweep and gives the caller more of them", "[team]") {
   ThreadTeam team(2);
   Balance balance;
@@ -142,6 +164,7 @@ TEST_CASE("a team with a slow worker runs every item once per sweep and gives th
   }
   for (int i = 0; i < kItems; ++i) REQUIRE(hits[i].load() == kSweeps);
   // Even would be 32 items a sweep; the fixed point is 4 : 1, 51 of 64. The
-  // check is looser than that so a loaded machine does not fail it.
-  CHECK(static_cast<double>(caller_items.load()) / 100.0 > 40.0);
+  // check is looser than that, so that a loaded machine, which may take the
+  // caller off its core for a while, does not fail it.
+  CHECK(static_cast<double>(caller_items.load()) / 100.0 > 38.0);
 }

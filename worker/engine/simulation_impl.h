@@ -36,7 +36,7 @@ struct Simulation::Impl {
   // What the audit reads: measure()'s pyx, gamma_visc and gamma_dashpot and
   // stored_energy(), the same sums term by term in the same order (so the
   // same bits), from one pass over the particles and one over the contacts
-  // instead of their five and three (measurement.cpp).
+  // instead of their four and three (measurement.cpp).
   struct AuditTerms {
     double pyx = 0.0, gamma_visc = 0.0, gamma_dashpot = 0.0, stored = 0.0;
   };

@@ -29,12 +29,18 @@ inline void relax() {
 #endif
 }
 
-// A clock for comparing threads' blocks: only ratios are used.
-inline double ticks() {
+// A clock read on every thread: the caller's reading at a task's
+// publication is subtracted from each thread's at its end. The time-stamp
+// counter of x86-64 is one clock for all cores on the CPUs this runs on
+// (constant_tsc, nonstop_tsc); should a reading still come out at or before
+// the publication, that sweep's measurement is dropped (Balance::record).
+inline std::uint64_t ticks() {
 #if defined(__x86_64__)
-  return static_cast<double>(__rdtsc());
+  return __rdtsc();
 #else
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return static_cast<std::uint64_t>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                        std::chrono::steady_clock::now().time_since_epoch())
+                                        .count());
 #endif
 }
 
@@ -57,7 +63,13 @@ void Balance::split(int threads, int count, std::vector<int>& begin) {
       const double at = cum * count;
       e = bound_[t + 1] >= 0 && std::fabs(at - bound_[t + 1]) <= kHysteresis ? bound_[t + 1]
                                                                               : static_cast<int>(std::lround(at));
-      e = std::clamp(e, begin[t], count);
+      // Every thread gets an item when there are enough (else it could not
+      // be measured, and record() would keep the split as it is for good).
+      const int rest = threads - t - 1;
+      if (count >= threads)
+        e = std::clamp(e, begin[t] + 1, count - rest);
+      else
+        e = std::clamp(e, begin[t], count);
     }
     begin[t + 1] = bound_[t + 1] = e;
     items_[t] = e - begin[t];
@@ -73,9 +85,9 @@ void Balance::record(const std::vector<double>& ticks) {
     total += items_[t] / ticks[t];
   }
   // The targets: each thread's rate over the total, raised to the least
-  // share where below it (the others scaled down to make room), so they sum
-  // to 1 and the shares, which start even and move towards them, stay above
-  // the least share too.
+  // share where below it (the others scaled down to make room, which may
+  // take one just above the least share a little below it), so they sum to
+  // 1, as the shares do, which start even and move towards them.
   const double floor = kMinShare / static_cast<double>(threads);
   target_.resize(threads);
   double low = 0.0, high = 0.0;
@@ -130,7 +142,7 @@ void ThreadTeam::run(int count, Body body, void* ctx, Balance* balance) {
     for (int t = 0; t <= threads_; ++t) begin_[t] = static_cast<int>(static_cast<long long>(count) * t / threads_);
   }
   pending_.store(threads_ - 1, std::memory_order_relaxed);
-  const double published = timed_ ? ticks() : 0.0;
+  const std::uint64_t published = timed_ ? ticks() : 0;
   generation_.fetch_add(1);  // seq_cst: publishes the task, ordered before the sleeper check
   if (sleepers_.load() > 0) {
     { std::lock_guard<std::mutex> lock(mutex_); }
@@ -147,7 +159,8 @@ void ThreadTeam::run(int count, Body body, void* ctx, Balance* balance) {
   if (balance) {
     // From the task's publication to each thread's end: a worker's wake-up
     // counts against it, so the split evens out the ends, not the blocks.
-    for (int t = 0; t < threads_; ++t) ticks_out_[t] = ticks_[t].value - published;
+    for (int t = 0; t < threads_; ++t)
+      ticks_out_[t] = ticks_[t].value > published ? static_cast<double>(ticks_[t].value - published) : 0.0;
     balance->record(ticks_out_);
   }
 }

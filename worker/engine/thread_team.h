@@ -32,8 +32,10 @@ namespace rheo::engine {
 // the way to its measured rate (items per unit time) over the team's total
 // rate after every sweep, so a core that stays slower is followed within
 // tens of steps and a single interrupted sweep moves the split little; a
-// boundary moves only when the shares put it most of an item away. One per
-// sweep of a step: the sweeps' items cost differently.
+// boundary moves only when the shares put it most of an item away. Every
+// thread keeps a share of at least a tenth of an even one, and at least one
+// item when there are as many items as threads, so it goes on being
+// measured. One per sweep of a step: the sweeps' items cost differently.
 class Balance {
  public:
   // The blocks of `count` items over `threads`: thread t gets [begin[t],
@@ -90,7 +92,7 @@ class ThreadTeam {
   std::vector<int> begin_;
   bool timed_ = false;
   struct alignas(64) Ticks {
-    double value = 0.0;
+    std::uint64_t value = 0;
   };
   std::vector<Ticks> ticks_;  // per thread: when it ended its block of the last timed task
   std::vector<double> ticks_out_;
