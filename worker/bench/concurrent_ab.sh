@@ -14,22 +14,30 @@
 # each pinned to that core (taskset), instead of at the same time: on a VM
 # whose vCPUs run at different speeds, concurrent runs compare the vCPUs
 # as much as the binaries (docs/performance.md), so quote pinned rounds.
+# THREADS=T (default 1) times T engine threads; with T > 1 the binaries
+# always run one after another (each needs the cores to itself; PIN, if
+# set, is then a CPU list such as 0,1) and the ratio is of wall
+# particle-steps/s, the measure of a threaded run.
 set -euo pipefail
 [ $# -ge 4 ] || { sed -n 2,16p "$0" >&2; exit 2; }
 n="$1"; rounds="$2"; shift 2
 simd="${RHEO_SIMD:-auto}"
+threads="${THREADS:-1}"
+ratio_of=cpu; [ "$threads" -eq 1 ] || ratio_of=wall
 tmp="$(mktemp -d)"
 trap 'rm -rf "$tmp"' EXIT
-echo "# $(date -u +%FT%TZ) $(uname -n), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); N $n, RHEO_SIMD=$simd"
-printf "%5s %-40s %12s %12s %10s\n" round binary "wall ps/s" "cpu ps/s" "cpu vs 1st"
+echo "# $(date -u +%FT%TZ) $(uname -n), $(nproc) cores, load $(cut -d' ' -f1-3 /proc/loadavg); N $n, RHEO_SIMD=$simd, $threads threads"
+printf "%5s %-40s %12s %12s %10s\n" round binary "wall ps/s" "cpu ps/s" "$ratio_of vs 1st"
 for r in $(seq "$rounds"); do
   pids=()
   k=0
   for b in "$@"; do
     cmd=(env RHEO_SIMD="$simd" "$b" --n "$n" --repeats "${REPEATS:-5}" --steps "${STEPS:-2000}"
-         --warmup "${WARMUP:-2000}" --threads 1)
+         --warmup "${WARMUP:-2000}" --threads "$threads")
     if [ -n "${PIN:-}" ]; then
       taskset -c "$PIN" "${cmd[@]}" > "$tmp/$r.$k" 2>&1
+    elif [ "$threads" -gt 1 ]; then
+      "${cmd[@]}" > "$tmp/$r.$k" 2>&1
     else
       "${cmd[@]}" > "$tmp/$r.$k" 2>&1 &
       pids+=($!)
@@ -40,8 +48,9 @@ for r in $(seq "$rounds"); do
   k=0; first=""
   for b in "$@"; do
     read -r wall cpu < <(awk '$3 == "off" { print $4, $6 }' "$tmp/$r.$k")
-    [ -n "$first" ] || first="$cpu"
-    printf "%5s %-40s %12s %12s %10.3f\n" "$r" "$b" "$wall" "$cpu" "$(awk -v a="$cpu" -v b="$first" 'BEGIN { print a / b }')"
+    measure="$cpu"; [ "$ratio_of" = cpu ] || measure="$wall"
+    [ -n "$first" ] || first="$measure"
+    printf "%5s %-40s %12s %12s %10.3f\n" "$r" "$b" "$wall" "$cpu" "$(awk -v a="$measure" -v b="$first" 'BEGIN { print a / b }')"
     k=$((k + 1))
   done
 done
