@@ -24,8 +24,10 @@ Plan make_plan(const cost::Model& model, std::vector<PlanItem> items, int worker
       // again as a tenth of what it did (the prediction was short).
       it.particle_steps_left = 0.1 * done;
     }
-    it.seconds_left = model.run_seconds(it.job, it.particle_steps_left / it.job.n) +
-                      (it.running ? 0.0 : model.overhead_s());
+    it.seconds_left = it.running && it.particle_steps_per_s > 0.0
+                          ? it.particle_steps_left / it.particle_steps_per_s  // sampling included: a wall-clock speed
+                          : model.run_seconds(it.job, it.particle_steps_left / it.job.n) +
+                                (it.running ? 0.0 : model.overhead_s());
     plan.cpu_s += it.seconds_left;
     plan.particle_steps += it.particle_steps_left;
     schedule::Task t;
@@ -100,6 +102,7 @@ std::optional<Eta> predict_eta(const Store& store, const std::optional<std::stri
     it.strain_done = u.progress.strain;
     it.rel_error = u.progress.rel_error;
     it.steps_done = u.progress.steps;
+    if (it.running) it.particle_steps_per_s = u.progress.particle_steps_per_s;
     running += it.running ? 1 : 0;
     items.push_back(std::move(it));
   }
@@ -107,6 +110,7 @@ std::optional<Eta> predict_eta(const Store& store, const std::optional<std::stri
   if (eta.workers == 0) return std::nullopt;
   const Plan plan = make_plan(model, std::move(items), eta.workers, order, started);
   eta.seconds = plan.schedule.makespan;
+  for (const PlanItem& it : plan.items) eta.own_speed_jobs += it.running && it.particle_steps_per_s > 0.0;
   eta.particle_steps_left = plan.particle_steps;
   return eta;
 }

@@ -27,6 +27,9 @@ struct PlanItem {
   double strain_done = 0.0;  // running: progress as last reported
   double rel_error = -1.0;
   std::int64_t steps_done = 0;
+  // running: the particle-steps per second its worker reports for it (0:
+  // none yet). What is left of it goes at that speed, not the model's.
+  double particle_steps_per_s = 0.0;
   // Filled by make_plan:
   cost::Prediction predicted;  // the whole job
   double seconds_left = 0.0;   // on one worker
@@ -59,7 +62,8 @@ struct Eta {
   double seconds = 0.0;              // the plan's makespan
   double particle_steps_left = 0.0;
   double particle_steps_per_s = 0.0; // of one worker
-  SpeedSource speed_from = SpeedSource::prior;
+  SpeedSource speed_from = SpeedSource::prior;  // of particle_steps_per_s
+  int own_speed_jobs = 0;            // running jobs timed at their own reported speed instead
   int workers = 0;
   std::size_t observations = 0;      // finished jobs the model learned from
 };

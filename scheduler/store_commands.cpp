@@ -255,11 +255,17 @@ int status_command(const std::string& db, const StatusOptions& o) {
       std::cout << "ETA unknown for " << jobs(remaining) << ": every running job's worker is silent\n";
     } else if (eta.has_value()) {
       const Eta e = eta.value();  // a copy: GCC 12 misreads the optional's storage here (-Wmaybe-uninitialized)
-      std::cout << "ETA " << duration_text(e.seconds) << " for " << remaining << " jobs: "
-                << fmt("%.3g", e.particle_steps_left) << " particle-steps predicted on " << e.workers
-                << " workers at " << fmt("%.3g", e.particle_steps_per_s) << " particle-steps/s each ("
-                << speed_words(e.speed_from) << "; model from "
-                << e.observations << " finished jobs)\n";
+      std::cout << "ETA " << duration_text(e.seconds) << " for " << jobs(remaining) << ": "
+                << fmt("%.3g", e.particle_steps_left) << " particle-steps predicted on " << e.workers << " workers";
+      if (e.own_speed_jobs >= remaining) {
+        std::cout << ", each running job at the speed its worker reports (model from " << e.observations
+                  << " finished jobs)\n";
+      } else {
+        if (e.own_speed_jobs > 0)
+          std::cout << ", " << e.own_speed_jobs << " running at the speed their workers report, the rest";
+        std::cout << " at " << fmt("%.3g", e.particle_steps_per_s) << " particle-steps/s each ("
+                  << speed_words(e.speed_from) << "; model from " << e.observations << " finished jobs)\n";
+      }
     } else {
       std::cout << "ETA unknown for " << jobs(remaining) << ": nothing is running (is a scheduler serving " << db
                 << "?)\n";

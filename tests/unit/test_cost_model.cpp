@@ -226,7 +226,8 @@ TEST_CASE("cost model: a running job's own error refines its measure strain", "[
   CHECK(worse.strain > fresh.strain);
 }
 
-TEST_CASE("ETA: before any job finished, the speed is what the running jobs' workers report", "[cost]") {
+TEST_CASE("ETA: a running job goes at the speed its worker reports, and so do the rest before any job finished",
+          "[cost]") {
   TempDir dir;
   Store store(dir.file("eta.db"));
   std::vector<nlohmann::json> specs;
@@ -234,6 +235,8 @@ TEST_CASE("ETA: before any job finished, the speed is what the running jobs' wor
   store.submit("s", specs);
   const auto lease = store.lease_next("w", 60.0);
   REQUIRE(lease);
+  const nlohmann::json& leased = specs[lease->spec.at("seed").get<int>() - 1];
+  const nlohmann::json& other = specs[2 - lease->spec.at("seed").get<int>()];
   JobProgress p{"measuring", 2.0, 50.0, -1.0, 40000, 0.0};
 
   // No speed reported yet: the prior's.
@@ -243,19 +246,27 @@ TEST_CASE("ETA: before any job finished, the speed is what the running jobs' wor
   CHECK(prior->speed_from == SpeedSource::prior);
   CHECK(prior->particle_steps_per_s == Approx(cost::Prior{}.particle_steps_per_s));
 
+  CHECK(prior->own_speed_jobs == 0);
+
   // The worker reports 9e7 particle-steps/s (three times the prior: two
-  // threads of a fast core, say): the same work left, at that speed. On one
-  // worker the makespan is the sum of the seconds left; only the queued
-  // job's overhead (0.2 s, the prior's) does not scale.
+  // threads of a fast core, say): the same work left, the running job's at
+  // that speed (a wall-clock speed, sampling included), the queued one's by
+  // the model with that speed as its prior. On one worker the makespan is
+  // the sum of the two.
   p.particle_steps_per_s = 9.0e7;
   REQUIRE(store.renew(lease->job_id, lease->attempt, p, 60.0));
   const auto live = predict_eta(store, std::string("s"), 1);
   REQUIRE(live);
   CHECK(live->speed_from == SpeedSource::running_jobs);
   CHECK(live->particle_steps_per_s == Approx(9.0e7));
+  CHECK(live->own_speed_jobs == 1);
   CHECK(live->particle_steps_left == Approx(prior->particle_steps_left));
-  const double overhead = cost::Prior{}.overhead_s;
-  CHECK(live->seconds - overhead == Approx((prior->seconds - overhead) / 3.0).epsilon(1e-9));
+  cost::Prior fast;
+  fast.particle_steps_per_s = 9.0e7;
+  const cost::Prediction queued = cost::Model({}, fast).predict(job_from_json(other));
+  const double running_left = live->particle_steps_left - queued.particle_steps;
+  CHECK(running_left > 0.0);
+  CHECK(live->seconds == Approx(running_left / 9.0e7 + queued.seconds).epsilon(1e-9));
 
   // A report that is not a speed is refused and changes nothing stored.
   for (const double bad : {-1.0, std::nan("")}) {
@@ -267,10 +278,21 @@ TEST_CASE("ETA: before any job finished, the speed is what the running jobs' wor
 
   // Once a job finished with its speed (1e7), the model's fit to finished
   // jobs takes over.
-  REQUIRE(store.complete(lease->job_id, lease->attempt, seeded_result(specs[0], 21.0, 1.0, 0.025, 50.0, 1.0e7)));
+  REQUIRE(store.complete(lease->job_id, lease->attempt, seeded_result(leased, 21.0, 1.0, 0.025, 50.0, 1.0e7)));
   const auto learned = predict_eta(store, std::string("s"), 1);
   REQUIRE(learned);
   CHECK(learned->speed_from == SpeedSource::finished_jobs);
   CHECK(learned->particle_steps_per_s == Approx(cost::Model(store.cost_observations()).particle_steps_per_s()));
   CHECK(learned->particle_steps_per_s < 2.0e7);
+
+  // The other job runs now, and its worker reports 5e7: what is left of it
+  // goes at that speed, whatever the finished job reported.
+  const auto second = store.lease_next("w", 60.0);
+  REQUIRE(second);
+  JobProgress q{"measuring", 2.0, 50.0, -1.0, 40000, 5.0e7};
+  REQUIRE(store.renew(second->job_id, second->attempt, q, 60.0));
+  const auto own = predict_eta(store, std::string("s"), 1);
+  REQUIRE(own);
+  CHECK(own->own_speed_jobs == 1);
+  CHECK(own->seconds == Approx(own->particle_steps_left / 5.0e7).epsilon(1e-9));
 }
