@@ -25,19 +25,19 @@ constexpr double kGlobalShrink = 1.0;
 double lrate(double rate) { return std::log10(rate > 0.0 ? rate : 1.0); }
 double ln2(int n) { return std::log2(static_cast<double>(std::max(n, 1))); }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 bool usable(const Observation& o) {
   return o.n > 0 && o.strain > o.steady_strain && o.rel_error > 0.0 && o.n_eff > 0.0 &&
          std::isfinite(o.rel_error) && std::isfinite(o.n_eff);
 }
 
 }  // namespace
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t m = v.size() / 2;
+  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
+}
 
 Model::Learned Model::learn(std::vector<Point> at, std::vector<double> log_ratio, double shrink) {
   Learned l;

@@ -103,6 +103,10 @@ struct Prediction {
   std::string ends_by;
 };
 
+// The median of v (0 when empty): the model's overhead per job, and the
+// ETA's speed from the running jobs' reports (scheduler/plan.cpp).
+double median(std::vector<double> v);
+
 class Model {
  public:
   explicit Model(std::vector<Observation> observations = {}, Prior prior = {});

@@ -49,12 +49,6 @@ Plan make_plan(const cost::Model& model, std::vector<PlanItem> items, int worker
 
 namespace {
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t m = v.size() / 2;
-  return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
-
 // The speeds the running jobs' workers report (their threads included).
 std::vector<double> running_speeds(const std::vector<UnfinishedJob>& left) {
   std::vector<double> v;
@@ -83,7 +77,7 @@ std::optional<Eta> predict_eta(const Store& store, const std::optional<std::stri
     eta.speed_from = SpeedSource::prior;
     if (!live.empty()) {
       cost::Prior prior;
-      prior.particle_steps_per_s = median(live);
+      prior.particle_steps_per_s = cost::median(live);
       model = cost::Model(std::move(obs), prior);
       eta.speed_from = SpeedSource::running_jobs;
     }

@@ -16,7 +16,9 @@ namespace {
 
 struct ContactView {
   int i, j;      // state indices
+  int k;         // pair index in the list
   double dx, dy; // r_ij = r_i - r_j, minimum image
+  double delta;  // overlap
   double nx, ny;
   double fn, ft, vn;
   bool sliding;
@@ -30,13 +32,13 @@ void for_each_contact(const Simulation::Impl& m, F&& f) {
   const ContactParams& p = m.dyn.contact;
   for_each_overlapping_pair(s, nl, [&](int i, int j, int k, double dx, double dy, double r2, double sum_r) {
     const double r = std::sqrt(r2);
-    ContactView c{i, j, dx, dy, dx / r, dy / r, 0.0, 0.0, 0.0, false};
+    ContactView c{i, j, k, dx, dy, sum_r - r, dx / r, dy / r, 0.0, 0.0, 0.0, false};
     const double vx = s.ux[i] - s.ux[j] + s.rate * dy;
     const double vy = s.uy[i] - s.uy[j];
     c.vn = vx * c.nx + vy * c.ny;
     // Between steps: F_n from the current velocities, F_t from the stored
     // history (no Coulomb step: it already obeys the cap of the last evaluation).
-    c.fn = normal_force(p, sum_r - r, c.vn);
+    c.fn = normal_force(p, c.delta, c.vn);
     if (p.friction()) {
       c.ft = tangential_force(p, nl.xi[k]);
       c.sliding = nl.sliding[k] != 0;
@@ -140,20 +142,12 @@ Simulation::Impl::AuditTerms Simulation::Impl::audit_terms() const {
     kinetic += s.kinetic_energy(i);
   }
   double vyx = 0.0, dashpot = 0.0, springs = 0.0;
-  for_each_overlapping_pair(s, nl, [&](int i, int j, int k, double dx, double dy, double r2, double sum_r) {
-    // As for_each_contact and stored_energy() compute them.
-    const double r = std::sqrt(r2);
-    const double nx = dx / r, ny = dy / r;
-    const double vx = s.ux[i] - s.ux[j] + s.rate * dy;
-    const double vy = s.uy[i] - s.uy[j];
-    const double vn = vx * nx + vy * ny;
-    const double fn = normal_force(p, sum_r - r, vn);
-    const double ft = p.friction() ? tangential_force(p, nl.xi[k]) : 0.0;
+  for_each_contact(*this, [&](const ContactView& c) {
     double Fx, Fy;
-    pair_force(fn, ft, nx, ny, Fx, Fy);
-    vyx += dy * Fx;
-    dashpot += dashpot_power(p, vn);
-    springs += spring_energy(p, sum_r - std::sqrt(r2), nl.xi[k]);
+    pair_force(c.fn, c.ft, c.nx, c.ny, Fx, Fy);
+    vyx += c.dy * Fx;
+    dashpot += dashpot_power(p, c.vn);
+    springs += spring_energy(p, c.delta, nl.xi[c.k]);
   });
   AuditTerms a;
   a.pyx = (kxy + vyx) * (1.0 / (s.L * s.L));
