@@ -10,7 +10,7 @@
 //
 //   F_n = k_n delta - gamma_n v_n          (not clipped; v_n > 0 separating)
 //   xi  <- xi + v_t dt,  F_t = -k_t xi     (along t = (-n_y, n_x) on i)
-//   |k_t xi| > mu max(F_n, 0): xi <- sign(xi) mu max(F_n, 0) / k_t
+//   |xi| > xi_max = (mu / k_t) max(F_n, 0): xi <- sign(xi) xi_max
 //   tau_i = -R_i F_t, tau_j = -R_j F_t
 //   U = 0.5 k_n delta^2 + 0.5 k_t xi^2,   dashpot power gamma_n v_n^2
 //
@@ -45,6 +45,10 @@ struct ContactParams {
   // coefficient; otherwise the contact is frictionless (no histories, no
   // torques, spins not integrated).
   bool friction() const { return mu > 0.0 && kt > 0.0; }
+  // The history's Coulomb bound per unit of normal force: |xi| <= (mu / k_t)
+  // max(F_n, 0), i.e. |F_t| <= mu max(F_n, 0). One multiply per contact in
+  // place of a division (the divider is the pair kernel's busiest unit).
+  double mu_over_kt() const { return mu / kt; }
   bool dashpot() const { return gamma_n > 0.0; }
 };
 
@@ -104,9 +108,9 @@ inline ContactForce contact_force(const ContactParams& p, double delta, double v
   c.fn = normal_force<Dashpot>(p, delta, vn);
   if constexpr (Friction) {
     const double trial = xi_old + vt * dt;
-    const double cap = p.mu * (c.fn > 0.0 ? c.fn : 0.0);
-    if (p.kt * std::fabs(trial) > cap) {
-      c.xi = std::copysign(cap / p.kt, trial);
+    const double xi_max = p.mu_over_kt() * (c.fn > 0.0 ? c.fn : 0.0);
+    if (std::fabs(trial) > xi_max) {
+      c.xi = std::copysign(xi_max, trial);
       c.slide_energy = 0.5 * p.kt * (xi_old + c.xi) * (trial - c.xi);
       c.sliding = true;
     } else {

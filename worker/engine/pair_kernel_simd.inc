@@ -13,7 +13,7 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
   constexpr int W = V::W;
   const D L = V::set1(a.box.L), half = V::set1(a.box.half), mhalf = V::set1(-a.box.half);
   const D off = V::set1(a.box.offset), gdot = V::set1(a.gdot);
-  const D kn = V::set1(a.p.kn), gn = V::set1(a.p.gamma_n), mu = V::set1(a.p.mu), kt = V::set1(a.p.kt);
+  const D kn = V::set1(a.p.kn), gn = V::set1(a.p.gamma_n), mu_kt = V::set1(a.p.mu_over_kt());
   const D mkt = V::set1(-a.p.kt), hkt = V::set1(0.5 * a.p.kt), hdt = V::set1(a.hist_dt);
   const D one = V::set1(1.0), zero = V::zero();
   alignas(64) double e[W];
@@ -77,9 +77,9 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
       const D vt = V::sub(V::sub(V::mul(vy, nx), V::mul(vx, ny)), V::add(V::mul(Ri, wi), V::mul(Rj, wj)));
       const D xi_old = V::load(a.xi + k);
       const D trial = V::add(xi_old, V::mul(vt, hdt));
-      const D cap = V::mul(mu, V::max(fn, zero));  // max(fn, 0) == (fn > 0 ? fn : 0), NaN included
-      const M sl = V::gt(V::mul(kt, V::abs(trial)), cap);
-      const D xin = V::blend(sl, trial, V::copysign(V::div(cap, kt), trial));
+      const D xi_max = V::mul(mu_kt, V::max(fn, zero));  // max(fn, 0) == (fn > 0 ? fn : 0), NaN included
+      const M sl = V::gt(V::abs(trial), xi_max);
+      const D xin = V::blend(sl, trial, V::copysign(xi_max, trial));
       ft = V::mul(mkt, xin);
       const M slide_m = V::mand(touch, sl);
       const M open_m = V::mandnot(touch, V::neq(xi_old, zero));
