@@ -17,6 +17,10 @@
 // draws the figure from accuracy.dat.
 //
 //   bench_accuracy --points 0.80:1e-3 --n 1000 --seeds 2 --out-dir OUT
+//
+// More seeds for an earlier table: --earlier-runs OLD/accuracy_runs.tsv
+// --first-seed (its seeds + 1) pools its ref and dt runs with the new ones
+// (the fits and tables are over all of them; the new runs table holds both).
 
 #include <CLI/CLI.hpp>
 
@@ -66,6 +70,46 @@ std::vector<Point> parse_points(const std::string& s) {
     pts.push_back({std::stod(item.substr(0, colon)), std::stod(item.substr(colon + 1))});
   }
   return pts;
+}
+
+// The runs of an earlier accuracy_runs.tsv (the table this program writes),
+// to pool with new seeds of the same points and knob values: the earlier
+// seeds are not rerun (pass --first-seed past them).
+std::vector<std::pair<Point, RunRecord>> read_runs(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("--earlier-runs: cannot read '" + path + "'");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::pair<Point, RunRecord>> out;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<std::string> f;
+    std::stringstream ls(line);
+    for (std::string c; std::getline(ls, c, '\t');) f.push_back(c);
+    const std::size_t want = 12 + 3 * kObservables.size();
+    if (f.size() != want)
+      throw std::invalid_argument("--earlier-runs: " + path + ": a line with " + std::to_string(f.size()) +
+                                  " fields, expected " + std::to_string(want));
+    Point pt{std::stod(f[0]), std::stod(f[1])};
+    RunRecord rr;
+    rr.knob = f[2];
+    rr.value = std::stod(f[3]);
+    rr.seed = std::stoi(f[4]);
+    rr.n = std::stoi(f[5]);
+    rr.dt = std::stod(f[6]);
+    rr.r.status = rheo::status_from_string(f[7]);
+    rr.r.strain = std::stod(f[8]);
+    rr.r.steady_state_strain = std::stod(f[9]);
+    rr.r.steps = std::stoll(f[10]);
+    rr.r.wall_s = std::stod(f[11]);
+    for (std::size_t o = 0; o < kObservables.size(); ++o) {
+      const double mean = std::stod(f[12 + 3 * o]);
+      if (std::isnan(mean)) continue;
+      rr.r.observables[kObservables[o]] = {mean, std::stod(f[13 + 3 * o]), std::stod(f[14 + 3 * o])};
+    }
+    out.emplace_back(pt, std::move(rr));
+  }
+  return out;
 }
 
 struct Aggregate {
@@ -136,6 +180,10 @@ int main(int argc, char** argv) {
   app.add_option("--first-seed", first_seed, "the first of the seeds (more seeds for an earlier table: its count + 1)")
       ->check(CLI::Range(1, 1000000));
   app.add_option("--transient", transient, "run.strain_transient_min of every run");
+  std::string earlier_path;
+  app.add_option("--earlier-runs", earlier_path,
+                 "an earlier accuracy_runs.tsv whose runs of the same points, knobs and values are pooled with the "
+                 "new seeds (and copied into the new table)");
   app.add_option("--out-dir", out_dir, "where the tables go");
   CLI11_PARSE(app, argc, argv);
 
@@ -144,6 +192,19 @@ int main(int argc, char** argv) {
   const double tc = rheo::dt_rule::contact_time(rheo::ModelParams{});
   std::cout << "binary contact time t_c = " << tc << "\n";
 
+  std::vector<std::pair<Point, RunRecord>> earlier;
+  try {
+    if (!earlier_path.empty()) earlier = read_runs(earlier_path);
+  } catch (const std::exception& e) {
+    std::cerr << "bench_accuracy: " << e.what() << "\n";
+    return 2;
+  }
+  for (const auto& [p, rr] : earlier)
+    if (rr.seed >= first_seed && rr.seed < first_seed + seeds) {
+      std::cerr << "bench_accuracy: --earlier-runs holds seed " << rr.seed << ", one of the new seeds " << first_seed
+                << " - " << first_seed + seeds - 1 << "; --first-seed must be past the earlier seeds\n";
+      return 2;
+    }
   std::ofstream runs_out(out_dir + "/accuracy_runs.tsv");
   runs_out << "phi\trate\tknob\tvalue\tseed\tn\tdt\tstatus\tstrain\tsteady_strain\tsteps\twall_s";
   for (const auto& o : kObservables) runs_out << "\t" << o << "\t" << o << "_err\t" << o << "_neff";
@@ -154,6 +215,21 @@ int main(int argc, char** argv) {
   std::ofstream md(out_dir + "/accuracy.md");
   md << "| phi | rate | knob | value | runs | wall s | strain | sigma | bias sigma | rms err sigma | p | bias p | z | bias z | mu_m | bias mu_m | closure |\n"
      << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+
+  auto write_row = [&](const Point& pt, const RunRecord& rr) {
+    runs_out << pt.phi << "\t" << pt.rate << "\t" << rr.knob << "\t" << rr.value << "\t" << rr.seed << "\t" << rr.n
+             << "\t" << rr.dt << "\t" << rheo::to_string(rr.r.status) << "\t" << rr.r.strain << "\t"
+             << rr.r.steady_state_strain << "\t" << rr.r.steps << "\t" << rr.r.wall_s;
+    for (const auto& o : kObservables) {
+      auto it = rr.r.observables.find(o);
+      if (it == rr.r.observables.end())
+        runs_out << "\tnan\tnan\tnan";
+      else
+        runs_out << "\t" << std::setprecision(10) << it->second.mean << "\t" << it->second.stderr_ << "\t"
+                 << it->second.n_eff << std::setprecision(6);
+    }
+    runs_out << "\n" << std::flush;
+  };
 
   auto run_one = [&](const Point& pt, const std::string& knob, double value, int seed, int n, double dt,
                      double strain_max, double rel_error) {
@@ -168,18 +244,7 @@ int main(int argc, char** argv) {
     job.run.rel_error = rel_error;
     job.observables = {"flow", "contacts", "dissipation"};
     RunRecord rr{knob, value, seed, n, dt, rheo::run_job(job)};
-    runs_out << pt.phi << "\t" << pt.rate << "\t" << knob << "\t" << value << "\t" << seed << "\t" << n << "\t"
-             << dt << "\t" << rheo::to_string(rr.r.status) << "\t" << rr.r.strain << "\t"
-             << rr.r.steady_state_strain << "\t" << rr.r.steps << "\t" << rr.r.wall_s;
-    for (const auto& o : kObservables) {
-      auto it = rr.r.observables.find(o);
-      if (it == rr.r.observables.end())
-        runs_out << "\tnan\tnan\tnan";
-      else
-        runs_out << "\t" << std::setprecision(10) << it->second.mean << "\t" << it->second.stderr_ << "\t"
-                 << it->second.n_eff << std::setprecision(6);
-    }
-    runs_out << "\n" << std::flush;
+    write_row(pt, rr);
     std::cerr << "phi " << pt.phi << " rate " << pt.rate << " " << knob << "=" << value << " seed " << seed << ": "
               << rheo::to_string(rr.r.status) << " strain " << rr.r.strain << " wall " << rr.r.wall_s << " s";
     if (rr.r.observables.count("sigma"))
@@ -187,10 +252,21 @@ int main(int argc, char** argv) {
     std::cerr << "\n";
     return rr;
   };
+  // The earlier runs of a point, knob and value, in the order they were read.
+  auto earlier_of = [&](const Point& pt, const std::string& knob, double value) {
+    std::vector<RunRecord> out;
+    for (const auto& [p, rr] : earlier)
+      if (std::fabs(p.phi - pt.phi) < 1e-9 && std::fabs(p.rate / pt.rate - 1) < 1e-6 && rr.knob == knob &&
+          std::fabs(rr.value / value - 1) < 1e-6) {
+        write_row(p, rr);
+        out.push_back(rr);
+      }
+    return out;
+  };
 
   for (const Point& pt : points) {
     // The reference: dt_ref, long runs, several seeds, pooled.
-    std::vector<RunRecord> ref_runs;
+    std::vector<RunRecord> ref_runs = earlier_of(pt, "ref", ref_dt);
     for (int s = first_seed; s < first_seed + seeds; ++s) ref_runs.push_back(run_one(pt, "ref", ref_dt, s, n0, ref_dt, ref_strain, 1e-9));
     const Aggregate ref = aggregate(ref_runs, {});
     std::map<std::string, double> ref_mean = ref.mean;
@@ -240,7 +316,7 @@ int main(int argc, char** argv) {
     // leading term dt^2).
     double sxx = 0, sxy = 0, lxx = 0, lxy = 0;  // dt^2 fit; linear fit (if the error were first order)
     for (double dt : dts) {
-      std::vector<RunRecord> runs;
+      std::vector<RunRecord> runs = earlier_of(pt, "dt", dt);
       for (int s = first_seed; s < first_seed + seeds; ++s) runs.push_back(run_one(pt, "dt", dt, s, n0, dt, knob_strain, 1e-9));
       bool all_ok = true;
       for (const auto& rr : runs)
