@@ -123,7 +123,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   REQUIRE(pairs % 8 != 0);
   GuardedArray gfx(page), gfy(page), gft(page), gxi(page), gsliding(page);
   auto at_end = [&](const GuardedArray& g) { return g.data() + (n - pairs); };
-  auto run = [&](PairKernel kernel) {
+  auto run = [&](PairKernel kernel, const PartnerWindows* windows) {
     double* fx = at_end(gfx);
     double* fy = at_end(gfy);
     double* ft = at_end(gft);
@@ -155,6 +155,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     a.p = ContactParams{};
     a.p.mu = 0.1;  // small, so that some contacts slide
     a.hist_dt = 0.05;
+    a.windows = windows;
     out.slide = kernel(a, 0, pairs);
     out.fx.assign(fx, fx + pairs);
     out.fy.assign(fy, fy + pairs);
@@ -163,7 +164,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     out.sliding.assign(sliding, sliding + pairs);
     return out;
   };
-  const Output ref = run(pair_kernel(SimdPath::baseline, true, true));
+  const Output ref = run(pair_kernel(SimdPath::baseline, true, true), nullptr);
   int touching = 0, sliding = 0;
   for (int k = 0; k < pairs; ++k) {
     touching += ref.fx[k] != 0.0 || ref.fy[k] != 0.0;
@@ -173,13 +174,60 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   CHECK(touching >= pairs / 4);
   CHECK(sliding >= 1);
   for (SimdPath path : supported_simd_paths()) {
-    INFO("path " << to_string(path));
-    const Output got = run(pair_kernel(path, true, true));
-    CHECK(std::memcmp(got.fx.data(), ref.fx.data(), pairs * sizeof(double)) == 0);
-    CHECK(std::memcmp(got.fy.data(), ref.fy.data(), pairs * sizeof(double)) == 0);
-    CHECK(std::memcmp(got.ft.data(), ref.ft.data(), pairs * sizeof(double)) == 0);
-    CHECK(std::memcmp(got.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
-    CHECK(got.sliding == ref.sliding);
-    CHECK(std::memcmp(&got.slide, &ref.slide, sizeof(double)) == 0);
+    // Windows found per vector, and found once for the list beforehand (as
+    // ContactPass does per list build): the same loads, so the same bits.
+    const int width = pair_kernel_width(path);
+    std::vector<PartnerWindows> found(pairs / std::max(width, 1) + 1);
+    if (width > 1) find_partner_windows(partner.data(), 0, pairs, n, width, found.data());
+    for (const PartnerWindows* windows : {static_cast<const PartnerWindows*>(nullptr), static_cast<const PartnerWindows*>(found.data())}) {
+      INFO("path " << to_string(path) << (windows ? ", windows found beforehand" : ", windows per vector"));
+      const Output got = run(pair_kernel(path, true, true), windows);
+      CHECK(std::memcmp(got.fx.data(), ref.fx.data(), pairs * sizeof(double)) == 0);
+      CHECK(std::memcmp(got.fy.data(), ref.fy.data(), pairs * sizeof(double)) == 0);
+      CHECK(std::memcmp(got.ft.data(), ref.ft.data(), pairs * sizeof(double)) == 0);
+      CHECK(std::memcmp(got.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
+      CHECK(got.sliding == ref.sliding);
+      CHECK(std::memcmp(&got.slide, &ref.slide, sizeof(double)) == 0);
+    }
   }
+}
+
+TEST_CASE("partner windows: two windows of W, found per vector of W pairs", "[engine][forces][simd]") {
+  const int n = 100;
+  // W = 8: partners {1, 3, 90, 97, 2, 93, 7, 91}: from 1 (lanes 0 - 7) and
+  // up to 97 (from 90: lanes 8 - 15).
+  // Then partners 0 - 6 and 6: the second window would start at -1.
+  // Then three clusters. Then the last window that fits, 92 - 99.
+  const std::vector<std::int32_t> partner = {1, 3, 90, 97, 2, 93, 7, 91,  0, 1, 2, 3, 4, 5, 6, 6,
+                                             30, 31, 60, 61, 99, 98, 32, 62, 99, 98, 97, 96, 95, 94, 93, 92, 5};
+  std::vector<PartnerWindows> w(5);
+  find_partner_windows(partner.data(), 0, static_cast<int>(partner.size()), n, 8, w.data());
+  CHECK(w[0].lo == 1);
+  CHECK(w[0].hi == 97);
+  const std::vector<int> lanes0(w[0].lane, w[0].lane + 8);
+  CHECK(lanes0 == std::vector<int>{0, 2, 8, 15, 1, 11, 6, 9});
+  CHECK(w[1].lo < 0);
+  CHECK(w[2].lo < 0);
+  CHECK(w[3].lo == 92);
+  CHECK(w[3].lane[0] == 7);  // 99 - 92, in the first window (both windows are the same)
+  // A range from pair 3: its full vectors start at pairs 3 and 11 (entries
+  // 3 / 8 = 0 and 11 / 8 = 1). Pairs 3 - 10, {97, 2, 93, 7, 91, 0, 1, 2}: from
+  // 0 and up to 97; pairs 11 - 18, {3, 4, 5, 6, 6, 30, 31, 60}: 30 and 31
+  // lie in neither window.
+  std::vector<PartnerWindows> v(5);
+  find_partner_windows(partner.data(), 3, 20, n, 8, v.data());
+  CHECK(v[0].lo == 0);
+  CHECK(v[0].hi == 97);
+  CHECK(v[1].lo < 0);
+  // W = 4 (AVX2): {5, 50, 7, 48} from 5 and up to 50 (from 47); {5, 9, 6, 7}
+  // from 5 (lanes 0 - 3) and up to 9 (from 6: 9 is its lane 3, so 4 + 3);
+  // {1, 3, 90, 97}: 90 is neither in 1 - 4 nor in 94 - 97.
+  const std::vector<std::int32_t> four = {5, 50, 7, 48, 5, 9, 6, 7, 1, 3, 90, 97};
+  std::vector<PartnerWindows> u(4);
+  find_partner_windows(four.data(), 0, 12, n, 4, u.data());
+  CHECK(u[0].lo == 5);
+  CHECK(u[0].hi == 50);
+  CHECK(std::vector<int>(u[0].lane, u[0].lane + 4) == std::vector<int>{0, 7, 2, 5});
+  CHECK(std::vector<int>(u[1].lane, u[1].lane + 4) == std::vector<int>{0, 7, 1, 2});
+  CHECK(u[2].lo < 0);
 }

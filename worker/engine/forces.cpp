@@ -14,7 +14,18 @@ void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, doubl
     if (v->capacity() < room) v->reserve(room);
     v->resize(pairs);
   }
-  chunk_slide_.resize(static_cast<std::size_t>(force_chunks(s.size())));
+  const std::size_t chunks = static_cast<std::size_t>(force_chunks(s.size()));
+  chunk_slide_.resize(chunks);
+  // The partner windows of the vector kernels, found per chunk when the list
+  // has changed since (pair_chunk).
+  const int width = pair_kernel_width(path);
+  if (width != width_) chunk_windows_.assign(chunks, 0);
+  width_ = width;
+  if (width_ > 1) {
+    if (windows_.capacity() < room / width_ + 1) windows_.reserve(room / width_ + 1);
+    windows_.resize(pairs / width_ + 1);
+    chunk_windows_.resize(chunks, 0);
+  }
   PairKernelArgs& a = args_;
   a.n = s.size();
   a.x = s.x.data();
@@ -30,6 +41,7 @@ void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, doubl
   a.fx = fx_.data();
   a.fy = fy_.data();
   a.ft = ft_.data();
+  a.windows = width_ > 1 ? windows_.data() : nullptr;
   a.box = LeesEdwardsBox(s.L, s.offset());
   a.gdot = s.rate;
   a.p = p;
@@ -39,7 +51,12 @@ void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, doubl
 void ContactPass::pair_chunk(const NeighborList& nl, int c) {
   const int n = static_cast<int>(nl.start.size()) - 1;
   const int i0 = c * kForceChunk, i1 = std::min(n, i0 + kForceChunk);
-  chunk_slide_[c] = kernel_(args_, nl.start[i0], nl.start[i1]);
+  const int k0 = nl.start[i0], k1 = nl.start[i1];
+  if (width_ > 1 && chunk_windows_[c] != nl.layout_version()) {
+    find_partner_windows(nl.partner.data(), k0, k1, n, width_, windows_.data());
+    chunk_windows_[c] = nl.layout_version();
+  }
+  chunk_slide_[c] = kernel_(args_, k0, k1);
 }
 
 namespace {

@@ -43,7 +43,8 @@ class ContactPass {
   int chunks() const { return static_cast<int>(chunk_slide_.size()); }
   // Heap bytes of the buffers.
   std::size_t bytes() const {
-    return (fx_.capacity() + fy_.capacity() + ft_.capacity() + chunk_slide_.capacity()) * sizeof(double);
+    return (fx_.capacity() + fy_.capacity() + ft_.capacity() + chunk_slide_.capacity()) * sizeof(double) +
+           windows_.capacity() * sizeof(PartnerWindows) + chunk_windows_.capacity() * sizeof(std::uint64_t);
   }
 
  private:
@@ -51,6 +52,9 @@ class ContactPass {
   PairKernelArgs args_{};
   bool friction_ = false;
   std::vector<double> fx_, fy_, ft_, chunk_slide_;
+  int width_ = 0;                              // pairs per vector of the kernel (1: scalar)
+  std::vector<PartnerWindows> windows_;        // by k / width_
+  std::vector<std::uint64_t> chunk_windows_;   // the list layout each chunk's windows were found for
 };
 
 // Both passes on one thread with the default path, adding the contact forces

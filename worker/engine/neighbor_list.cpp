@@ -1,6 +1,7 @@
 #include "worker/engine/neighbor_list.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "worker/engine/thread_team.h"
@@ -240,6 +241,8 @@ void NeighborList::index_pairs(ThreadTeam* team) {
   rev_pair.resize(pairs);
   scratch_i_.assign(rev_start.begin(), rev_start.end() - 1);  // fill cursors; k ascending
   for (std::size_t k = 0; k < pairs; ++k) rev_pair[scratch_i_[partner[k]]++] = static_cast<std::int32_t>(k);
+  static std::atomic<std::uint64_t> versions{0};
+  layout_version_ = ++versions;
 }
 
 std::vector<PairHistory> NeighborList::histories(const State& s) const {

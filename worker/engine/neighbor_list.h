@@ -71,6 +71,10 @@ class NeighborList {
   std::vector<std::int32_t> owner;
   std::vector<std::int32_t> rev_start, rev_pair;
   void index_pairs(ThreadTeam* team = nullptr);
+  // Changes whenever index_pairs() runs (every build, every checkpoint read),
+  // unique across lists of the process: what was derived from the pair
+  // layout (the pair kernel's partner windows) is current while it holds.
+  std::uint64_t layout_version() const { return layout_version_; }
   // Heap bytes of the build's scratch arrays (cells, history buckets).
   std::size_t scratch_bytes() const {
     std::size_t b = 0;
@@ -99,6 +103,7 @@ class NeighborList {
   double r_max_ = kRadiusLarge;
   double strain_at_build_ = 0.0;
   std::int64_t builds_ = 0;
+  std::uint64_t layout_version_ = 0;
 
   // Scratch, kept to avoid allocation once warmed up.
   int nc_ = 0;

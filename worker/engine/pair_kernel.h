@@ -16,10 +16,16 @@
 #include <cstdint>
 
 #include "worker/engine/contact_law.h"
+#include "worker/engine/partner_windows.h"
 #include "worker/engine/simd_path.h"
 #include "worker/geometry/lees_edwards.h"
 
 namespace rheo::engine {
+
+// The windows of the full vectors of W pairs from k0 (those the kernel's
+// vector loop takes): entry k / W for the vector that starts at pair k (k0,
+// k0 + W, ...; distinct for ranges that do not overlap).
+void find_partner_windows(const std::int32_t* partner, int k0, int k1, int n, int W, PartnerWindows* out);
 
 struct PairKernelArgs {
   // Per particle (n of them).
@@ -39,6 +45,7 @@ struct PairKernelArgs {
   double* fx;              // pair force on the owner, x
   double* fy;              // pair force on the owner, y
   double* ft;              // tangential force component along t (friction only)
+  const PartnerWindows* windows = nullptr;  // by k / W (vector kernels; nullptr: found per vector)
   LeesEdwardsBox box;
   double gdot = 0.0;
   ContactParams p;
@@ -52,6 +59,8 @@ using PairKernel = double (*)(const PairKernelArgs&, int k0, int k1);
 // The kernel of a path for the model's fast path (friction on/off x dashpot
 // on/off).
 PairKernel pair_kernel(SimdPath path, bool friction, bool dashpot);
+// Pairs per vector of that kernel (1: the scalar kernel, which needs no windows).
+int pair_kernel_width(SimdPath path);
 
 // The portable kernel (plain and baseline paths); declared for the vector
 // kernels' remainders.

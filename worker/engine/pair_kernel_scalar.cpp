@@ -1,6 +1,7 @@
 // The portable contact-pair kernel (pair_kernel.h): the plain path off
 // x86-64 and the baseline path on it, and the remainder loop of the vector
 // kernels.
+#include <algorithm>
 #include <cmath>
 
 #include "worker/engine/pair_kernel.h"
@@ -72,6 +73,38 @@ template double pair_kernel_scalar<true, true>(const PairKernelArgs&, int, int);
 template double pair_kernel_scalar<true, false>(const PairKernelArgs&, int, int);
 template double pair_kernel_scalar<false, true>(const PairKernelArgs&, int, int);
 template double pair_kernel_scalar<false, false>(const PairKernelArgs&, int, int);
+
+void find_partner_windows(const std::int32_t* partner, int k0, int k1, int n, int W, PartnerWindows* out) {
+  for (int k = k0; k + W <= k1; k += W) {
+    PartnerWindows w;
+    std::int32_t lo = partner[k], hi = partner[k];
+    for (int l = 1; l < W; ++l) {
+      lo = std::min(lo, partner[k + l]);
+      hi = std::max(hi, partner[k + l]);
+    }
+    bool ok = hi - (W - 1) >= 0 && lo + W <= n;
+    for (int l = 0; l < W && ok; ++l) {
+      const std::int32_t d1 = partner[k + l] - lo, d2 = partner[k + l] - (hi - (W - 1));
+      if (d1 < W)
+        w.lane[l] = static_cast<std::uint8_t>(d1);
+      else if (d2 >= 0)  // d2 <= W - 1: hi is the largest
+        w.lane[l] = static_cast<std::uint8_t>(W + d2);
+      else
+        ok = false;
+    }
+    if (ok) {
+      w.lo = lo;
+      w.hi = hi;
+    }
+    out[k / W] = w;
+  }
+}
+
+int pair_kernel_width(SimdPath path) {
+  if (path == SimdPath::avx512 && pair_kernel_avx512(false, false) != nullptr) return 8;
+  if (path == SimdPath::avx2 && pair_kernel_avx2(false, false) != nullptr) return 4;
+  return 1;
+}
 
 PairKernel pair_kernel(SimdPath path, bool friction, bool dashpot) {
   PairKernel k = nullptr;

@@ -34,7 +34,8 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
     // the next) mostly lie in two windows of W particles: then two
     // contiguous loads and a permutation of them (AVX-512: one two-source
     // permutation; AVX2: one per window and a blend).
-    const typename V::Windows win = V::partner_windows(pj, a.n);
+    const typename V::Windows win =
+        a.windows != nullptr ? V::windows_from(a.windows[k / W]) : V::partner_windows(pj, a.n);
     auto par = [&](const double* base) { return win.ok ? V::windows_permute(base, win) : V::gather(base, pj); };
     D dx = V::sub(own(a.x), par(a.x));
     D dy = V::sub(own(a.y), par(a.y));

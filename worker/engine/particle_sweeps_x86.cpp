@@ -6,6 +6,7 @@
 // simd_traits_avx512.inc), inside anonymous namespaces; nothing from a
 // shared header is instantiated inside the target regions.
 #include "worker/engine/particle_sweeps.h"
+#include "worker/engine/partner_windows.h"
 
 #if defined(__x86_64__)
 #pragma GCC diagnostic push

@@ -61,6 +61,20 @@ struct V {
     w.second = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_xor_si128(in1, _mm_set1_epi32(-1))));
     return w;
   }
+  static Windows windows_from(const PartnerWindows& h) {
+    Windows w;
+    w.ok = h.lo >= 0;
+    w.lo = h.lo;
+    w.hi3 = h.hi - 3;
+    std::int32_t l4;
+    __builtin_memcpy(&l4, h.lane, 4);
+    const __m128i l = _mm_cvtepu8_epi32(_mm_cvtsi32_si128(l4));
+    const __m128i in2 = _mm_cmpgt_epi32(l, _mm_set1_epi32(3));
+    w.i1 = halves(l);
+    w.i2 = halves(_mm_sub_epi32(l, _mm_set1_epi32(4)));
+    w.second = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(in2));
+    return w;
+  }
   static D windows_permute(const double* base, const Windows& w) {
     return _mm256_blendv_pd(span_permute(base + w.lo, w.i1), span_permute(base + w.hi3, w.i2), w.second);
   }

@@ -47,6 +47,14 @@ struct V {
     w.ok = static_cast<__mmask8>(in1 | in2) == 0xFF && w.hi7 >= 0 && w.lo + 8 <= n;
     return w;
   }
+  static Windows windows_from(const PartnerWindows& h) {
+    Windows w;
+    w.ok = h.lo >= 0;
+    w.lo = h.lo;
+    w.hi7 = h.hi - 7;
+    w.idx = _mm512_cvtepu8_epi64(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(h.lane)));
+    return w;
+  }
   static D windows_permute(const double* base, const Windows& w) {
     return _mm512_permutex2var_pd(_mm512_loadu_pd(base + w.lo), w.idx, _mm512_loadu_pd(base + w.hi7));
   }
