@@ -123,7 +123,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   REQUIRE(pairs % 8 != 0);
   GuardedArray gfx(page), gfy(page), gft(page), gxi(page), gsliding(page);
   auto at_end = [&](const GuardedArray& g) { return g.data() + (n - pairs); };
-  auto run = [&](PairKernel kernel, const PartnerWindows* windows) {
+  auto run = [&](PairKernel kernel, const PartnerWindows* windows, bool flags = true) {
     double* fx = at_end(gfx);
     double* fy = at_end(gfy);
     double* ft = at_end(gft);
@@ -146,7 +146,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     a.owner = owner.data();
     a.partner = partner.data();
     a.xi = xi;
-    a.sliding = sliding;
+    a.sliding = flags ? sliding : nullptr;
     a.fx = fx;
     a.fy = fy;
     a.ft = ft;
@@ -189,6 +189,14 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
       CHECK(got.sliding == ref.sliding);
       CHECK(std::memcmp(&got.slide, &ref.slide, sizeof(double)) == 0);
     }
+    // Without the sliding flags: the same forces, histories and energy, and
+    // the flags' array untouched (filled with 2 before each run).
+    INFO("path " << to_string(path) << ", no sliding flags");
+    const Output bare = run(pair_kernel(path, true, true), found.data(), false);
+    CHECK(std::memcmp(bare.fx.data(), ref.fx.data(), pairs * sizeof(double)) == 0);
+    CHECK(std::memcmp(bare.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
+    CHECK(std::memcmp(&bare.slide, &ref.slide, sizeof(double)) == 0);
+    CHECK(bare.sliding == std::vector<std::uint8_t>(pairs, 2));
   }
 }
 

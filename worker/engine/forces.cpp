@@ -4,7 +4,8 @@
 
 namespace rheo::engine {
 
-void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, double hist_dt, SimdPath path) {
+void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, double hist_dt, SimdPath path,
+                       bool sliding_flags) {
   friction_ = p.friction();
   kernel_ = pair_kernel(path, friction_, p.dashpot());
   const std::size_t pairs = nl.partner.size();
@@ -37,7 +38,7 @@ void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, doubl
   a.owner = nl.owner.data();
   a.partner = nl.partner.data();
   a.xi = nl.xi.data();
-  a.sliding = nl.sliding.data();
+  a.sliding = sliding_flags ? nl.sliding.data() : nullptr;
   a.fx = fx_.data();
   a.fy = fy_.data();
   a.ft = ft_.data();

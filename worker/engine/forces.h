@@ -31,8 +31,10 @@ inline int force_chunks(int n) { return (n + kForceChunk - 1) / kForceChunk; }
 class ContactPass {
  public:
   // Binds the kernel of `path` to the current state and list (after any
-  // rebuild) and sizes the buffers; allocation-free once warmed up.
-  void bind(State& s, NeighborList& nl, const ContactParams& p, double hist_dt, SimdPath path);
+  // rebuild) and sizes the buffers; allocation-free once warmed up. Without
+  // `sliding_flags` the evaluation leaves nl.sliding alone (pair_kernel.h).
+  void bind(State& s, NeighborList& nl, const ContactParams& p, double hist_dt, SimdPath path,
+            bool sliding_flags = true);
   // Pass 1 for one chunk of particles.
   void pair_chunk(const NeighborList& nl, int c);
   // Pass 2 for particles [i0, i1): their total contact force and (with

@@ -91,7 +91,9 @@ void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w,
     double max_d2 = 0.0;
     for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
     if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d), &team);
-    w.pass.bind(s, nl, d.contact, d.dt, ex.simd);
+    // The sliding flags are read only between run segments (measure(),
+    // checkpoints): the last step's evaluation writes them for every pair.
+    w.pass.bind(s, nl, d.contact, d.dt, ex.simd, /*sliding_flags=*/k + 1 == steps);
     team.parallel_for(nc, [&](int c0, int c1) {
       for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
     }, &w.pair_split);

@@ -62,7 +62,8 @@ struct StepScratch {
 void compute_forces(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex);
 
 // `steps` steps, adding the sliding energy each dissipates to `slide` in
-// step order (the same sum as step by step).
+// step order (the same sum as step by step). The sliding flags (nl.sliding)
+// are those of the last step's evaluation, written by that step alone.
 void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w, const Execution& ex,
                   std::int64_t steps, double& slide);
 

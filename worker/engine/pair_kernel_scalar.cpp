@@ -41,7 +41,7 @@ double pair_kernel_scalar(const PairKernelArgs& a, int k0, int k1) {
           slide += opening_energy(a.p, xi[k]);
           xi[k] = 0.0;
         }
-        sliding[k] = 0;
+        if (sliding != nullptr) sliding[k] = 0;
       }
       continue;
     }
@@ -62,7 +62,7 @@ double pair_kernel_scalar(const PairKernelArgs& a, int k0, int k1) {
     if constexpr (Friction) {
       pft[k] = c.ft;
       xi[k] = c.xi;
-      sliding[k] = c.sliding;
+      if (sliding != nullptr) sliding[k] = c.sliding;
       slide += c.slide_energy;
     }
   }

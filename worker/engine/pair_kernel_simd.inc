@@ -87,7 +87,8 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
       V::store(a.xi + k, V::blend(touch, V::blend(open_m, xi_old, zero), xin));
       V::store(a.ft + k, V::zero_unless(touch, ft));
       const unsigned sb = V::bits(slide_m);
-      for (int l = 0; l < W; ++l) a.sliding[k + l] = static_cast<std::uint8_t>((sb >> l) & 1u);
+      if (a.sliding != nullptr)
+        for (int l = 0; l < W; ++l) a.sliding[k + l] = static_cast<std::uint8_t>((sb >> l) & 1u);
       const unsigned events = sb | V::bits(open_m);
       if (events != 0) {
         // Energies in pair order, as the scalar loop adds them.
