@@ -39,20 +39,26 @@ struct BiasBound {
   double rate;  // measured at this rate; used for jobs at this rate and up to the next one measured
   double B;     // (|a| + 2 sigma_a) t_c^2, a from bias / sigma = a dt^2
 };
-// Highest rate first. 1e-3: a = -0.032 +- 0.061; 1e-4: -0.158 +- 0.129;
-// 1e-5: 1.08 +- 0.46; 1e-6 (six seeds, each run too short for its own error
-// bar, so sigma_a from the scatter of the per-seed differences): -0.85 +-
-// 0.69, which resolves nothing but bounds less tightly than 1e-5 (t_c^2 =
-// 3.90). Rate 1e-2 (N 100) bounds a below 0.14, within the 1e-3 entry.
-inline constexpr BiasBound kBiasBounds[] = {{1e-3, 0.598}, {1e-4, 1.624}, {1e-5, 7.82}, {1e-6, 8.65}};
+// Highest rate first. 1e-3: a = -0.032 +- 0.061 (8 seeds); 1e-4: 0.013 +-
+// 0.065 (32 seeds); 1e-5: 1.08 +- 0.46; 1e-6 (six seeds, each run too short
+// for its own error bar, so sigma_a from the scatter of the per-seed
+// differences): -0.85 +- 0.69, which resolves nothing but bounds less
+// tightly than 1e-5 (t_c^2 = 3.90). Rate 1e-2 (N 100) bounds a below 0.14,
+// within the 1e-3 entry.
+inline constexpr BiasBound kBiasBounds[] = {{1e-3, 0.598}, {1e-4, 0.556}, {1e-5, 7.82}, {1e-6, 8.65}};
 
-// The bound for a job's rate: that of the highest measured rate not above it
-// (a job between two measured rates gets the larger, lower-rate bound), and
-// the lowest rate's below it.
+// The bound for a job's rate: the largest of those measured at the highest
+// measured rate not above it and at every higher rate (the bias does not
+// shrink as the rate falls: the 1e-4 runs bound it more tightly than the
+// 1e-3 runs did, which says nothing smaller is true at 1e-4), and the lowest
+// rate's below it. A job between two measured rates gets the lower rate's.
 inline double bias_coefficient(double rate) {
-  for (const BiasBound& b : kBiasBounds)
-    if (rate >= b.rate) return b.B;
-  return kBiasBounds[std::size(kBiasBounds) - 1].B;
+  double B = 0.0;
+  for (const BiasBound& b : kBiasBounds) {
+    B = std::max(B, b.B);
+    if (rate >= b.rate) return B;
+  }
+  return B;
 }
 
 // The systematic error allowed, as a fraction of the statistical one: a bias

@@ -45,8 +45,9 @@ TEST_CASE("dt auto is the largest dt whose bias bound stays below a quarter of t
         Approx(0.005).epsilon(1e-9));
   // The law measured at rate 1e-5 (2.006 dt^2 at its 2-sigma bound,
   // docs/accuracy.md) puts the 2 % choice there at the fixed default dt
-  // 0.05: sqrt(0.005 / 2.006) = 0.0499; at rate 1e-4 (0.416 dt^2) at
-  // sqrt(0.005 / 0.416) = 0.110, at 1e-3 and above (0.153 dt^2) at 0.181.
+  // 0.05: sqrt(0.005 / 2.006) = 0.0499; at 1e-3 and above (0.153 dt^2) at
+  // 0.181, and at 1e-4 too: its 32 seeds bound the bias by 0.143 dt^2, less
+  // than 1e-3's, and a lower rate never gets a smaller bound.
   CHECK(job.numerics.dt == Approx(0.0499).epsilon(0.01));
   const auto at_rate = [](double rate, double rel_error) {
     JobSpec j;
@@ -55,8 +56,13 @@ TEST_CASE("dt auto is the largest dt whose bias bound stays below a quarter of t
     j.run.rel_error = rel_error;
     return dt_rule::auto_dt(j);
   };
-  CHECK(at_rate(1e-4, 0.02) == Approx(0.110).epsilon(0.01));
   CHECK(at_rate(1e-3, 0.02) == Approx(0.181).epsilon(0.01));
+  CHECK(at_rate(1e-4, 0.02) == at_rate(1e-3, 0.02));
+  // The bound never falls with the rate, so dt never grows as it falls.
+  for (double r = 1e-7; r < 1e-1; r *= 1.2) {
+    INFO("rate " << r);
+    CHECK(dt_rule::bias_coefficient(r) >= dt_rule::bias_coefficient(1.2 * r));
+  }
   CHECK(at_rate(1e-2, 0.02) == at_rate(1e-3, 0.02));
   // Between two measured rates a job gets the lower rate's (larger) bound;
   // below the lowest, the lowest's; rate 0 too.
