@@ -62,7 +62,9 @@ TEST_CASE("the same job run twice gives identical bits", "[engine][determinism]"
 TEST_CASE("run(k) gives the bits of k single steps", "[engine][determinism]") {
   // run() shares a sweep between consecutive steps (integrator.h, verlet_steps);
   // 1537 steps cross energy-audit points (every 100 steps), list rebuilds and
-  // sorts, and end off an audit point.
+  // sorts, and end off an audit point. The blobs hold the sliding flags too:
+  // step() writes them every step, run(k) on the last step of each segment
+  // only, so this also pins which step's flags a segment leaves.
   const JobSpec job = sheared_job();
   Simulation a = Simulation::prepare(job);
   Simulation b = Simulation::prepare(job);

@@ -178,7 +178,14 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     // ContactPass does per list build): the same loads, so the same bits.
     const int width = pair_kernel_width(path);
     std::vector<PartnerWindows> found(pairs / std::max(width, 1) + 1);
-    if (width > 1) find_partner_windows(partner.data(), 0, pairs, n, width, found.data());
+    if (width > 1) {
+      find_partner_windows(partner.data(), 0, pairs, n, width, found.data());
+      // Some of the vectors above load their partners in place, some gather.
+      int in_place = 0;
+      for (int v = 0; v < pairs / width; ++v) in_place += found[v].lo >= 0;
+      CHECK(in_place >= 3);
+      CHECK(in_place < pairs / width);
+    }
     for (const PartnerWindows* windows : {static_cast<const PartnerWindows*>(nullptr), static_cast<const PartnerWindows*>(found.data())}) {
       INFO("path " << to_string(path) << (windows ? ", windows found beforehand" : ", windows per vector"));
       const Output got = run(pair_kernel(path, true, true), windows);

@@ -80,6 +80,8 @@ std::vector<std::pair<Point, RunRecord>> read_runs(const std::string& path) {
   if (!in) throw std::invalid_argument("--earlier-runs: cannot read '" + path + "'");
   std::string line;
   std::getline(in, line);
+  if (line.rfind("phi\trate\tknob\tvalue\tseed\tn\tdt\tstatus", 0) != 0)
+    throw std::invalid_argument("--earlier-runs: " + path + " does not start with this program's runs header");
   std::vector<std::pair<Point, RunRecord>> out;
   while (std::getline(in, line)) {
     if (line.empty()) continue;
@@ -102,6 +104,7 @@ std::vector<std::pair<Point, RunRecord>> read_runs(const std::string& path) {
     rr.r.steady_state_strain = std::stod(f[9]);
     rr.r.steps = std::stoll(f[10]);
     rr.r.wall_s = std::stod(f[11]);
+    rr.r.reason = "(an earlier run)";
     for (std::size_t o = 0; o < kObservables.size(); ++o) {
       const double mean = std::stod(f[12 + 3 * o]);
       if (std::isnan(mean)) continue;
@@ -182,8 +185,8 @@ int main(int argc, char** argv) {
   app.add_option("--transient", transient, "run.strain_transient_min of every run");
   std::string earlier_path;
   app.add_option("--earlier-runs", earlier_path,
-                 "an earlier accuracy_runs.tsv whose runs of the same points, knobs and values are pooled with the "
-                 "new seeds (and copied into the new table)");
+                 "an earlier accuracy_runs.tsv: its ref and dt runs of the same points, values and --n are pooled "
+                 "with the new seeds, and copied into the new runs table");
   app.add_option("--out-dir", out_dir, "where the tables go");
   CLI11_PARSE(app, argc, argv);
 
@@ -252,12 +255,15 @@ int main(int argc, char** argv) {
     std::cerr << "\n";
     return rr;
   };
-  // The earlier runs of a point, knob and value, in the order they were read.
-  auto earlier_of = [&](const Point& pt, const std::string& knob, double value) {
+  // The earlier runs of a point, knob and value at the same N and strain
+  // budget, in the order they were read (a run that ended on its budget ran
+  // to it; others are kept as they ended).
+  auto earlier_of = [&](const Point& pt, const std::string& knob, double value, double strain_max) {
     std::vector<RunRecord> out;
     for (const auto& [p, rr] : earlier)
       if (std::fabs(p.phi - pt.phi) < 1e-9 && std::fabs(p.rate / pt.rate - 1) < 1e-6 && rr.knob == knob &&
-          std::fabs(rr.value / value - 1) < 1e-6) {
+          std::fabs(rr.value / value - 1) < 1e-6 && rr.n == n0 &&
+          (rr.r.status != rheo::Status::budget_exhausted || std::fabs(rr.r.strain / strain_max - 1) < 1e-6)) {
         write_row(p, rr);
         out.push_back(rr);
       }
@@ -266,7 +272,7 @@ int main(int argc, char** argv) {
 
   for (const Point& pt : points) {
     // The reference: dt_ref, long runs, several seeds, pooled.
-    std::vector<RunRecord> ref_runs = earlier_of(pt, "ref", ref_dt);
+    std::vector<RunRecord> ref_runs = earlier_of(pt, "ref", ref_dt, ref_strain);
     for (int s = first_seed; s < first_seed + seeds; ++s) ref_runs.push_back(run_one(pt, "ref", ref_dt, s, n0, ref_dt, ref_strain, 1e-9));
     const Aggregate ref = aggregate(ref_runs, {});
     std::map<std::string, double> ref_mean = ref.mean;
@@ -316,7 +322,7 @@ int main(int argc, char** argv) {
     // leading term dt^2).
     double sxx = 0, sxy = 0, lxx = 0, lxy = 0;  // dt^2 fit; linear fit (if the error were first order)
     for (double dt : dts) {
-      std::vector<RunRecord> runs = earlier_of(pt, "dt", dt);
+      std::vector<RunRecord> runs = earlier_of(pt, "dt", dt, knob_strain);
       for (int s = first_seed; s < first_seed + seeds; ++s) runs.push_back(run_one(pt, "dt", dt, s, n0, dt, knob_strain, 1e-9));
       bool all_ok = true;
       for (const auto& rr : runs)

@@ -92,7 +92,8 @@ void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w,
     for (double m : w.chunk_max) max_d2 = std::max(max_d2, m);
     if (nl.needs_rebuild(max_d2, s.strain)) nl.build(s, sort_due(nl, d), &team);
     // The sliding flags are read only between run segments (measure(),
-    // checkpoints): the last step's evaluation writes them for every pair.
+    // configuration(), checkpoints): the last step's evaluation writes them
+    // for every pair.
     w.pass.bind(s, nl, d.contact, d.dt, ex.simd, /*sliding_flags=*/k + 1 == steps);
     team.parallel_for(nc, [&](int c0, int c1) {
       for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);

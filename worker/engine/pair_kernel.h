@@ -41,9 +41,10 @@ struct PairKernelArgs {
   const std::int32_t* owner;
   const std::int32_t* partner;
   double* xi;              // history, read and updated (friction only)
-  // Sliding flags, written (friction only) unless nullptr: only measure()
-  // and checkpoints read them, so the integrator asks for them on the last
-  // step of each run segment alone (a step without them is 5 % faster).
+  // Sliding flags, written (friction only) unless nullptr: only measure(),
+  // configuration() and checkpoints read them, between run segments, so the
+  // integrator asks for them on the last step of each segment alone (a step
+  // without them is about 4 % faster).
   std::uint8_t* sliding;
   double* fx;              // pair force on the owner, x
   double* fy;              // pair force on the owner, y

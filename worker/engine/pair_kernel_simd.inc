@@ -13,7 +13,7 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
   constexpr int W = V::W;
   const D L = V::set1(a.box.L), half = V::set1(a.box.half), mhalf = V::set1(-a.box.half);
   const D off = V::set1(a.box.offset), gdot = V::set1(a.gdot);
-  const D kn = V::set1(a.p.kn), gn = V::set1(a.p.gamma_n), mu_kt = V::set1(a.p.mu_over_kt());
+  const D kn = V::set1(a.p.kn), gn = V::set1(a.p.gamma_n), mu_kt = V::set1(Friction ? a.p.mu_over_kt() : 0.0);
   const D mkt = V::set1(-a.p.kt), hkt = V::set1(0.5 * a.p.kt), hdt = V::set1(a.hist_dt);
   const D one = V::set1(1.0), zero = V::zero();
   alignas(64) double e[W];

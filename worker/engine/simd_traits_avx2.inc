@@ -4,7 +4,7 @@
 // pair kernel's gathers and in-place loads. Included inside a GCC target
 // region for AVX2 and an anonymous namespace (nothing compiled for AVX2
 // can be merged with baseline code); no includes: the includer provides
-// <immintrin.h> and <cstdint>.
+// <immintrin.h>, <cstdint> and worker/engine/partner_windows.h.
 
 struct V {
   using D = __m256d;

@@ -3,7 +3,8 @@
 // particle_sweeps_simd.inc): loads, stores, arithmetic, comparisons to lane
 // masks, masked blends, and the pair kernel's gathers and in-place loads.
 // Included inside a GCC target region for AVX-512F and an anonymous
-// namespace; no includes: the includer provides <immintrin.h> and <cstdint>.
+// namespace; no includes: the includer provides <immintrin.h>, <cstdint> and
+// worker/engine/partner_windows.h.
 
 struct V {
   using D = __m512d;
