@@ -72,6 +72,10 @@ std::vector<Point> parse_points(const std::string& s) {
   return pts;
 }
 
+// The first columns of accuracy_runs.tsv (then mean, error and n_eff of
+// each observable), as written and as read back by --earlier-runs.
+const char* const kRunsColumns = "phi\trate\tknob\tvalue\tseed\tn\tdt\tstatus\tstrain\tsteady_strain\tsteps\twall_s";
+
 // The runs of an earlier accuracy_runs.tsv (the table this program writes),
 // to pool with new seeds of the same points and knob values: the earlier
 // seeds are not rerun (pass --first-seed past them).
@@ -80,7 +84,7 @@ std::vector<std::pair<Point, RunRecord>> read_runs(const std::string& path) {
   if (!in) throw std::invalid_argument("--earlier-runs: cannot read '" + path + "'");
   std::string line;
   std::getline(in, line);
-  if (line.rfind("phi\trate\tknob\tvalue\tseed\tn\tdt\tstatus", 0) != 0)
+  if (line.rfind(kRunsColumns, 0) != 0)
     throw std::invalid_argument("--earlier-runs: " + path + " does not start with this program's runs header");
   std::vector<std::pair<Point, RunRecord>> out;
   while (std::getline(in, line)) {
@@ -209,7 +213,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   std::ofstream runs_out(out_dir + "/accuracy_runs.tsv");
-  runs_out << "phi\trate\tknob\tvalue\tseed\tn\tdt\tstatus\tstrain\tsteady_strain\tsteps\twall_s";
+  runs_out << kRunsColumns;
   for (const auto& o : kObservables) runs_out << "\t" << o << "\t" << o << "_err\t" << o << "_neff";
   runs_out << "\n";
   std::ofstream dat(out_dir + "/accuracy.dat");

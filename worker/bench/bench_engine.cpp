@@ -21,6 +21,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/job_spec.h"
+#include "worker/engine/pair_kernel.h"
 #include "worker/engine/simulation.h"
 #include "worker/engine/simulation_impl.h"
 #include "worker/engine/skin_rule.h"
@@ -56,10 +57,7 @@ VectorWindows vector_windows(const NeighborList& nl, int W) {
   for (std::size_t k = 0; k + W <= nl.partner.size(); k += W) {
     ++vectors;
     if (nl.owner[k + W - 1] - nl.owner[k] < W && nl.owner[k] + W <= n) ++owners;
-    const auto [lo, hi] = std::minmax_element(nl.partner.begin() + k, nl.partner.begin() + k + W);
-    bool in = *hi - W + 1 >= 0 && *lo + W <= n;
-    for (std::size_t l = k; l < k + W; ++l) in = in && (nl.partner[l] - *lo < W || nl.partner[l] > *hi - W);
-    if (in) ++partners;
+    if (partner_windows_of(nl.partner.data() + k, W, n).lo >= 0) ++partners;
   }
   if (vectors == 0) return {};
   return {static_cast<double>(owners) / vectors, static_cast<double>(partners) / vectors};

@@ -22,6 +22,9 @@
 
 namespace rheo::engine {
 
+// The windows of the W partners p[0 .. W) (W <= 8) among n particles.
+PartnerWindows partner_windows_of(const std::int32_t* p, int W, int n);
+
 // The windows of the full vectors of W pairs from k0 (those the kernel's
 // vector loop takes): entry k / W for the vector that starts at pair k (k0,
 // k0 + W, ...; distinct for ranges that do not overlap).

@@ -74,30 +74,30 @@ template double pair_kernel_scalar<true, false>(const PairKernelArgs&, int, int)
 template double pair_kernel_scalar<false, true>(const PairKernelArgs&, int, int);
 template double pair_kernel_scalar<false, false>(const PairKernelArgs&, int, int);
 
-void find_partner_windows(const std::int32_t* partner, int k0, int k1, int n, int W, PartnerWindows* out) {
-  for (int k = k0; k + W <= k1; k += W) {
-    PartnerWindows w;
-    std::int32_t lo = partner[k], hi = partner[k];
-    for (int l = 1; l < W; ++l) {
-      lo = std::min(lo, partner[k + l]);
-      hi = std::max(hi, partner[k + l]);
-    }
-    bool ok = hi - (W - 1) >= 0 && lo + W <= n;
-    for (int l = 0; l < W && ok; ++l) {
-      const std::int32_t d1 = partner[k + l] - lo, d2 = partner[k + l] - (hi - (W - 1));
-      if (d1 < W)
-        w.lane[l] = static_cast<std::uint8_t>(d1);
-      else if (d2 >= 0)  // d2 <= W - 1: hi is the largest
-        w.lane[l] = static_cast<std::uint8_t>(W + d2);
-      else
-        ok = false;
-    }
-    if (ok) {
-      w.lo = lo;
-      w.hi = hi;
-    }
-    out[k / W] = w;
+PartnerWindows partner_windows_of(const std::int32_t* p, int W, int n) {
+  PartnerWindows w;
+  std::int32_t lo = p[0], hi = p[0];
+  for (int l = 1; l < W; ++l) {
+    lo = std::min(lo, p[l]);
+    hi = std::max(hi, p[l]);
   }
+  if (hi - (W - 1) < 0 || lo + W > n) return w;
+  for (int l = 0; l < W; ++l) {
+    const std::int32_t d1 = p[l] - lo, d2 = p[l] - (hi - (W - 1));
+    if (d1 < W)
+      w.lane[l] = static_cast<std::uint8_t>(d1);
+    else if (d2 >= 0)  // d2 <= W - 1: hi is the largest
+      w.lane[l] = static_cast<std::uint8_t>(W + d2);
+    else
+      return PartnerWindows{};
+  }
+  w.lo = lo;
+  w.hi = hi;
+  return w;
+}
+
+void find_partner_windows(const std::int32_t* partner, int k0, int k1, int n, int W, PartnerWindows* out) {
+  for (int k = k0; k + W <= k1; k += W) out[k / W] = partner_windows_of(partner + k, W, n);
 }
 
 int pair_kernel_width(SimdPath path) {

@@ -35,7 +35,7 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
     // contiguous loads and a permutation of them (AVX-512: one two-source
     // permutation; AVX2: one per window and a blend).
     const typename V::Windows win =
-        a.windows != nullptr ? V::windows_from(a.windows[k / W]) : V::partner_windows(pj, a.n);
+        V::windows_from(a.windows != nullptr ? a.windows[k / W] : partner_windows_of(pj, W, a.n));
     auto par = [&](const double* base) { return win.ok ? V::windows_permute(base, win) : V::gather(base, pj); };
     D dx = V::sub(own(a.x), par(a.x));
     D dy = V::sub(own(a.y), par(a.y));

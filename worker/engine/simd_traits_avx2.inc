@@ -42,25 +42,6 @@ struct V {
     const __m256i t = _mm256_slli_epi64(_mm256_cvtepi32_epi64(d), 1);
     return _mm256_or_si256(t, _mm256_slli_epi64(_mm256_add_epi64(t, _mm256_set1_epi64x(1)), 32));
   }
-  static Windows partner_windows(const std::int32_t* idx, int n) {
-    Windows w;
-    const __m128i j = _mm_loadu_si128(reinterpret_cast<const __m128i*>(idx));
-    __m128i mn = _mm_min_epi32(j, _mm_shuffle_epi32(j, _MM_SHUFFLE(1, 0, 3, 2)));
-    mn = _mm_min_epi32(mn, _mm_shuffle_epi32(mn, _MM_SHUFFLE(2, 3, 0, 1)));
-    __m128i mx = _mm_max_epi32(j, _mm_shuffle_epi32(j, _MM_SHUFFLE(1, 0, 3, 2)));
-    mx = _mm_max_epi32(mx, _mm_shuffle_epi32(mx, _MM_SHUFFLE(2, 3, 0, 1)));
-    w.lo = _mm_cvtsi128_si32(mn);
-    w.hi3 = _mm_cvtsi128_si32(mx) - 3;
-    const __m128i d1 = _mm_sub_epi32(j, _mm_set1_epi32(w.lo));   // >= 0: lo is the least
-    const __m128i d2 = _mm_sub_epi32(j, _mm_set1_epi32(w.hi3));  // <= 3: hi is the largest
-    const __m128i in1 = _mm_cmplt_epi32(d1, _mm_set1_epi32(4));
-    const __m128i in2 = _mm_cmpgt_epi32(d2, _mm_set1_epi32(-1));
-    w.ok = _mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(in1, in2))) == 0xF && w.hi3 >= 0 && w.lo + 4 <= n;
-    w.i1 = halves(d1);
-    w.i2 = halves(d2);
-    w.second = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_xor_si128(in1, _mm_set1_epi32(-1))));
-    return w;
-  }
   static Windows windows_from(const PartnerWindows& h) {
     Windows w;
     w.ok = h.lo >= 0;

@@ -35,19 +35,6 @@ struct V {
     std::int32_t lo = 0, hi7 = 0;
     __m512i idx;
   };
-  static Windows partner_windows(const std::int32_t* idx, int n) {
-    Windows w;
-    const __m512i j = _mm512_cvtepi32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)));
-    w.lo = static_cast<std::int32_t>(_mm512_reduce_min_epi64(j));
-    w.hi7 = static_cast<std::int32_t>(_mm512_reduce_max_epi64(j)) - 7;
-    const __m512i d1 = _mm512_sub_epi64(j, _mm512_set1_epi64(w.lo));
-    const __m512i d2 = _mm512_sub_epi64(j, _mm512_set1_epi64(w.hi7));
-    const __m512i eight = _mm512_set1_epi64(8);
-    const __mmask8 in1 = _mm512_cmplt_epu64_mask(d1, eight), in2 = _mm512_cmplt_epu64_mask(d2, eight);
-    w.idx = _mm512_mask_blend_epi64(in1, _mm512_add_epi64(d2, eight), d1);
-    w.ok = static_cast<__mmask8>(in1 | in2) == 0xFF && w.hi7 >= 0 && w.lo + 8 <= n;
-    return w;
-  }
   static Windows windows_from(const PartnerWindows& h) {
     Windows w;
     w.ok = h.lo >= 0;
