@@ -48,7 +48,7 @@ class GuardedArray {
 };
 
 struct Output {
-  std::vector<double> fx, fy, ft, xi;
+  std::vector<double> f, xi;  // f: the pair-force records (F_x, F_y, F_t, 0)
   std::vector<std::uint8_t> sliding;
   double slide = 0.0;
 };
@@ -121,16 +121,14 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   // The per-pair arrays end where their page ends, so a vector that ran
   // past the range would crash.
   REQUIRE(pairs % 8 != 0);
-  GuardedArray gfx(page), gfy(page), gft(page), gxi(page), gsliding(page);
-  auto at_end = [&](const GuardedArray& g) { return g.data() + (n - pairs); };
+  const int records = kPairForceStride * pairs;
+  REQUIRE(records <= n);
+  GuardedArray gf(page), gxi(page), gsliding(page);
+  auto at_end = [&](const GuardedArray& g, int count) { return g.data() + (n - count); };
   auto run = [&](PairKernel kernel, const PartnerWindows* windows, bool flags = true) {
-    double* fx = at_end(gfx);
-    double* fy = at_end(gfy);
-    double* ft = at_end(gft);
-    double* xi = at_end(gxi);
-    std::fill(fx, fx + pairs, 0.0);
-    std::fill(fy, fy + pairs, 0.0);
-    std::fill(ft, ft + pairs, 0.0);
+    double* f = at_end(gf, records);
+    double* xi = at_end(gxi, pairs);
+    std::fill(f, f + records, -1.0);  // every record lane must be written
     std::copy(xi0.begin(), xi0.end(), xi);
     std::uint8_t* sliding = reinterpret_cast<std::uint8_t*>(gsliding.data()) + (page - pairs);
     std::fill(sliding, sliding + pairs, std::uint8_t{2});
@@ -147,9 +145,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     a.partner = partner.data();
     a.xi = xi;
     a.sliding = flags ? sliding : nullptr;
-    a.fx = fx;
-    a.fy = fy;
-    a.ft = ft;
+    a.f = f;
     a.box = LeesEdwardsBox(L, 0.7);
     a.gdot = 1e-3;
     a.p = ContactParams{};
@@ -157,9 +153,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     a.hist_dt = 0.05;
     a.windows = windows;
     out.slide = kernel(a, 0, pairs);
-    out.fx.assign(fx, fx + pairs);
-    out.fy.assign(fy, fy + pairs);
-    out.ft.assign(ft, ft + pairs);
+    out.f.assign(f, f + records);
     out.xi.assign(xi, xi + pairs);
     out.sliding.assign(sliding, sliding + pairs);
     return out;
@@ -167,8 +161,12 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   const Output ref = run(pair_kernel(SimdPath::baseline, true, true), nullptr);
   int touching = 0, sliding = 0;
   for (int k = 0; k < pairs; ++k) {
-    touching += ref.fx[k] != 0.0 || ref.fy[k] != 0.0;
+    const double* rec = &ref.f[kPairForceStride * k];
+    const bool touches = rec[0] != 0.0 || rec[1] != 0.0;
+    touching += touches;
     sliding += ref.sliding[k] == 1;
+    CHECK(rec[3] == 0.0);
+    if (!touches) CHECK(rec[2] == 0.0);
   }
   INFO("touching " << touching << " of " << pairs << ", sliding " << sliding);
   CHECK(touching >= pairs / 4);
@@ -189,9 +187,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     for (const PartnerWindows* windows : {static_cast<const PartnerWindows*>(nullptr), static_cast<const PartnerWindows*>(found.data())}) {
       INFO("path " << to_string(path) << (windows ? ", windows found beforehand" : ", windows per vector"));
       const Output got = run(pair_kernel(path, true, true), windows);
-      CHECK(std::memcmp(got.fx.data(), ref.fx.data(), pairs * sizeof(double)) == 0);
-      CHECK(std::memcmp(got.fy.data(), ref.fy.data(), pairs * sizeof(double)) == 0);
-      CHECK(std::memcmp(got.ft.data(), ref.ft.data(), pairs * sizeof(double)) == 0);
+      CHECK(std::memcmp(got.f.data(), ref.f.data(), records * sizeof(double)) == 0);
       CHECK(std::memcmp(got.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
       CHECK(got.sliding == ref.sliding);
       CHECK(std::memcmp(&got.slide, &ref.slide, sizeof(double)) == 0);
@@ -200,7 +196,7 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     // the flags' array untouched (filled with 2 before each run).
     INFO("path " << to_string(path) << ", no sliding flags");
     const Output bare = run(pair_kernel(path, true, true), found.data(), false);
-    CHECK(std::memcmp(bare.fx.data(), ref.fx.data(), pairs * sizeof(double)) == 0);
+    CHECK(std::memcmp(bare.f.data(), ref.f.data(), records * sizeof(double)) == 0);
     CHECK(std::memcmp(bare.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
     CHECK(std::memcmp(&bare.slide, &ref.slide, sizeof(double)) == 0);
     CHECK(bare.sliding == std::vector<std::uint8_t>(pairs, 2));

@@ -16,6 +16,7 @@
 #include "worker/engine/contact_law.h"
 #include "worker/engine/neighbor_list.h"
 #include "worker/engine/pair_kernel.h"
+#include "worker/engine/particle_sweeps.h"
 #include "worker/engine/simd_path.h"
 #include "worker/engine/state.h"
 
@@ -38,22 +39,24 @@ class ContactPass {
   // Pass 1 for one chunk of particles.
   void pair_chunk(const NeighborList& nl, int c);
   // Pass 2 for particles [i0, i1): their total contact force and (with
-  // friction) torque, assigned to s.fx, s.fy, s.torque.
-  void gather(State& s, const NeighborList& nl, int i0, int i1) const;
+  // friction) torque, assigned to the bound state's fx, fy, torque.
+  void gather(int i0, int i1) const { gather_(gather_args_, i0, i1); }
   // The dissipated energy of the evaluation, chunk partials in chunk order.
   double slide_energy() const;
   int chunks() const { return static_cast<int>(chunk_slide_.size()); }
   // Heap bytes of the buffers.
   std::size_t bytes() const {
-    return (fx_.capacity() + fy_.capacity() + ft_.capacity() + chunk_slide_.capacity()) * sizeof(double) +
+    return (f_.capacity() + chunk_slide_.capacity()) * sizeof(double) +
            windows_.capacity() * sizeof(PartnerWindows) + chunk_windows_.capacity() * sizeof(std::uint64_t);
   }
 
  private:
   PairKernel kernel_ = nullptr;
   PairKernelArgs args_{};
-  bool friction_ = false;
-  std::vector<double> fx_, fy_, ft_, chunk_slide_;
+  Gather gather_ = nullptr;
+  GatherArgs gather_args_{};
+  std::vector<double> f_;  // the pair-force records, kPairForceStride per pair
+  std::vector<double> chunk_slide_;
   int width_ = 0;                              // pairs per vector of the kernel (1: scalar)
   std::vector<PartnerWindows> windows_;        // by k / width_
   std::vector<std::uint64_t> chunk_windows_;   // the list layout each chunk's windows were found for

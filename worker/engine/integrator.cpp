@@ -27,7 +27,7 @@ void compute_forces(State& s, NeighborList& nl, const Dynamics& d, StepScratch& 
   team.parallel_for(nc, [&](int c0, int c1) {
     for (int c = c0; c < c1; ++c) w.pass.pair_chunk(nl, c);
   });
-  team.parallel_for(nc, [&](int c0, int c1) { w.pass.gather(s, nl, c0 * kForceChunk, chunk_end(c1 - 1, n)); });
+  team.parallel_for(nc, [&](int c0, int c1) { w.pass.gather(c0 * kForceChunk, chunk_end(c1 - 1, n)); });
   for (int i = 0; i < n; ++i) {
     s.fx[i] += -d.zeta * s.ux[i] - s.mass[i] * s.rate * s.uy[i];
     s.fy[i] += -d.zeta * s.uy[i];
@@ -67,7 +67,7 @@ void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w,
   };
   auto close = [&](int c0, int c1) {
     const int i0 = c0 * kForceChunk, i1 = chunk_end(c1 - 1, n);
-    w.pass.gather(s, nl, i0, i1);
+    w.pass.gather(i0, i1);
     close_kick(ca, i0, i1);
   };
   for (std::int64_t k = 0; k < steps; ++k) {

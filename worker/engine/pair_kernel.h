@@ -30,6 +30,9 @@ PartnerWindows partner_windows_of(const std::int32_t* p, int W, int n);
 // k0 + W, ...; distinct for ranges that do not overlap).
 void find_partner_windows(const std::int32_t* partner, int k0, int k1, int n, int W, PartnerWindows* out);
 
+// Doubles per pair in PairKernelArgs::f.
+constexpr int kPairForceStride = 4;
+
 struct PairKernelArgs {
   // Per particle (n of them).
   int n = 0;
@@ -49,9 +52,11 @@ struct PairKernelArgs {
   // integrator asks for them on the last step of each segment alone (a step
   // without them is about 4 % faster).
   std::uint8_t* sliding;
-  double* fx;              // pair force on the owner, x
-  double* fy;              // pair force on the owner, y
-  double* ft;              // tangential force component along t (friction only)
+  // The pair force on the owner, kPairForceStride doubles per pair:
+  // (F_x, F_y, F_t, 0), F_t the tangential component along t (0 without
+  // friction). One 32-byte record per pair, so that the gather reads each
+  // pair in one load (forces.cpp).
+  double* f;
   const PartnerWindows* windows = nullptr;  // by k / W (vector kernels; nullptr: found per vector)
   LeesEdwardsBox box;
   double gdot = 0.0;

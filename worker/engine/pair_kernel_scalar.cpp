@@ -22,9 +22,7 @@ double pair_kernel_scalar(const PairKernelArgs& a, int k0, int k1) {
   const std::int32_t* __restrict partner = a.partner;
   double* __restrict xi = a.xi;
   std::uint8_t* __restrict sliding = a.sliding;
-  double* __restrict pfx = a.fx;
-  double* __restrict pfy = a.fy;
-  double* __restrict pft = a.ft;
+  double* __restrict f = a.f;
   double slide = 0.0;
   for (int k = k0; k < k1; ++k) {
     const int i = owner[k], j = partner[k];
@@ -32,11 +30,13 @@ double pair_kernel_scalar(const PairKernelArgs& a, int k0, int k1) {
     minimum_image(box, dx, dy);
     const double sum_r = R[i] + R[j];
     const double r2 = dx * dx + dy * dy;
+    double* __restrict fk = f + kPairForceStride * k;
     if (r2 >= sum_r * sum_r) {
-      pfx[k] = 0.0;
-      pfy[k] = 0.0;
+      fk[0] = 0.0;
+      fk[1] = 0.0;
+      fk[2] = 0.0;
+      fk[3] = 0.0;
       if constexpr (Friction) {
-        pft[k] = 0.0;
         if (xi[k] != 0.0) {  // the contact opened: its spring energy is dissipated
           slide += opening_energy(a.p, xi[k]);
           xi[k] = 0.0;
@@ -58,9 +58,10 @@ double pair_kernel_scalar(const PairKernelArgs& a, int k0, int k1) {
     }
     const ContactForce c =
         contact_force<Friction, Dashpot>(a.p, sum_r - r, vn, vt, Friction ? xi[k] : 0.0, a.hist_dt);
-    pair_force(c.fn, c.ft, nx, ny, pfx[k], pfy[k]);  // on the owner; opposite on the partner
+    pair_force(c.fn, c.ft, nx, ny, fk[0], fk[1]);  // on the owner; opposite on the partner
+    fk[2] = Friction ? c.ft : 0.0;
+    fk[3] = 0.0;
     if constexpr (Friction) {
-      pft[k] = c.ft;
       xi[k] = c.xi;
       if (sliding != nullptr) sliding[k] = c.sliding;
       slide += c.slide_energy;

@@ -56,9 +56,9 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
     const D sum_r = V::add(Ri, Rj);
     const D r2 = V::add(V::mul(dx, dx), V::mul(dy, dy));
     const M touch = V::nge(r2, V::mul(sum_r, sum_r));  // !(r2 >= sum_r^2), as the scalar branch
+    double* fk = a.f + kPairForceStride * k;
     if (V::bits(touch) == 0 && !Friction) {
-      V::store(a.fx + k, zero);
-      V::store(a.fy + k, zero);
+      for (int l = 0; l < kPairForceStride * W; l += W) V::store(fk + l, zero);
       continue;
     }
     const D r = V::sqrt(r2);
@@ -85,7 +85,6 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
       const M slide_m = V::mand(touch, sl);
       const M open_m = V::mandnot(touch, V::neq(xi_old, zero));
       V::store(a.xi + k, V::blend(touch, V::blend(open_m, xi_old, zero), xin));
-      V::store(a.ft + k, V::zero_unless(touch, ft));
       const unsigned sb = V::bits(slide_m);
       if (a.sliding != nullptr)
         for (int l = 0; l < W; ++l) a.sliding[k + l] = static_cast<std::uint8_t>((sb >> l) & 1u);
@@ -99,8 +98,8 @@ double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
           if ((events >> l) & 1u) slide += e[l];
       }
     }
-    V::store(a.fx + k, V::zero_unless(touch, V::sub(V::mul(fn, nx), V::mul(ft, ny))));
-    V::store(a.fy + k, V::zero_unless(touch, V::add(V::mul(fn, ny), V::mul(ft, nx))));
+    V::store_pair_forces(fk, V::zero_unless(touch, V::sub(V::mul(fn, nx), V::mul(ft, ny))),
+                         V::zero_unless(touch, V::add(V::mul(fn, ny), V::mul(ft, nx))), V::zero_unless(touch, ft));
   }
   // The remainder one pair at a time, so each energy joins the running sum
   // in pair order (a sum over the remainder added at once would round apart).

@@ -1,6 +1,10 @@
 #include "worker/engine/particle_sweeps.h"
 
 #include <algorithm>
+#include <cstdint>
+#include <cstring>
+
+#include "worker/engine/contact_law.h"
 
 namespace rheo::engine {
 
@@ -64,6 +68,49 @@ CloseKick close_kick_for(SimdPath path, bool spin) {
   if (path == SimdPath::avx2)
     if (CloseKick k = close_kick_avx2(spin)) return k;
   return spin ? close_kick_scalar<true> : close_kick_scalar<false>;
+}
+
+// F_x and F_y of a record as one 2-double vector (SSE2 on any x86-64), F_t
+// apart: the vector version of pair_gather.inc compiled for SSE2 (each
+// 4-double operation as two) measured 4 - 13 % slower in total at
+// N = 2500. The same operations per lane as pair_gather.inc, so the same
+// bits.
+template <bool Friction>
+void gather_pair_forces_portable(const GatherArgs& a, int i0, int i1) {
+  typedef double v2 __attribute__((vector_size(16)));
+  const std::int32_t* __restrict start = a.start;
+  const std::int32_t* __restrict rs = a.rev_start;
+  const std::int32_t* __restrict rp = a.rev_pair;
+  const double* __restrict f = a.f;
+  for (int i = i0; i < i1; ++i) {
+    const double R = a.R[i];
+    v2 g = {0.0, 0.0}, o = {0.0, 0.0};
+    double gt = 0.0, ot = 0.0;
+    for (int q = rs[i]; q < rs[i + 1]; ++q) {
+      const double* r = f + 4 * rp[q];
+      v2 xy;
+      std::memcpy(&xy, r, sizeof xy);
+      g = g - xy;
+      if constexpr (Friction) gt += contact_torque(R, r[2]);
+    }
+    for (int k = start[i]; k < start[i + 1]; ++k) {
+      const double* r = f + 4 * k;
+      v2 xy;
+      std::memcpy(&xy, r, sizeof xy);
+      o = o + xy;
+      if constexpr (Friction) ot += contact_torque(R, r[2]);
+    }
+    const v2 t = g + o;
+    a.fx[i] = t[0];
+    a.fy[i] = t[1];
+    if constexpr (Friction) a.tq[i] = gt + ot;
+  }
+}
+
+Gather gather_for(SimdPath path, bool friction) {
+  if (path == SimdPath::avx512 || path == SimdPath::avx2)
+    if (Gather g = gather_avx2(friction)) return g;  // 4 doubles per record: AVX-512 adds nothing
+  return friction ? gather_pair_forces_portable<true> : gather_pair_forces_portable<false>;
 }
 
 KickDrift kick_drift_for(SimdPath path, bool spin) {

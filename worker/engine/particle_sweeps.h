@@ -10,6 +10,8 @@
 // particle (the wrap as selects with the same comparisons), so all give the
 // same bits; the path follows the pair kernel's (Execution::simd).
 
+#include <cstdint>
+
 #include "worker/engine/simd_path.h"
 #include "worker/geometry/lees_edwards.h"
 
@@ -69,5 +71,26 @@ template <bool Spin>
 void close_kick_scalar(const CloseKickArgs& a, int i0, int i1);
 CloseKick close_kick_avx2(bool spin);
 CloseKick close_kick_avx512(bool spin);
+
+// Pass 2 of the contact forces (forces.h) for particles [i0, i1): each
+// particle's total contact force and (Friction) torque from the pair-force
+// records (pair_kernel.h), assigned to fx, fy, tq: first the pairs that list
+// it as partner (ascending pair index) with the minus sign, then its own
+// pairs (ascending), summed apart and added at the end. The torque of every
+// pair is -R_i F_t. A portable version and an AVX2 one (pair_gather.inc,
+// also taken by the AVX-512 path); both give the same bits.
+struct GatherArgs {
+  const std::int32_t* start;      // the list's CSR offsets of own pairs
+  const std::int32_t* rev_start;  // CSR offsets of the pairs listing i as partner
+  const std::int32_t* rev_pair;   // those pairs
+  const double* R;
+  const double* f;  // the pair-force records
+  double* fx;
+  double* fy;
+  double* tq;
+};
+using Gather = void (*)(const GatherArgs&, int i0, int i1);
+Gather gather_for(SimdPath path, bool friction);
+Gather gather_avx2(bool friction);  // nullptr off x86-64
 
 }  // namespace rheo::engine

@@ -14,6 +14,7 @@
 #include <immintrin.h>
 
 #include <cstdint>
+#include <cstring>
 
 namespace rheo::engine {
 
@@ -23,9 +24,11 @@ namespace avx2_impl {
 namespace {
 #include "worker/engine/simd_traits_avx2.inc"
 #include "worker/engine/particle_sweeps_simd.inc"
+#include "worker/engine/pair_gather.inc"
 }  // namespace
 KickDrift kick_drift(bool spin) { return spin ? kick_drift_vec<V, true> : kick_drift_vec<V, false>; }
 CloseKick close_kick(bool spin) { return spin ? close_kick_vec<V, true> : close_kick_vec<V, false>; }
+Gather gather(bool friction) { return friction ? gather_pair_forces_vec<true> : gather_pair_forces_vec<false>; }
 }  // namespace avx2_impl
 #pragma GCC pop_options
 
@@ -43,6 +46,7 @@ CloseKick close_kick(bool spin) { return spin ? close_kick_vec<V, true> : close_
 
 KickDrift kick_drift_avx2(bool spin) { return avx2_impl::kick_drift(spin); }
 CloseKick close_kick_avx2(bool spin) { return avx2_impl::close_kick(spin); }
+Gather gather_avx2(bool friction) { return avx2_impl::gather(friction); }
 KickDrift kick_drift_avx512(bool spin) { return avx512_impl::kick_drift(spin); }
 CloseKick close_kick_avx512(bool spin) { return avx512_impl::close_kick(spin); }
 
@@ -54,6 +58,7 @@ CloseKick close_kick_avx512(bool spin) { return avx512_impl::close_kick(spin); }
 namespace rheo::engine {
 KickDrift kick_drift_avx2(bool) { return nullptr; }
 CloseKick close_kick_avx2(bool) { return nullptr; }
+Gather gather_avx2(bool) { return nullptr; }
 KickDrift kick_drift_avx512(bool) { return nullptr; }
 CloseKick close_kick_avx512(bool) { return nullptr; }
 }  // namespace rheo::engine

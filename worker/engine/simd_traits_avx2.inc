@@ -84,4 +84,14 @@ struct V {
   static D add_where(M m, D a, D b) { return _mm256_blendv_pd(a, _mm256_add_pd(a, b), m); }
   static D sub_where(M m, D a, D b) { return _mm256_blendv_pd(a, _mm256_sub_pd(a, b), m); }
   static unsigned bits(M m) { return static_cast<unsigned>(_mm256_movemask_pd(m)); }
+  // The pair-force records (F_x, F_y, F_t, 0) of the W lanes, to p[0 .. 4W):
+  // a 4 x 4 transpose with a zero row.
+  static void store_pair_forces(double* p, D fx, D fy, D ft) {
+    const D a = _mm256_unpacklo_pd(fx, fy), b = _mm256_unpackhi_pd(fx, fy);  // fx0 fy0 fx2 fy2, fx1 fy1 fx3 fy3
+    const D c = _mm256_unpacklo_pd(ft, zero()), d = _mm256_unpackhi_pd(ft, zero());
+    _mm256_storeu_pd(p, _mm256_permute2f128_pd(a, c, 0x20));
+    _mm256_storeu_pd(p + 4, _mm256_permute2f128_pd(b, d, 0x20));
+    _mm256_storeu_pd(p + 8, _mm256_permute2f128_pd(a, c, 0x31));
+    _mm256_storeu_pd(p + 12, _mm256_permute2f128_pd(b, d, 0x31));
+  }
 };

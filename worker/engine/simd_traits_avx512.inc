@@ -72,4 +72,16 @@ struct V {
   static D add_where(M m, D a, D b) { return _mm512_mask_add_pd(a, m, a, b); }
   static D sub_where(M m, D a, D b) { return _mm512_mask_sub_pd(a, m, a, b); }
   static unsigned bits(M m) { return static_cast<unsigned>(m); }
+  // The pair-force records (F_x, F_y, F_t, 0) of the W lanes, to p[0 .. 4W):
+  // fx and fy interleaved by two permutations, then ft put in and lane 3
+  // of each record zeroed by four.
+  static void store_pair_forces(double* p, D fx, D fy, D ft) {
+    const D lo = _mm512_permutex2var_pd(fx, _mm512_setr_epi64(0, 8, 1, 9, 2, 10, 3, 11), fy);
+    const D hi = _mm512_permutex2var_pd(fx, _mm512_setr_epi64(4, 12, 5, 13, 6, 14, 7, 15), fy);
+    const __mmask8 rec = 0x77;
+    _mm512_storeu_pd(p, _mm512_maskz_permutex2var_pd(rec, lo, _mm512_setr_epi64(0, 1, 8, 0, 2, 3, 9, 0), ft));
+    _mm512_storeu_pd(p + 8, _mm512_maskz_permutex2var_pd(rec, lo, _mm512_setr_epi64(4, 5, 10, 0, 6, 7, 11, 0), ft));
+    _mm512_storeu_pd(p + 16, _mm512_maskz_permutex2var_pd(rec, hi, _mm512_setr_epi64(0, 1, 12, 0, 2, 3, 13, 0), ft));
+    _mm512_storeu_pd(p + 24, _mm512_maskz_permutex2var_pd(rec, hi, _mm512_setr_epi64(4, 5, 14, 0, 6, 7, 15, 0), ft));
+  }
 };
