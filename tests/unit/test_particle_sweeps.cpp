@@ -147,3 +147,31 @@ TEST_CASE("the particle sweeps give the scalar sweeps' bits on every path, wrap 
     }
   }
 }
+
+TEST_CASE("the fused closing kick, kick and drift gives the bits of the two sweeps one after the other",
+          "[engine][simd]") {
+  const double L = 10.0;
+  const LeesEdwardsBox box(L, 3.7);
+  for (double gdot : {0.0, 1e-3}) {
+    for (bool spin : {true, false}) {
+      for (auto [i0, i1] : {std::pair{0, kN}, std::pair{3, 34}}) {
+        INFO("gdot " << gdot << ", spin " << spin << ", particles [" << i0 << ", " << i1 << ")");
+        Particles ref = make_particles(L);
+        close_kick_for(SimdPath::baseline, spin)(close_args(ref, gdot), i0, i1);
+        const double ref_max = kick_drift_for(SimdPath::baseline, spin)(kick_args(ref, box, gdot), i0, i1);
+        // The closing kick added drag to the stored force, and the kick
+        // after it used that force: some particle's force changed.
+        const Particles before = make_particles(L);
+        CHECK_FALSE(same_bits(ref.fx, before.fx));
+        for (SimdPath path : supported_simd_paths()) {
+          INFO("path " << to_string(path));
+          Particles got = make_particles(L);
+          const double got_max =
+              close_kick_drift_for(path, spin)(close_args(got, gdot), kick_args(got, box, gdot), i0, i1);
+          CHECK(std::memcmp(&got_max, &ref_max, sizeof(double)) == 0);
+          check_same(got, ref);
+        }
+      }
+    }
+  }
+}

@@ -45,6 +45,7 @@ void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w,
   ThreadTeam& team = w.team_for(ex.threads);
   const KickDrift kick_drift = kick_drift_for(ex.simd, spin);
   const CloseKick close_kick = close_kick_for(ex.simd, spin);
+  const CloseKickDrift close_kick_drift = close_kick_drift_for(ex.simd, spin);
   // A step's three sweeps over chunks: half kick and drift; the pair
   // kernel (after the list build, when due); the gather and the closing
   // kick. The force arrays are assigned by the gather, so they need no
@@ -53,7 +54,10 @@ void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w,
   // drifts the same chunks, which needs nothing of the other threads'
   // chunks, so a step waits for the team twice instead of three times. Each
   // particle sees the same operations in the same order as with three
-  // sweeps, so the bits are those of one thread. (Doing the closing kick
+  // sweeps, so the bits are those of one thread. Within that sweep the
+  // closing kick and the next kick and drift are one pass per chunk
+  // (close_kick_drift: 4 % faster at N = 2500 than two, 7 % at 10000),
+  // after the gather of the thread's whole block. (Doing the closing kick
   // inside the first sweep's per-chunk loop, or the gather right after each
   // chunk's pair kernel, measured 4-10 % slower on one thread:
   // docs/performance.md.)
@@ -84,8 +88,8 @@ void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w,
     } else {
       close_args();
       team.parallel_for(nc, [&](int c0, int c1) {
-        close(c0, c1);  // of step k - 1
-        drift(c0, c1);
+        w.pass.gather(c0 * kForceChunk, chunk_end(c1 - 1, n));  // of step k - 1
+        for (int c = c0; c < c1; ++c) w.chunk_max[c] = close_kick_drift(ca, ka, c * kForceChunk, chunk_end(c, n));
       }, &w.close_drift_split);
     }
     double max_d2 = 0.0;

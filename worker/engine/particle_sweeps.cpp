@@ -113,6 +113,22 @@ Gather gather_for(SimdPath path, bool friction) {
   return friction ? gather_pair_forces_portable<true> : gather_pair_forces_portable<false>;
 }
 
+namespace {
+template <bool Spin>
+double close_kick_drift_scalar(const CloseKickArgs& c, const KickDriftArgs& a, int i0, int i1) {
+  close_kick_scalar<Spin>(c, i0, i1);
+  return kick_drift_scalar<Spin>(a, i0, i1);
+}
+}  // namespace
+
+CloseKickDrift close_kick_drift_for(SimdPath path, bool spin) {
+  if (path == SimdPath::avx512)
+    if (CloseKickDrift k = close_kick_drift_avx512(spin)) return k;
+  if (path == SimdPath::avx2)
+    if (CloseKickDrift k = close_kick_drift_avx2(spin)) return k;
+  return spin ? close_kick_drift_scalar<true> : close_kick_drift_scalar<false>;
+}
+
 KickDrift kick_drift_for(SimdPath path, bool spin) {
   if (path == SimdPath::avx512)
     if (KickDrift k = kick_drift_avx512(spin)) return k;

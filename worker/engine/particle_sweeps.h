@@ -72,6 +72,13 @@ void close_kick_scalar(const CloseKickArgs& a, int i0, int i1);
 CloseKick close_kick_avx2(bool spin);
 CloseKick close_kick_avx512(bool spin);
 
+// The closing sweep of a step and the first sweep of the next, fused per
+// particle (close_kick, then kick_drift); returns kick_drift's max |D|^2.
+using CloseKickDrift = double (*)(const CloseKickArgs&, const KickDriftArgs&, int i0, int i1);
+CloseKickDrift close_kick_drift_for(SimdPath path, bool spin);
+CloseKickDrift close_kick_drift_avx2(bool spin);
+CloseKickDrift close_kick_drift_avx512(bool spin);
+
 // Pass 2 of the contact forces (forces.h) for particles [i0, i1): each
 // particle's total contact force and (Friction) torque from the pair-force
 // records (pair_kernel.h), assigned to fx, fy, tq: first the pairs that list

@@ -28,6 +28,9 @@ namespace {
 }  // namespace
 KickDrift kick_drift(bool spin) { return spin ? kick_drift_vec<V, true> : kick_drift_vec<V, false>; }
 CloseKick close_kick(bool spin) { return spin ? close_kick_vec<V, true> : close_kick_vec<V, false>; }
+CloseKickDrift close_kick_drift(bool spin) {
+  return spin ? close_kick_drift_vec<V, true> : close_kick_drift_vec<V, false>;
+}
 Gather gather(bool friction) { return friction ? gather_pair_forces_vec<true> : gather_pair_forces_vec<false>; }
 }  // namespace avx2_impl
 #pragma GCC pop_options
@@ -41,6 +44,9 @@ namespace {
 }  // namespace
 KickDrift kick_drift(bool spin) { return spin ? kick_drift_vec<V, true> : kick_drift_vec<V, false>; }
 CloseKick close_kick(bool spin) { return spin ? close_kick_vec<V, true> : close_kick_vec<V, false>; }
+CloseKickDrift close_kick_drift(bool spin) {
+  return spin ? close_kick_drift_vec<V, true> : close_kick_drift_vec<V, false>;
+}
 }  // namespace avx512_impl
 #pragma GCC pop_options
 
@@ -49,6 +55,8 @@ CloseKick close_kick_avx2(bool spin) { return avx2_impl::close_kick(spin); }
 Gather gather_avx2(bool friction) { return avx2_impl::gather(friction); }
 KickDrift kick_drift_avx512(bool spin) { return avx512_impl::kick_drift(spin); }
 CloseKick close_kick_avx512(bool spin) { return avx512_impl::close_kick(spin); }
+CloseKickDrift close_kick_drift_avx2(bool spin) { return avx2_impl::close_kick_drift(spin); }
+CloseKickDrift close_kick_drift_avx512(bool spin) { return avx512_impl::close_kick_drift(spin); }
 
 }  // namespace rheo::engine
 #pragma GCC diagnostic pop
@@ -61,6 +69,8 @@ CloseKick close_kick_avx2(bool) { return nullptr; }
 Gather gather_avx2(bool) { return nullptr; }
 KickDrift kick_drift_avx512(bool) { return nullptr; }
 CloseKick close_kick_avx512(bool) { return nullptr; }
+CloseKickDrift close_kick_drift_avx2(bool) { return nullptr; }
+CloseKickDrift close_kick_drift_avx512(bool) { return nullptr; }
 }  // namespace rheo::engine
 
 #endif
