@@ -15,6 +15,9 @@ namespace {
 constexpr double kPhiWidth = 0.01;
 constexpr double kRateWidth = 0.5;
 constexpr double kNWidth = 1.0;
+// ...and in mu / (1 + mu) (0 frictionless, 1/2 at mu = 1): mu 0.1 against 0
+// weighs 0.67, mu 1 against 0 or 0.3 nothing to speak of (4e-6, 0.02).
+constexpr double kFrictionWidth = 0.1;
 // The prior's (or the global correction's) weight against the kernel sum:
 // one observation at the job's own point outweighs it two to one.
 constexpr double kPriorWeight = 0.5;
@@ -24,6 +27,7 @@ constexpr double kGlobalShrink = 1.0;
 
 double lrate(double rate) { return std::log10(rate > 0.0 ? rate : 1.0); }
 double ln2(int n) { return std::log2(static_cast<double>(std::max(n, 1))); }
+double friction_coordinate(double mu) { return mu > 0.0 ? mu / (1.0 + mu) : 0.0; }
 
 bool usable(const Observation& o) {
   return o.n > 0 && o.strain > o.steady_strain && o.rel_error > 0.0 && o.n_eff > 0.0 &&
@@ -49,13 +53,13 @@ Model::Learned Model::learn(std::vector<Point> at, std::vector<double> log_ratio
   return l;
 }
 
-double Model::correction(const Learned& l, double phi, double rate, int n) const {
+double Model::correction(const Learned& l, double phi, double rate, int n, double mu) const {
   double w_sum = kPriorWeight, r_sum = kPriorWeight * l.global;
-  const double lr = lrate(rate), lnn = ln2(n);
+  const double lr = lrate(rate), lnn = ln2(n), fm = friction_coordinate(mu);
   for (std::size_t k = 0; k < l.at.size(); ++k) {
     const double a = (phi - l.at[k].phi) / kPhiWidth, b = (lr - l.at[k].lrate) / kRateWidth,
-                 c = (lnn - l.at[k].ln) / kNWidth;
-    const double w = std::exp(-0.5 * (a * a + b * b + c * c));
+                 c = (lnn - l.at[k].ln) / kNWidth, d = (fm - l.at[k].friction) / kFrictionWidth;
+    const double w = std::exp(-0.5 * (a * a + b * b + c * c + d * d));
     w_sum += w;
     r_sum += w * l.log_ratio[k];
   }
@@ -78,7 +82,7 @@ Model::Model(std::vector<Observation> observations, Prior prior) : prior_(prior)
   // Loop-time fit T = u ps + v m (m = samples x q(N)), weights 1 / T^2.
   double a11 = 0, a12 = 0, a22 = 0, b1 = 0, b2 = 0;
   for (const Observation& o : obs_) {
-    const Point p{o.phi, lrate(o.rate), ln2(o.n)};
+    const Point p{o.phi, lrate(o.rate), ln2(o.n), friction_coordinate(o.mu)};
     const double measured = o.strain - o.steady_strain;
     at.push_back(p);
     rk.push_back(std::log(measured * o.rel_error * o.rel_error / prior_error_strain(o.phi, o.rate, o.n)));
@@ -124,16 +128,16 @@ Model::Model(std::vector<Observation> observations, Prior prior) : prior_(prior)
   overhead_s_ = overhead.empty() ? prior_.overhead_s : median(std::move(overhead));
 }
 
-double Model::error_strain(double phi, double rate, int n) const {
-  return prior_error_strain(phi, rate, n) * correction(k_, phi, rate, n);
+double Model::error_strain(double phi, double rate, int n, double mu) const {
+  return prior_error_strain(phi, rate, n) * correction(k_, phi, rate, n, mu);
 }
 
-double Model::correlation_strain(double phi, double rate, int n) const {
-  return prior_.correlation_strain * correction(c_, phi, rate, n);
+double Model::correlation_strain(double phi, double rate, int n, double mu) const {
+  return prior_.correlation_strain * correction(c_, phi, rate, n, mu);
 }
 
-double Model::transient_extra(double phi, double rate, int n) const {
-  return prior_.transient_extra * correction(t_, phi, rate, n);
+double Model::transient_extra(double phi, double rate, int n, double mu) const {
+  return prior_.transient_extra * correction(t_, phi, rate, n, mu);
 }
 
 double Model::sample_cost(int n) const {
@@ -183,9 +187,10 @@ Prediction Model::predict(const JobSpec& job) const { return predict_running(job
 
 Prediction Model::predict_running(const JobSpec& job, double strain_done, double rel_error) const {
   Prediction p;
-  p.error_strain = error_strain(job.phi, job.rate, job.n);
-  p.correlation_strain = correlation_strain(job.phi, job.rate, job.n);
-  p.transient_strain = job.run.strain_transient_min + transient_extra(job.phi, job.rate, job.n);
+  const double mu = job.model.mu;
+  p.error_strain = error_strain(job.phi, job.rate, job.n, mu);
+  p.correlation_strain = correlation_strain(job.phi, job.rate, job.n, mu);
+  p.transient_strain = job.run.strain_transient_min + transient_extra(job.phi, job.rate, job.n, mu);
   const double measured = strain_done - p.transient_strain;
   if (rel_error > 0.0 && measured > 0.0) {
     // The job's own error so far is an observation of K worth about

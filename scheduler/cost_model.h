@@ -33,8 +33,12 @@
 // Each of K, c and T - strain_transient_min is a built-in prior (Prior, from
 // docs/accuracy.md) times a learned correction: the log-ratio observed /
 // prior of every finished job, averaged with a Gaussian kernel in (phi,
-// log10 rate, log2 N) around the job, shrunk to the mean correction of all
-// observations when few are near, and that mean to 1 when there are few.
+// log10 rate, log2 N, mu / (1 + mu)) around the job, shrunk to the mean
+// correction of all observations when few are near, and that mean to 1 when
+// there are few. Friction is a coordinate because it changes the physics
+// the cost follows: at phi 0.79 and rate 1e-5 (N 2500) a frictionless job
+// reached 1.4 % in 5 strain units where one with mu = 1, in the thickening
+// regime, had 21.5 % after 4 (K 0.001 against 0.134).
 // u and v are a least-squares fit to the loop times of the finished jobs
 // (steps x N / the particle-steps per second each reported), weighted by
 // relative error; with too little spread in samples per step to separate
@@ -53,6 +57,7 @@ namespace rheo::cost {
 struct Observation {
   double phi = 0.0, rate = 0.0;
   int n = 0;
+  double mu = 1.0;                  // its job's model.mu (the job default)
   double dt = 0.0;
   double strain = 0.0;              // total strain integrated
   double steady_strain = 0.0;       // where the steady part starts (MSER cut)
@@ -117,9 +122,9 @@ class Model {
   // prediction is for the whole job.
   Prediction predict_running(const JobSpec& job, double strain_done, double rel_error) const;
 
-  double error_strain(double phi, double rate, int n) const;
-  double correlation_strain(double phi, double rate, int n) const;
-  double transient_extra(double phi, double rate, int n) const;
+  double error_strain(double phi, double rate, int n, double mu) const;
+  double correlation_strain(double phi, double rate, int n, double mu) const;
+  double transient_extra(double phi, double rate, int n, double mu) const;
   // Particle-steps per second of one worker, sampling aside (1 / u): learned
   // from the speeds workers reported (results' particle_steps_per_s).
   double particle_steps_per_s() const { return 1.0 / u_; }
@@ -138,7 +143,7 @@ class Model {
 
  private:
   struct Point {
-    double phi, lrate, ln;
+    double phi, lrate, ln, friction;  // friction: mu / (1 + mu)
   };
   struct Learned {
     std::vector<Point> at;
@@ -146,7 +151,7 @@ class Model {
     double global = 0.0;            // shrunk mean of log_ratio
   };
   static Learned learn(std::vector<Point> at, std::vector<double> log_ratio, double shrink);
-  double correction(const Learned& l, double phi, double rate, int n) const;
+  double correction(const Learned& l, double phi, double rate, int n, double mu) const;
   Prediction finish(const JobSpec& job, Prediction p) const;
 
   Prior prior_;

@@ -19,7 +19,8 @@ std::vector<cost::Observation> Store::cost_observations() const {
       "json_extract(r.json, '$.job.run.strain_transient_min'), json_extract(r.json, '$.observables.sigma.mean'), "
       "json_extract(r.json, '$.observables.sigma.stderr'), json_extract(r.json, '$.observables.sigma.n_eff'), "
       "json_extract(r.json, '$.particle_steps_per_s'), r.wall_s, r.steps, "
-      "COALESCE(json_extract(r.json, '$.provenance.host'), ''), json_extract(r.json, '$.job.run.sample_strain') "
+      "COALESCE(json_extract(r.json, '$.provenance.host'), ''), json_extract(r.json, '$.job.run.sample_strain'), "
+      "json_extract(r.json, '$.job.model.mu') "
       "FROM results r JOIN jobs j ON j.id = r.job_id "
       "WHERE r.status IN ('converged', 'budget_exhausted') AND json_extract(r.json, '$.observables.sigma.n_eff') "
       "IS NOT NULL ORDER BY r.stored");
@@ -41,6 +42,7 @@ std::vector<cost::Observation> Store::cost_observations() const {
     o.steps = static_cast<double>(q.int64(12));
     o.host = q.text(13);
     o.sample_strain = q.is_null(14) ? 0.01 : q.real(14);
+    if (!q.is_null(15)) o.mu = q.real(15);
     out.push_back(std::move(o));
   }
   return out;

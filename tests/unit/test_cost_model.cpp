@@ -3,6 +3,7 @@
 // SQLite file with results stored through Store::complete); the ETA's speed
 // from running jobs' reports before any job finished (scheduler/plan.h).
 #include <cmath>
+#include <tuple>
 
 #include <catch2/catch.hpp>
 
@@ -139,7 +140,7 @@ TEST_CASE("cost model: learns error strain, correlation strain and speed from a 
     REQUIRE(store.complete(lease->job_id, lease->attempt, seeded_result(spec, 21.0, 1.0, 0.025, 50.0, 1.0e7)));
     const cost::Model m(store.cost_observations());
     REQUIRE(m.observations() == static_cast<std::size_t>(seed));
-    k_pred.push_back(m.error_strain(0.80, 1e-3, 100));
+    k_pred.push_back(m.error_strain(0.80, 1e-3, 100, 1.0));
   }
   const cost::Model m(store.cost_observations());
   const double k_prior = m.prior_error_strain(0.80, 1e-3, 100);
@@ -155,7 +156,7 @@ TEST_CASE("cost model: learns error strain, correlation strain and speed from a 
   CHECK(std::fabs(std::log(k_pred[2] / k_obs)) < std::fabs(std::log(k_pred[1] / k_obs)));
   CHECK(std::fabs(std::log(k_pred[1] / k_obs)) < std::fabs(std::log(k_pred[0] / k_obs)));
   const double f3 = (0.5 * 3 / 4.0 + 3) / 3.5;
-  CHECK(m.correlation_strain(0.80, 1e-3, 100) ==
+  CHECK(m.correlation_strain(0.80, 1e-3, 100, 1.0) ==
         Approx(m.prior().correlation_strain * std::pow(c_obs / m.prior().correlation_strain, f3)).epsilon(1e-9));
   // Three equal reports cannot separate the cost of a step from that of a
   // sample: with the prior's sample cost (v = u), the loop time 4.2e7
@@ -167,7 +168,7 @@ TEST_CASE("cost model: learns error strain, correlation strain and speed from a 
 
   // Far from the observations (phi 0.70, rate 1e-6) only the global
   // correction applies: 3/4 of the observed log-ratio, at prior weight.
-  const double far = m.error_strain(0.70, 1e-6, 100) / m.prior_error_strain(0.70, 1e-6, 100);
+  const double far = m.error_strain(0.70, 1e-6, 100, 1.0) / m.prior_error_strain(0.70, 1e-6, 100);
   CHECK(far == Approx(std::pow(k_obs / k_prior, 0.75)).epsilon(1e-3));
 
   // A job that blew up is not learned from.
@@ -177,6 +178,52 @@ TEST_CASE("cost model: learns error strain, correlation strain and speed from a 
   REQUIRE(lease);
   REQUIRE(store.complete(lease->job_id, lease->attempt, test::result_for(bad, 2e-4, Status::unstable)));
   CHECK(store.cost_observations().size() == 3);
+}
+
+TEST_CASE("cost model: friction is a coordinate, so a frictionless job does not set a frictional one's cost",
+          "[cost]") {
+  TempDir dir;
+  Store store(dir.file("cost.db"));
+  // Two finished jobs at the same (0.79, 1e-5, N 2500), as the paper sweep
+  // has them: frictionless, 1.4 % after 5 strain units (K = 5 x 0.014^2);
+  // mu = 1, in the thickening regime, 21.5 % after 4 (K = 4 x 0.215^2).
+  const double k0 = 5.0 * 0.014 * 0.014, k1 = 4.0 * 0.215 * 0.215;
+  const nlohmann::json dry = {{"phi", 0.79}, {"rate", 1e-5}, {"n", 2500}, {"model", {{"mu", 0.0}}}};
+  const nlohmann::json rough = {{"phi", 0.79}, {"rate", 1e-5}, {"n", 2500}, {"model", {{"mu", 1.0}}}};
+  for (const auto& [spec, strain, err] : {std::tuple{dry, 6.0, 0.014}, std::tuple{rough, 5.0, 0.215}}) {
+    store.submit("paper", std::vector<nlohmann::json>{spec});
+    const auto lease = store.lease_next("w", 60.0);
+    REQUIRE(lease);
+    REQUIRE(store.complete(lease->job_id, lease->attempt, seeded_result(spec, strain, 1.0, err, 20.0, 5e7)));
+  }
+  const std::vector<cost::Observation> obs = store.cost_observations();
+  REQUIRE(obs.size() == 2);
+  CHECK(obs[0].mu == 0.0);
+  CHECK(obs[1].mu == 1.0);
+  const cost::Model m(obs);
+  const double prior = m.prior_error_strain(0.79, 1e-5, 2500);
+  const double r0 = std::log(k0 / prior), r1 = std::log(k1 / prior);
+  // Each job's own point weighs 1, the other's exp(-(1/2)(0.5 / 0.1)^2) (mu
+  // / (1 + mu) is 0 and 1/2), the prior 0.5 at the global correction (the
+  // mean log-ratio shrunk by one pseudo observation).
+  const double w = std::exp(-0.5 * 25.0), global = (r0 + r1) / 3.0;
+  const double learned1 = (0.5 * global + r1 + w * r0) / (1.5 + w);
+  const double learned0 = (0.5 * global + r0 + w * r1) / (1.5 + w);
+  CHECK(m.error_strain(0.79, 1e-5, 2500, 1.0) == Approx(prior * std::exp(learned1)).epsilon(1e-9));
+  CHECK(m.error_strain(0.79, 1e-5, 2500, 0.0) == Approx(prior * std::exp(learned0)).epsilon(1e-9));
+  // So the frictional job is predicted 30 - 40x dearer than the frictionless
+  // one, where the two observed 94x; without friction in the kernel both
+  // would get the same K.
+  const double ratio = m.error_strain(0.79, 1e-5, 2500, 1.0) / m.error_strain(0.79, 1e-5, 2500, 0.0);
+  CHECK(ratio > 30.0);
+  CHECK(ratio < k1 / k0);
+  // And through predict(): the job spec's mu picks its neighbours.
+  JobSpec j = job_at(0.79, 1e-5, 2500);
+  j.run.strain_max = 1e4;
+  j.model.mu = 1.0;
+  const double rough_strain = m.predict(j).measure_strain;
+  j.model.mu = 0.0;
+  CHECK(rough_strain > 10.0 * m.predict(j).measure_strain);
 }
 
 TEST_CASE("cost model: the cost of a step and of a sample, separated by two sampling densities", "[cost]") {
