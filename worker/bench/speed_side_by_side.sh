@@ -13,7 +13,9 @@
 #
 # Model and settings as docs/performance.md: phi 0.80, rate 1e-4, dt 0.05, the
 # full model, auto skin. REPEATS, STEPS, WARMUP, THREADS, PATHS override;
-# LAMMPS=0 leaves LAMMPS out.
+# LAMMPS=0 leaves LAMMPS out. BRACKET=1 times the last of PATHS again after
+# LAMMPS (row engine-PATH-after): on a machine whose core speed drifts, a
+# ratio counts only where the engine's speed before and after LAMMPS agree.
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="${1:-build}"
@@ -57,6 +59,12 @@ for n in $sizes; do
       awk -v n="$n" -v s="$s" '/^Loop time/ { printf "%s lammps-skin%s 1 %.4e -\n", n, s, n * $9 / $4 }' "$tmp/lmp" \
         | tail -1 >> "$rows"
     done
+  fi
+  if [ "${BRACKET:-0}" = 1 ]; then
+    last="${paths##* }"
+    RHEO_SIMD=$last "$bench" --n "$n" --repeats "$repeats" --steps "$steps" --warmup "$warmup" \
+        --threads $threads > "$tmp/out" 2>&1 &&
+      awk -v p="$last" '$3 == "off" { print $1, "engine-" p "-after", $2, $4, $6 }' "$tmp/out" >> "$rows"
   fi
 done
 
