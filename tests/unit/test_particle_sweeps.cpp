@@ -106,72 +106,72 @@ void check_same(const Particles& got, const Particles& ref) {
   CHECK(same_bits(got.fy, ref.fy));
 }
 
+// Every case of the two tests below: gdot 0 (the particles at rest stay
+// where they are before the wrap, so the wrap's results are known exactly)
+// and 1e-3 (the affine drift moves them too), spins on and off, all
+// particles and a range with scalar remainders at both ends.
+template <class F>
+void for_each_case(F&& f) {
+  for (double gdot : {0.0, 1e-3})
+    for (bool spin : {true, false})
+      for (auto [i0, i1] : {std::pair{0, kN}, std::pair{3, 34}}) {
+        INFO("gdot " << gdot << ", spin " << spin << ", particles [" << i0 << ", " << i1 << ")");
+        f(gdot, spin, i0, i1);
+      }
+}
+
 }  // namespace
 
 TEST_CASE("the particle sweeps give the scalar sweeps' bits on every path, wrap edge cases included",
           "[engine][simd]") {
   const double L = 10.0;
   const LeesEdwardsBox box(L, 3.7);
-  // gdot 0: the particles at rest stay where they are before the wrap, so
-  // the wrap's results are known exactly; gdot 1e-3: the affine drift moves
-  // them too.
-  for (double gdot : {0.0, 1e-3}) {
-    for (bool spin : {true, false}) {
-      for (auto [i0, i1] : {std::pair{0, kN}, std::pair{3, 34}}) {
-        INFO("gdot " << gdot << ", spin " << spin << ", particles [" << i0 << ", " << i1 << ")");
-        Particles ref = make_particles(L);
-        const double ref_max = kick_drift_for(SimdPath::baseline, spin)(kick_args(ref, box, gdot), i0, i1);
-        close_kick_for(SimdPath::baseline, spin)(close_args(ref, gdot), i0, i1);
-        if (gdot == 0.0 && i0 == 0) {
-          // The scalar sweep itself does what wrap_into_box says.
-          CHECK(ref.y[1] == 0.0);
-          CHECK(ref.y[4] == 0.25 * L);
-          CHECK(ref.x[4] == (0.3 * L - 3.7) + L);
-          CHECK(ref.x[6] == (0.95 * L + 3.7) - L);
-          CHECK(ref.x[9] == 0.5 * L);
-          CHECK(ref.x[12] == 0.5 * L);
-          CHECK(ref.x[17] == 0.0);
-          CHECK(ref.x[21] == 0.5 * L);
-          CHECK(std::isnan(ref.x[26]));
-          CHECK(ref_max == 2.5 * 2.5 + ref.Dy[36] * ref.Dy[36]);
-        }
-        for (SimdPath path : supported_simd_paths()) {
-          INFO("path " << to_string(path));
-          Particles got = make_particles(L);
-          const double got_max = kick_drift_for(path, spin)(kick_args(got, box, gdot), i0, i1);
-          close_kick_for(path, spin)(close_args(got, gdot), i0, i1);
-          CHECK(std::memcmp(&got_max, &ref_max, sizeof(double)) == 0);
-          check_same(got, ref);
-        }
-      }
+  for_each_case([&](double gdot, bool spin, int i0, int i1) {
+    Particles ref = make_particles(L);
+    const double ref_max = kick_drift_for(SimdPath::baseline, spin)(kick_args(ref, box, gdot), i0, i1);
+    close_kick_for(SimdPath::baseline, spin)(close_args(ref, gdot), i0, i1);
+    if (gdot == 0.0 && i0 == 0) {
+      // The scalar sweep itself does what wrap_into_box says.
+      CHECK(ref.y[1] == 0.0);
+      CHECK(ref.y[4] == 0.25 * L);
+      CHECK(ref.x[4] == (0.3 * L - 3.7) + L);
+      CHECK(ref.x[6] == (0.95 * L + 3.7) - L);
+      CHECK(ref.x[9] == 0.5 * L);
+      CHECK(ref.x[12] == 0.5 * L);
+      CHECK(ref.x[17] == 0.0);
+      CHECK(ref.x[21] == 0.5 * L);
+      CHECK(std::isnan(ref.x[26]));
+      CHECK(ref_max == 2.5 * 2.5 + ref.Dy[36] * ref.Dy[36]);
     }
-  }
+    for (SimdPath path : supported_simd_paths()) {
+      INFO("path " << to_string(path));
+      Particles got = make_particles(L);
+      const double got_max = kick_drift_for(path, spin)(kick_args(got, box, gdot), i0, i1);
+      close_kick_for(path, spin)(close_args(got, gdot), i0, i1);
+      CHECK(std::memcmp(&got_max, &ref_max, sizeof(double)) == 0);
+      check_same(got, ref);
+    }
+  });
 }
 
 TEST_CASE("the fused closing kick, kick and drift gives the bits of the two sweeps one after the other",
           "[engine][simd]") {
   const double L = 10.0;
   const LeesEdwardsBox box(L, 3.7);
-  for (double gdot : {0.0, 1e-3}) {
-    for (bool spin : {true, false}) {
-      for (auto [i0, i1] : {std::pair{0, kN}, std::pair{3, 34}}) {
-        INFO("gdot " << gdot << ", spin " << spin << ", particles [" << i0 << ", " << i1 << ")");
-        Particles ref = make_particles(L);
-        close_kick_for(SimdPath::baseline, spin)(close_args(ref, gdot), i0, i1);
-        const double ref_max = kick_drift_for(SimdPath::baseline, spin)(kick_args(ref, box, gdot), i0, i1);
-        // The closing kick added drag to the stored force, and the kick
-        // after it used that force: some particle's force changed.
-        const Particles before = make_particles(L);
-        CHECK_FALSE(same_bits(ref.fx, before.fx));
-        for (SimdPath path : supported_simd_paths()) {
-          INFO("path " << to_string(path));
-          Particles got = make_particles(L);
-          const double got_max =
-              close_kick_drift_for(path, spin)(close_args(got, gdot), kick_args(got, box, gdot), i0, i1);
-          CHECK(std::memcmp(&got_max, &ref_max, sizeof(double)) == 0);
-          check_same(got, ref);
-        }
-      }
+  for_each_case([&](double gdot, bool spin, int i0, int i1) {
+    Particles ref = make_particles(L);
+    close_kick_for(SimdPath::baseline, spin)(close_args(ref, gdot), i0, i1);
+    const double ref_max = kick_drift_for(SimdPath::baseline, spin)(kick_args(ref, box, gdot), i0, i1);
+    // The closing kick added drag to the stored force, and the kick after
+    // it used that force: some particle's force changed.
+    CHECK_FALSE(same_bits(ref.fx, make_particles(L).fx));
+    for (SimdPath path : supported_simd_paths()) {
+      INFO("path " << to_string(path));
+      Particles got = make_particles(L);
+      const double got_max =
+          close_kick_drift_for(path, spin)(close_args(got, gdot), kick_args(got, box, gdot), i0, i1);
+      CHECK(std::memcmp(&got_max, &ref_max, sizeof(double)) == 0);
+      check_same(got, ref);
     }
-  }
+  });
 }

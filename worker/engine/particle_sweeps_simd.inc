@@ -9,24 +9,18 @@
 // the remainders through the scalar sweeps. No includes: the including file
 // provides them.
 
-template <class V, bool Spin>
-double kick_drift_vec(const KickDriftArgs& a, int i0, int i1) {
+// Steps 1-2 after the half kick, for the W particles from i with their
+// kicked velocities ux, uy: drift, displacement, wrap; returns the running
+// max |D|^2 with theirs.
+template <class V>
+struct Drift {
   using D = typename V::D;
   using M = typename V::M;
-  constexpr int W = V::W;
-  const D h = V::set1(a.h), dt = V::set1(a.dt), gdot = V::set1(a.gdot);
-  const D half = V::set1(0.5), L = V::set1(a.box.L), off = V::set1(a.box.offset);
-  const D zero = V::zero();
-  D mx = zero;
-  int i = i0;
-  for (; i + W <= i1; i += W) {
-    const D im = V::load(a.im + i);
-    const D ux = V::add(V::load(a.ux + i), V::mul(V::mul(h, V::load(a.fx + i)), im));
-    const D uy = V::add(V::load(a.uy + i), V::mul(V::mul(h, V::load(a.fy + i)), im));
-    V::store(a.ux + i, ux);
-    V::store(a.uy + i, uy);
-    if constexpr (Spin)
-      V::store(a.w + i, V::add(V::load(a.w + i), V::mul(V::mul(h, V::load(a.tq + i)), V::load(a.iI + i))));
+  D dt, gdot, half, L, off, zero;
+  explicit Drift(const KickDriftArgs& a)
+      : dt(V::set1(a.dt)), gdot(V::set1(a.gdot)), half(V::set1(0.5)), L(V::set1(a.box.L)),
+        off(V::set1(a.box.offset)), zero(V::zero()) {}
+  D operator()(const KickDriftArgs& a, int i, D ux, D uy, D mx) const {
     const D ddx = V::mul(ux, dt), ddy = V::mul(uy, dt);
     D y = V::load(a.y + i);
     D x = V::add(V::load(a.x + i), V::add(ddx, V::mul(V::mul(gdot, V::add(y, V::mul(half, ddy))), dt)));
@@ -54,13 +48,39 @@ double kick_drift_vec(const KickDriftArgs& a, int i0, int i1) {
     x = V::blend(V::mand(left, V::ge(x, L)), x, zero);
     V::store(a.x + i, x);
     V::store(a.y + i, y);
+    return mx;
   }
-  alignas(64) double lanes[W];
+};
+
+// The largest lane of mx and of the scalar remainder's max.
+template <class V>
+double max_of(typename V::D mx, double rest) {
+  alignas(64) double lanes[V::W];
   V::store(lanes, mx);
   double max_d2 = 0.0;
   for (double v : lanes) max_d2 = max_d2 < v ? v : max_d2;
-  const double rest = kick_drift_scalar<Spin>(a, i, i1);
   return max_d2 < rest ? rest : max_d2;
+}
+
+template <class V, bool Spin>
+double kick_drift_vec(const KickDriftArgs& a, int i0, int i1) {
+  using D = typename V::D;
+  constexpr int W = V::W;
+  const D h = V::set1(a.h);
+  const Drift<V> drift(a);
+  D mx = V::zero();
+  int i = i0;
+  for (; i + W <= i1; i += W) {
+    const D im = V::load(a.im + i);
+    const D ux = V::add(V::load(a.ux + i), V::mul(V::mul(h, V::load(a.fx + i)), im));
+    const D uy = V::add(V::load(a.uy + i), V::mul(V::mul(h, V::load(a.fy + i)), im));
+    V::store(a.ux + i, ux);
+    V::store(a.uy + i, uy);
+    if constexpr (Spin)
+      V::store(a.w + i, V::add(V::load(a.w + i), V::mul(V::mul(h, V::load(a.tq + i)), V::load(a.iI + i))));
+    mx = drift(a, i, ux, uy, mx);
+  }
+  return max_of<V>(mx, kick_drift_scalar<Spin>(a, i, i1));
 }
 
 template <class V, bool Spin>
@@ -92,13 +112,10 @@ void close_kick_vec(const CloseKickArgs& a, int i0, int i1) {
 template <class V, bool Spin>
 double close_kick_drift_vec(const CloseKickArgs& c, const KickDriftArgs& a, int i0, int i1) {
   using D = typename V::D;
-  using M = typename V::M;
   constexpr int W = V::W;
-  const D mzeta = V::set1(-c.zeta), cgdot = V::set1(c.gdot), ch = V::set1(c.h);
-  const D h = V::set1(a.h), dt = V::set1(a.dt), gdot = V::set1(a.gdot);
-  const D half = V::set1(0.5), L = V::set1(a.box.L), off = V::set1(a.box.offset);
-  const D zero = V::zero();
-  D mx = zero;
+  const D mzeta = V::set1(-c.zeta), cgdot = V::set1(c.gdot), ch = V::set1(c.h), h = V::set1(a.h);
+  const Drift<V> drift(a);
+  D mx = V::zero();
   int i = i0;
   for (; i + W <= i1; i += W) {
     const D im = V::load(a.im + i);
@@ -116,38 +133,8 @@ double close_kick_drift_vec(const CloseKickArgs& c, const KickDriftArgs& a, int 
       const D w = V::add(V::load(a.w + i), V::mul(V::mul(ch, tq), iI));
       V::store(a.w + i, V::add(w, V::mul(V::mul(h, tq), iI)));
     }
-    const D ddx = V::mul(ux, dt), ddy = V::mul(uy, dt);
-    D y = V::load(a.y + i);
-    D x = V::add(V::load(a.x + i), V::add(ddx, V::mul(V::mul(gdot, V::add(y, V::mul(half, ddy))), dt)));
-    y = V::add(y, ddy);
-    const D Dx = V::add(V::load(a.Dx + i), ddx);
-    const D Dy = V::add(V::load(a.Dy + i), ddy);
-    V::store(a.Dx + i, Dx);
-    V::store(a.Dy + i, Dy);
-    const D d2 = V::add(V::mul(Dx, Dx), V::mul(Dy, Dy));
-    mx = V::blend(V::lt(mx, d2), mx, d2);
-    const M top = V::ge(y, L);
-    const M bot = V::mandnot(top, V::lt(y, zero));
-    y = V::sub_where(top, y, L);
-    x = V::sub_where(top, x, off);
-    y = V::add_where(bot, y, L);
-    x = V::add_where(bot, x, off);
-    y = V::blend(V::mand(bot, V::ge(y, L)), y, zero);
-    const M right = V::ge(x, L);
-    const M left = V::mandnot(right, V::lt(x, zero));
-    x = V::sub_where(right, x, L);
-    x = V::sub_where(V::mand(right, V::ge(x, L)), x, L);
-    x = V::add_where(left, x, L);
-    x = V::add_where(V::mand(left, V::lt(x, zero)), x, L);
-    x = V::blend(V::mand(left, V::ge(x, L)), x, zero);
-    V::store(a.x + i, x);
-    V::store(a.y + i, y);
+    mx = drift(a, i, ux, uy, mx);
   }
-  alignas(64) double lanes[W];
-  V::store(lanes, mx);
-  double max_d2 = 0.0;
-  for (double v : lanes) max_d2 = max_d2 < v ? v : max_d2;
   close_kick_scalar<Spin>(c, i, i1);
-  const double rest = kick_drift_scalar<Spin>(a, i, i1);
-  return max_d2 < rest ? rest : max_d2;
+  return max_of<V>(mx, kick_drift_scalar<Spin>(a, i, i1));
 }
