@@ -16,7 +16,7 @@ constexpr double kPhiWidth = 0.01;
 constexpr double kRateWidth = 0.5;
 constexpr double kNWidth = 1.0;
 // ...and in mu / (1 + mu) (0 frictionless, 1/2 at mu = 1): mu 0.1 against 0
-// weighs 0.67, mu 1 against 0 or 0.3 nothing to speak of (4e-6, 0.02).
+// weighs 0.66, mu 1 against 0.3 0.027 and against 0 4e-6.
 constexpr double kFrictionWidth = 0.1;
 // The prior's (or the global correction's) weight against the kernel sum:
 // one observation at the job's own point outweighs it two to one.

@@ -37,8 +37,8 @@
 // correction of all observations when few are near, and that mean to 1 when
 // there are few. Friction is a coordinate because it changes the physics
 // the cost follows: at phi 0.79 and rate 1e-5 (N 2500) a frictionless job
-// reached 1.4 % in 5 strain units where one with mu = 1, in the thickening
-// regime, had 21.5 % after 4 (K 0.001 against 0.134).
+// reached 1.41 % from 2.6 steady strain units where one with mu = 1, in the
+// thickening regime, had 21.5 % from 2.9 (K 0.00052 against 0.134).
 // u and v are a least-squares fit to the loop times of the finished jobs
 // (steps x N / the particle-steps per second each reported), weighted by
 // relative error; with too little spread in samples per step to separate

@@ -57,7 +57,7 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
       const PlanItem& it = plan.items[k];
       const cost::Prediction& p = it.predicted;
       jobs.push_back({{"job_id", it.job_id}, {"phi", it.job.phi}, {"rate", it.job.rate}, {"n", it.job.n},
-                      {"transient_strain", p.transient_strain}, {"measure_strain", p.measure_strain},
+                      {"mu", it.job.model.mu}, {"transient_strain", p.transient_strain}, {"measure_strain", p.measure_strain},
                       {"strain", p.strain}, {"ends_by", p.ends_by}, {"steps", p.steps},
                       {"particle_steps", p.particle_steps}, {"cpu_s", it.seconds_left},
                       {"start_s", plan.schedule.start[k]}, {"worker", plan.schedule.worker[k]}});
@@ -80,14 +80,14 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
             << (model.observations() ? "learned from " + std::to_string(model.observations()) + " finished jobs in " + *o.db
                                      : std::string("prior only (no finished jobs") + (o.db ? " in " + *o.db : "") + ")")
             << "\n";
-  std::printf("%-8s %-9s %6s %8s %8s %8s  %-14s %10s %10s %9s\n", "phi", "rate", "n", "transnt", "measure", "strain",
+  std::printf("%-8s %-9s %6s %5s %8s %8s %8s  %-14s %10s %10s %9s\n", "phi", "rate", "n", "mu", "transnt", "measure", "strain",
               "ends by", "steps", "CPU s", "start s");
   for (std::size_t k : plan.queue) {
     const PlanItem& it = plan.items[k];
     const cost::Prediction& p = it.predicted;
-    std::printf("%-8.4g %-9.3g %6d %8.3g %8.3g %8.3g  %-14s %10.3g %10.3g %9.3g\n", it.job.phi, it.job.rate, it.job.n,
-                p.transient_strain, p.measure_strain, p.strain, p.ends_by.c_str(), p.steps, it.seconds_left,
-                plan.schedule.start[k]);
+    std::printf("%-8.4g %-9.3g %6d %5.3g %8.3g %8.3g %8.3g  %-14s %10.3g %10.3g %9.3g\n", it.job.phi, it.job.rate,
+                it.job.n, it.job.model.mu, p.transient_strain, p.measure_strain, p.strain, p.ends_by.c_str(), p.steps,
+                it.seconds_left, plan.schedule.start[k]);
   }
   std::cout << "total: " << fmt("%.3g", plan.particle_steps) << " particle-steps, " << fmt("%.3g", plan.cpu_s / 3600.0)
             << " CPU-hours (" << fmt("%.0f", plan.cpu_s) << " s) at " << fmt("%.3g", speed)

@@ -185,12 +185,13 @@ TEST_CASE("cost model: friction is a coordinate, so a frictionless job does not 
   TempDir dir;
   Store store(dir.file("cost.db"));
   // Two finished jobs at the same (0.79, 1e-5, N 2500), as the paper sweep
-  // has them: frictionless, 1.4 % after 5 strain units (K = 5 x 0.014^2);
-  // mu = 1, in the thickening regime, 21.5 % after 4 (K = 4 x 0.215^2).
-  const double k0 = 5.0 * 0.014 * 0.014, k1 = 4.0 * 0.215 * 0.215;
+  // has them (docs/paper/data): frictionless, 1.41 % from 2.6 steady strain
+  // units (K = 2.6 x 0.0141^2); mu = 1, in the thickening regime, 21.5 %
+  // from 2.9 (K = 2.9 x 0.215^2), 260x more.
+  const double k0 = 2.6 * 0.0141 * 0.0141, k1 = 2.9 * 0.215 * 0.215;
   const nlohmann::json dry = {{"phi", 0.79}, {"rate", 1e-5}, {"n", 2500}, {"model", {{"mu", 0.0}}}};
   const nlohmann::json rough = {{"phi", 0.79}, {"rate", 1e-5}, {"n", 2500}, {"model", {{"mu", 1.0}}}};
-  for (const auto& [spec, strain, err] : {std::tuple{dry, 6.0, 0.014}, std::tuple{rough, 5.0, 0.215}}) {
+  for (const auto& [spec, strain, err] : {std::tuple{dry, 3.6, 0.0141}, std::tuple{rough, 3.9, 0.215}}) {
     store.submit("paper", std::vector<nlohmann::json>{spec});
     const auto lease = store.lease_next("w", 60.0);
     REQUIRE(lease);
@@ -211,9 +212,9 @@ TEST_CASE("cost model: friction is a coordinate, so a frictionless job does not 
   const double learned0 = (0.5 * global + r0 + w * r1) / (1.5 + w);
   CHECK(m.error_strain(0.79, 1e-5, 2500, 1.0) == Approx(prior * std::exp(learned1)).epsilon(1e-9));
   CHECK(m.error_strain(0.79, 1e-5, 2500, 0.0) == Approx(prior * std::exp(learned0)).epsilon(1e-9));
-  // So the frictional job is predicted 30 - 40x dearer than the frictionless
-  // one, where the two observed 94x; without friction in the kernel both
-  // would get the same K.
+  // So the frictional job is predicted about 40x dearer than the
+  // frictionless one ((k1 / k0)^(2/3): each keeps a third of the prior's
+  // pull); without friction in the kernel both would get the same K.
   const double ratio = m.error_strain(0.79, 1e-5, 2500, 1.0) / m.error_strain(0.79, 1e-5, 2500, 0.0);
   CHECK(ratio > 30.0);
   CHECK(ratio < k1 / k0);

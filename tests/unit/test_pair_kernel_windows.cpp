@@ -19,6 +19,7 @@
 #include <cstdint>
 #include <cstring>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "worker/engine/pair_kernel.h"
@@ -110,6 +111,15 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
   // load would end one past the array: gathered on AVX2; for AVX-512 the
   // eight fit exactly at the end).
   add({e, e + 1, e + 2, e + 3, f + 1, f + 1, f + 2, f + 3}, {80, 81, 82, 83, 84, 85, 86, 87});
+  // Eight pairs 1.45 apart with radii 0.5 + 0.5: none touches, so the
+  // frictionless kernels take their early exit (whole vectors of zero records).
+  for (int l = 0; l < 8; ++l) {
+    x.data()[90 + l] = 0.1;
+    x.data()[100 + l] = 0.1 + 1.45;
+    y.data()[90 + l] = y.data()[100 + l] = 0.2 + 0.3 * l;
+    R.data()[90 + l] = R.data()[100 + l] = 0.5;
+  }
+  add({90, 91, 92, 93, 94, 95, 96, 97}, {100, 101, 102, 103, 104, 105, 106, 107});
   // A remainder of 3 pairs for the scalar tail.
   owner.insert(owner.end(), {40, 41, 42});
   partner.insert(partner.end(), {e + 7, 0, 43});
@@ -158,48 +168,62 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     out.sliding.assign(sliding, sliding + pairs);
     return out;
   };
-  const Output ref = run(pair_kernel(SimdPath::baseline, true, true), nullptr);
-  int touching = 0, sliding = 0;
-  for (int k = 0; k < pairs; ++k) {
-    const double* rec = &ref.f[kPairForceStride * k];
-    const bool touches = rec[0] != 0.0 || rec[1] != 0.0;
-    touching += touches;
-    sliding += ref.sliding[k] == 1;
-    CHECK(rec[3] == 0.0);
-    if (!touches) CHECK(rec[2] == 0.0);
-  }
-  INFO("touching " << touching << " of " << pairs << ", sliding " << sliding);
-  CHECK(touching >= pairs / 4);
-  CHECK(sliding >= 1);
-  for (SimdPath path : supported_simd_paths()) {
-    // Windows found per vector, and found once for the list beforehand (as
-    // ContactPass does per list build): the same loads, so the same bits.
-    const int width = pair_kernel_width(path);
-    std::vector<PartnerWindows> found(pairs / std::max(width, 1) + 1);
-    if (width > 1) {
-      find_partner_windows(partner.data(), 0, pairs, n, width, found.data());
-      // Some of the vectors above load their partners in place, some gather.
-      int in_place = 0;
-      for (int v = 0; v < pairs / width; ++v) in_place += found[v].lo >= 0;
-      CHECK(in_place >= 3);
-      CHECK(in_place < pairs / width);
+  // Every kernel: with and without friction and the dashpot (the frictionless
+  // ones store whole vectors of zero records for pairs that do not touch).
+  for (auto [friction, dashpot] : {std::pair{true, true}, std::pair{true, false}, std::pair{false, true},
+                                   std::pair{false, false}}) {
+    INFO("friction " << friction << ", dashpot " << dashpot);
+    const Output ref = run(pair_kernel(SimdPath::baseline, friction, dashpot), nullptr);
+    int touching = 0, sliding = 0;
+    for (int k = 0; k < pairs; ++k) {
+      const double* rec = &ref.f[kPairForceStride * k];
+      const bool touches = rec[0] != 0.0 || rec[1] != 0.0;
+      touching += touches;
+      sliding += ref.sliding[k] == 1;
+      CHECK(rec[3] == 0.0);
+      if (!touches) CHECK(rec[2] == 0.0);
     }
-    for (const PartnerWindows* windows : {static_cast<const PartnerWindows*>(nullptr), static_cast<const PartnerWindows*>(found.data())}) {
-      INFO("path " << to_string(path) << (windows ? ", windows found beforehand" : ", windows per vector"));
-      const Output got = run(pair_kernel(path, true, true), windows);
-      CHECK(std::memcmp(got.f.data(), ref.f.data(), records * sizeof(double)) == 0);
-      CHECK(std::memcmp(got.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
-      CHECK(got.sliding == ref.sliding);
-      CHECK(std::memcmp(&got.slide, &ref.slide, sizeof(double)) == 0);
+    INFO("touching " << touching << " of " << pairs << ", sliding " << sliding);
+    CHECK(touching >= pairs / 4);
+    if (friction) CHECK(sliding >= 1);
+    // Some vectors touch nowhere (the eight pairs placed apart above).
+    int untouched = 0;
+    for (int v = 0; v + 4 <= pairs; v += 4) {
+      bool any = false;
+      for (int k = v; k < v + 4; ++k) any = any || ref.f[kPairForceStride * k] != 0.0 || ref.f[kPairForceStride * k + 1] != 0.0;
+      untouched += !any;
     }
-    // Without the sliding flags: the same forces, histories and energy, and
-    // the flags' array untouched (filled with 2 before each run).
-    INFO("path " << to_string(path) << ", no sliding flags");
-    const Output bare = run(pair_kernel(path, true, true), found.data(), false);
-    CHECK(std::memcmp(bare.f.data(), ref.f.data(), records * sizeof(double)) == 0);
-    CHECK(std::memcmp(bare.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
-    CHECK(std::memcmp(&bare.slide, &ref.slide, sizeof(double)) == 0);
-    CHECK(bare.sliding == std::vector<std::uint8_t>(pairs, 2));
+    CHECK(untouched >= 1);
+    for (SimdPath path : supported_simd_paths()) {
+      // Windows found per vector, and found once for the list beforehand (as
+      // ContactPass does per list build): the same loads, so the same bits.
+      const int width = pair_kernel_width(path);
+      std::vector<PartnerWindows> found(pairs / std::max(width, 1) + 1);
+      if (width > 1) {
+        find_partner_windows(partner.data(), 0, pairs, n, width, found.data());
+        // Some of the vectors above load their partners in place, some gather.
+        int in_place = 0;
+        for (int v = 0; v < pairs / width; ++v) in_place += found[v].lo >= 0;
+        CHECK(in_place >= 3);
+        CHECK(in_place < pairs / width);
+      }
+      for (const PartnerWindows* windows : {static_cast<const PartnerWindows*>(nullptr), static_cast<const PartnerWindows*>(found.data())}) {
+        INFO("path " << to_string(path) << (windows ? ", windows found beforehand" : ", windows per vector"));
+        const Output got = run(pair_kernel(path, friction, dashpot), windows);
+        CHECK(std::memcmp(got.f.data(), ref.f.data(), records * sizeof(double)) == 0);
+        CHECK(std::memcmp(got.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
+        CHECK(got.sliding == ref.sliding);
+        CHECK(std::memcmp(&got.slide, &ref.slide, sizeof(double)) == 0);
+      }
+      // Without the sliding flags: the same forces, histories and energy, and
+      // the flags' array untouched (filled with 2 before each run).
+      INFO("path " << to_string(path) << ", no sliding flags");
+      const Output bare = run(pair_kernel(path, friction, dashpot), found.data(), false);
+      CHECK(std::memcmp(bare.f.data(), ref.f.data(), records * sizeof(double)) == 0);
+      CHECK(std::memcmp(bare.xi.data(), ref.xi.data(), pairs * sizeof(double)) == 0);
+      CHECK(std::memcmp(&bare.slide, &ref.slide, sizeof(double)) == 0);
+      CHECK(bare.sliding == std::vector<std::uint8_t>(pairs, 2));
+    }
   }
 }
 

@@ -9,11 +9,13 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <random>
 #include <vector>
 
+#include "worker/engine/pair_kernel.h"
 #include "worker/engine/particle_sweeps.h"
 #include "worker/engine/simd_path.h"
 
@@ -174,4 +176,65 @@ TEST_CASE("the fused closing kick, kick and drift gives the bits of the two swee
       check_same(got, ref);
     }
   });
+}
+
+TEST_CASE("the gathers give the bits of the plain sums over each particle's pairs, signed zeros included",
+          "[engine][simd]") {
+  // Six particles, seven pairs (owners ascending); records with signed
+  // zeros, an exact cancellation and values of mixed size.
+  const std::vector<std::int32_t> owner = {0, 0, 1, 2, 2, 3, 4};
+  const std::vector<std::int32_t> partner = {1, 3, 2, 3, 5, 5, 5};
+  const int n = 6, pairs = static_cast<int>(owner.size());
+  std::vector<std::int32_t> start(n + 1, 0), rev_start(n + 1, 0), rev_pair(pairs);
+  for (int k = 0; k < pairs; ++k) {
+    ++start[owner[k] + 1];
+    ++rev_start[partner[k] + 1];
+  }
+  for (int i = 0; i < n; ++i) {
+    start[i + 1] += start[i];
+    rev_start[i + 1] += rev_start[i];
+  }
+  std::vector<std::int32_t> fill(rev_start.begin(), rev_start.end() - 1);
+  for (int k = 0; k < pairs; ++k) rev_pair[fill[partner[k]]++] = k;
+  const std::vector<double> R = {0.5, 0.7, 0.55, 0.6, 0.65, 0.5};
+  std::vector<double> f(kPairForceStride * pairs, 0.0);
+  const double values[][3] = {{-0.0, 0.0, -0.0}, {1e-3, -2.5e-17, 3.0}, {0.0, -0.0, 0.0}, {-1e-3, 2.5e-17, -3.0},
+                              {7.25, -1.0 / 3.0, 1e-300}, {-0.0, -0.0, -0.0}, {2.0 / 3.0, 5.0, -7.0}};
+  for (int k = 0; k < pairs; ++k)
+    for (int c = 0; c < 3; ++c) f[kPairForceStride * k + c] = values[k][c];
+  for (bool friction : {true, false}) {
+    INFO("friction " << friction);
+    // The sums as the one-pass scatter loop made them: as partner with the
+    // minus sign, then as owner, added at the end.
+    std::vector<double> fx(n), fy(n), tq(n, 42.0);
+    for (int i = 0; i < n; ++i) {
+      double gx = 0.0, gy = 0.0, gt = 0.0, ox = 0.0, oy = 0.0, ot = 0.0;
+      for (int q = rev_start[i]; q < rev_start[i + 1]; ++q) {
+        const double* r = &f[kPairForceStride * rev_pair[q]];
+        gx -= r[0];
+        gy -= r[1];
+        gt += -(R[i] * r[2]);
+      }
+      for (int k = start[i]; k < start[i + 1]; ++k) {
+        const double* r = &f[kPairForceStride * k];
+        ox += r[0];
+        oy += r[1];
+        ot += -(R[i] * r[2]);
+      }
+      fx[i] = gx + ox;
+      fy[i] = gy + oy;
+      if (friction) tq[i] = gt + ot;
+    }
+    CHECK(std::signbit(fx[5]));  // -0 - 0 - 0 ... + 0: the sign of zero is part of what is compared
+    for (SimdPath path : supported_simd_paths()) {
+      INFO("path " << to_string(path));
+      std::vector<double> gx(n, 9.0), gy(n, 9.0), gt(n, 42.0);
+      const PairGatherArgs a{start.data(), rev_start.data(), rev_pair.data(), R.data(), f.data(),
+                             gx.data(),    gy.data(),        gt.data()};
+      gather_for(path, friction)(a, 0, n);
+      CHECK(same_bits(gx, fx));
+      CHECK(same_bits(gy, fy));
+      CHECK(same_bits(gt, tq));  // without friction the torques are left alone
+    }
+  }
 }

@@ -13,9 +13,10 @@
 #
 # Model and settings as docs/performance.md: phi 0.80, rate 1e-4, dt 0.05, the
 # full model, auto skin. REPEATS, STEPS, WARMUP, THREADS, PATHS override;
-# LAMMPS=0 leaves LAMMPS out. BRACKET=1 times the last of PATHS again after
-# LAMMPS (row engine-PATH-after): on a machine whose core speed drifts, a
-# ratio counts only where the engine's speed before and after LAMMPS agree.
+# LAMMPS=0 leaves LAMMPS out. BRACKET=1 times the last path that ran again
+# after LAMMPS (row engine-PATH-after): on a machine whose core speed
+# drifts, compare the two rows before taking a ratio (docs/performance.md
+# counts a run where they agree within 5 %, and quotes their mean).
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 build="${1:-build}"
@@ -35,6 +36,7 @@ echo "# sizes: $sizes; repeats $repeats x $steps steps after $warmup"
 rows="$tmp/rows"
 : > "$rows"
 for n in $sizes; do
+  ran=""
   for p in $paths; do
     # A path the CPU lacks is refused by the engine with a one-line message.
     if ! RHEO_SIMD=$p "$bench" --n "$n" --repeats "$repeats" --steps "$steps" --warmup "$warmup" \
@@ -44,6 +46,7 @@ for n in $sizes; do
     fi
     awk -v p="$p" '$3 == "off" { print $1, "engine-" p, $2, $4, $6 }' "$tmp/out" >> "$rows"
     grep '^#' "$tmp/out" | sed "s/^/# $p: /"
+    ran=$p
   done
   if [ -n "${OLD_BENCH:-}" ]; then
     # Its widest path (or RHEO_SIMD's), at every thread count of this run.
@@ -60,11 +63,13 @@ for n in $sizes; do
         | tail -1 >> "$rows"
     done
   fi
-  if [ "${BRACKET:-0}" = 1 ]; then
-    last="${paths##* }"
-    RHEO_SIMD=$last "$bench" --n "$n" --repeats "$repeats" --steps "$steps" --warmup "$warmup" \
-        --threads $threads > "$tmp/out" 2>&1 &&
-      awk -v p="$last" '$3 == "off" { print $1, "engine-" p "-after", $2, $4, $6 }' "$tmp/out" >> "$rows"
+  if [ "${BRACKET:-0}" = 1 ] && [ -n "$ran" ]; then
+    if RHEO_SIMD=$ran "$bench" --n "$n" --repeats "$repeats" --steps "$steps" --warmup "$warmup" \
+        --threads $threads > "$tmp/out" 2>&1; then
+      awk -v p="$ran" '$3 == "off" { print $1, "engine-" p "-after", $2, $4, $6 }' "$tmp/out" >> "$rows"
+    else
+      echo "# $ran after LAMMPS: $(tail -1 "$tmp/out")"
+    fi
   fi
 done
 
@@ -73,7 +78,7 @@ echo
 # machine); cpu: per CPU-second of the process (all threads), the steadier
 # figure on a shared one; vs old, cpu vs old: wall and cpu figures against
 # the older engine at the same thread count.
-printf "%8s %-18s %7s %12s %12s %14s %12s %10s %10s\n" N code threads "ps/s" "cpu ps/s" "vs LAMMPS best" "vs 1 thread" "vs old" "cpu vs old"
+printf "%8s %-20s %7s %12s %12s %14s %12s %10s %10s\n" N code threads "ps/s" "cpu ps/s" "vs LAMMPS best" "vs 1 thread" "vs old" "cpu vs old"
 awk '
   { n=$1; code=$2; t=$3; rate[n, code, t]=$4; cpu[n, code, t]=$5; N[NR]=n; C[NR]=code; T[NR]=t
     if (code ~ /^lammps/ && $4 > best[n]) best[n] = $4 }
@@ -85,6 +90,6 @@ awk '
       old = ((n, "engine-old", t) in rate)
       vw = old ? sprintf("%.2f", r / rate[n, "engine-old", t]) : "-"
       vo = (old && cpu[n, c, t] != "-") ? sprintf("%.2f", cpu[n, c, t] / cpu[n, "engine-old", t]) : "-"
-      printf "%8s %-18s %7s %12.3e %12s %14s %12s %10s %10s\n", n, c, t, r, cpu[n, c, t], vl, v1, vw, vo
+      printf "%8s %-20s %7s %12.3e %12s %14s %12s %10s %10s\n", n, c, t, r, cpu[n, c, t], vl, v1, vw, vo
     }
   }' "$rows"

@@ -43,7 +43,7 @@ void ContactPass::bind(State& s, NeighborList& nl, const ContactParams& p, doubl
   a.gdot = s.rate;
   a.p = p;
   a.hist_dt = hist_dt;
-  gather_args_ = GatherArgs{nl.start.data(), nl.rev_start.data(), nl.rev_pair.data(), s.radius.data(),
+  gather_args_ = PairGatherArgs{nl.start.data(), nl.rev_start.data(), nl.rev_pair.data(), s.radius.data(),
                             f_.data(),       s.fx.data(),    s.fy.data(),       s.torque.data()};
 }
 

@@ -53,8 +53,8 @@ class ContactPass {
  private:
   PairKernel kernel_ = nullptr;
   PairKernelArgs args_{};
-  Gather gather_ = nullptr;
-  GatherArgs gather_args_{};
+  PairGather gather_ = nullptr;
+  PairGatherArgs gather_args_{};
   std::vector<double> f_;  // the pair-force records, kPairForceStride per pair
   std::vector<double> chunk_slide_;
   int width_ = 0;                              // pairs per vector of the kernel (1: scalar)

@@ -57,9 +57,10 @@ void verlet_steps(State& s, NeighborList& nl, const Dynamics& d, StepScratch& w,
   // sweeps, so the bits are those of one thread. Within that sweep the
   // closing kick and the next kick and drift are one pass per chunk
   // (close_kick_drift: 4 % faster at N = 2500 than two, 7 % at 10000),
-  // after the gather of the thread's whole block. (Doing the closing kick
-  // inside the first sweep's per-chunk loop, or the gather right after each
-  // chunk's pair kernel, measured 4-10 % slower on one thread:
+  // after the gather of the thread's whole block. (Calling the closing kick
+  // and the drift one after the other per chunk without fusing their loops,
+  // the gather chunk by chunk before each fused pass, or the gather right
+  // after each chunk's pair kernel, measured 3-10 % slower on one thread:
   // docs/performance.md.)
   // The arguments are taken afresh for every sweep: a list build with a
   // spatial sort swaps the state's arrays for permuted ones.

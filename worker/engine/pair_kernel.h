@@ -2,9 +2,10 @@
 // The contact-pair kernel: for a range [k0, k1) of listed pairs (Verlet half
 // list, pair k = (owner[k], partner[k])), the pair force on the owner and the
 // updated tangential history, written per pair. Nothing is accumulated per
-// particle here; forces.cpp gathers the per-pair forces into each particle in
-// a fixed order, so the result does not depend on how ranges are split over
-// threads (docs/model.md "Contact kernel and threads").
+// particle here; the gather (pass 2 of forces.h, particle_sweeps.h) sums the
+// per-pair forces into each particle in a fixed order, so the result does
+// not depend on how ranges are split over threads (docs/model.md "Contact
+// kernel and threads").
 //
 // Per pair, every path computes exactly the scalar contact law of
 // contact_law.h with the same operations in the same order (no FMA: the
@@ -55,7 +56,7 @@ struct PairKernelArgs {
   // The pair force on the owner, kPairForceStride doubles per pair:
   // (F_x, F_y, F_t, 0), F_t the tangential component along t (0 without
   // friction). One 32-byte record per pair, so that the gather reads each
-  // pair in one load (forces.cpp).
+  // pair in one load (particle_sweeps.h, PairGather).
   double* f;
   const PartnerWindows* windows = nullptr;  // by k / W (vector kernels; nullptr: found per vector)
   LeesEdwardsBox box;

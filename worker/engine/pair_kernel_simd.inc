@@ -6,6 +6,8 @@
 // untouched pair kept when it is already zero), so the lanes give the same
 // bits as the scalar kernel. No includes: the including file provides them.
 
+static_assert(kPairForceStride == 4, "V::store_pair_forces writes records of (F_x, F_y, F_t, 0)");
+
 template <class V, bool Friction, bool Dashpot>
 double pair_kernel_vec(const PairKernelArgs& a, int k0, int k1) {
   using D = typename V::D;

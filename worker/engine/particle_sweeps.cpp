@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "worker/engine/contact_law.h"
+#include "worker/engine/pair_kernel.h"
 
 namespace rheo::engine {
 
@@ -70,13 +71,17 @@ CloseKick close_kick_for(SimdPath path, bool spin) {
   return spin ? close_kick_scalar<true> : close_kick_scalar<false>;
 }
 
+namespace {
+
+static_assert(kPairForceStride == 4, "the gathers read records of (F_x, F_y, F_t, 0)");
+
 // F_x and F_y of a record as one 2-double vector (SSE2 on any x86-64), F_t
 // apart: the vector version of pair_gather.inc compiled for SSE2 (each
 // 4-double operation as two) measured 4 - 13 % slower in total at
 // N = 2500. The same operations per lane as pair_gather.inc, so the same
 // bits.
 template <bool Friction>
-void gather_pair_forces_portable(const GatherArgs& a, int i0, int i1) {
+void gather_pair_forces_portable(const PairGatherArgs& a, int i0, int i1) {
   typedef double v2 __attribute__((vector_size(16)));
   const std::int32_t* __restrict start = a.start;
   const std::int32_t* __restrict rs = a.rev_start;
@@ -87,14 +92,14 @@ void gather_pair_forces_portable(const GatherArgs& a, int i0, int i1) {
     v2 g = {0.0, 0.0}, o = {0.0, 0.0};
     double gt = 0.0, ot = 0.0;
     for (int q = rs[i]; q < rs[i + 1]; ++q) {
-      const double* r = f + 4 * rp[q];
+      const double* r = f + kPairForceStride * rp[q];
       v2 xy;
       std::memcpy(&xy, r, sizeof xy);
       g = g - xy;
       if constexpr (Friction) gt += contact_torque(R, r[2]);
     }
     for (int k = start[i]; k < start[i + 1]; ++k) {
-      const double* r = f + 4 * k;
+      const double* r = f + kPairForceStride * k;
       v2 xy;
       std::memcpy(&xy, r, sizeof xy);
       o = o + xy;
@@ -107,9 +112,11 @@ void gather_pair_forces_portable(const GatherArgs& a, int i0, int i1) {
   }
 }
 
-Gather gather_for(SimdPath path, bool friction) {
+}  // namespace
+
+PairGather gather_for(SimdPath path, bool friction) {
   if (path == SimdPath::avx512 || path == SimdPath::avx2)
-    if (Gather g = gather_avx2(friction)) return g;  // 4 doubles per record: AVX-512 adds nothing
+    if (PairGather g = gather_avx2(friction)) return g;  // 4 doubles per record: AVX-512 adds nothing
   return friction ? gather_pair_forces_portable<true> : gather_pair_forces_portable<false>;
 }
 

@@ -1,10 +1,13 @@
 #pragma once
-// The step's two per-particle sweeps (integrator.h):
+// The step's per-particle sweeps (integrator.h):
 //  - the first (steps 1-2) for particles [i0, i1): half kick with the stored
 //    force, drift, Lees-Edwards wrap, displacement bookkeeping; returns their
 //    max |D|^2;
 //  - the closing one (step 5): drag and shear term added to the contact
-//    forces, then the second half kick.
+//    forces, then the second half kick;
+//  - the two fused, the closing one of a step then the first of the next;
+//  - the gather of the pair forces (pass 2 of forces.h), before the closing
+//    one.
 // One portable version of each and, on x86-64, AVX2 and AVX-512 ones
 // (particle_sweeps_x86.cpp) doing the same operations in the same order per
 // particle (the wrap as selects with the same comparisons), so all give the
@@ -74,6 +77,8 @@ CloseKick close_kick_avx512(bool spin);
 
 // The closing sweep of a step and the first sweep of the next, fused per
 // particle (close_kick, then kick_drift); returns kick_drift's max |D|^2.
+// Both argument sets must point at the same particle arrays (the vector
+// versions read each array through one of them only).
 using CloseKickDrift = double (*)(const CloseKickArgs&, const KickDriftArgs&, int i0, int i1);
 CloseKickDrift close_kick_drift_for(SimdPath path, bool spin);
 CloseKickDrift close_kick_drift_avx2(bool spin);
@@ -86,7 +91,8 @@ CloseKickDrift close_kick_drift_avx512(bool spin);
 // pairs (ascending), summed apart and added at the end. The torque of every
 // pair is -R_i F_t. A portable version and an AVX2 one (pair_gather.inc,
 // also taken by the AVX-512 path); both give the same bits.
-struct GatherArgs {
+// f holds kPairForceStride = 4 doubles per pair (pair_kernel.h).
+struct PairGatherArgs {
   const std::int32_t* start;      // the list's CSR offsets of own pairs
   const std::int32_t* rev_start;  // CSR offsets of the pairs listing i as partner
   const std::int32_t* rev_pair;   // those pairs
@@ -96,8 +102,8 @@ struct GatherArgs {
   double* fy;
   double* tq;
 };
-using Gather = void (*)(const GatherArgs&, int i0, int i1);
-Gather gather_for(SimdPath path, bool friction);
-Gather gather_avx2(bool friction);  // nullptr off x86-64
+using PairGather = void (*)(const PairGatherArgs&, int i0, int i1);
+PairGather gather_for(SimdPath path, bool friction);
+PairGather gather_avx2(bool friction);  // nullptr off x86-64
 
 }  // namespace rheo::engine

@@ -107,8 +107,10 @@ void close_kick_vec(const CloseKickArgs& a, int i0, int i1) {
 // The closing sweep of one step and the first sweep of the next in one pass
 // over the particles: per lane the operations of close_kick_vec, then those
 // of kick_drift_vec (whose half kick uses the force the closing one left,
-// drag included, so h F / m is computed once and added twice, the same
-// value). Returns the max |D|^2 as kick_drift_vec does.
+// drag included), each half kick's (h F) / m computed as its own sweep
+// computes it. c and a point at the same particle arrays
+// (particle_sweeps.h); c's are read for the force, mass and drag, a's for
+// the rest. Returns the max |D|^2 as kick_drift_vec does.
 template <class V, bool Spin>
 double close_kick_drift_vec(const CloseKickArgs& c, const KickDriftArgs& a, int i0, int i1) {
   using D = typename V::D;

@@ -6,6 +6,7 @@
 // simd_traits_avx512.inc), inside anonymous namespaces; nothing from a
 // shared header is instantiated inside the target regions.
 #include "worker/engine/particle_sweeps.h"
+#include "worker/engine/pair_kernel.h"
 #include "worker/engine/partner_windows.h"
 
 #if defined(__x86_64__)
@@ -31,7 +32,7 @@ CloseKick close_kick(bool spin) { return spin ? close_kick_vec<V, true> : close_
 CloseKickDrift close_kick_drift(bool spin) {
   return spin ? close_kick_drift_vec<V, true> : close_kick_drift_vec<V, false>;
 }
-Gather gather(bool friction) { return friction ? gather_pair_forces_vec<true> : gather_pair_forces_vec<false>; }
+PairGather gather(bool friction) { return friction ? gather_pair_forces_vec<true> : gather_pair_forces_vec<false>; }
 }  // namespace avx2_impl
 #pragma GCC pop_options
 
@@ -52,7 +53,7 @@ CloseKickDrift close_kick_drift(bool spin) {
 
 KickDrift kick_drift_avx2(bool spin) { return avx2_impl::kick_drift(spin); }
 CloseKick close_kick_avx2(bool spin) { return avx2_impl::close_kick(spin); }
-Gather gather_avx2(bool friction) { return avx2_impl::gather(friction); }
+PairGather gather_avx2(bool friction) { return avx2_impl::gather(friction); }
 KickDrift kick_drift_avx512(bool spin) { return avx512_impl::kick_drift(spin); }
 CloseKick close_kick_avx512(bool spin) { return avx512_impl::close_kick(spin); }
 CloseKickDrift close_kick_drift_avx2(bool spin) { return avx2_impl::close_kick_drift(spin); }
@@ -66,7 +67,7 @@ CloseKickDrift close_kick_drift_avx512(bool spin) { return avx512_impl::close_ki
 namespace rheo::engine {
 KickDrift kick_drift_avx2(bool) { return nullptr; }
 CloseKick close_kick_avx2(bool) { return nullptr; }
-Gather gather_avx2(bool) { return nullptr; }
+PairGather gather_avx2(bool) { return nullptr; }
 KickDrift kick_drift_avx512(bool) { return nullptr; }
 CloseKick close_kick_avx512(bool) { return nullptr; }
 CloseKickDrift close_kick_drift_avx2(bool) { return nullptr; }
