@@ -175,24 +175,22 @@ TEST_CASE("the vector kernels' loads stay inside the arrays and give the gathers
     INFO("friction " << friction << ", dashpot " << dashpot);
     const Output ref = run(pair_kernel(SimdPath::baseline, friction, dashpot), nullptr);
     int touching = 0, sliding = 0;
+    std::vector<bool> touches(pairs);
     for (int k = 0; k < pairs; ++k) {
       const double* rec = &ref.f[kPairForceStride * k];
-      const bool touches = rec[0] != 0.0 || rec[1] != 0.0;
-      touching += touches;
+      touches[k] = rec[0] != 0.0 || rec[1] != 0.0;
+      touching += touches[k];
       sliding += ref.sliding[k] == 1;
       CHECK(rec[3] == 0.0);
-      if (!touches) CHECK(rec[2] == 0.0);
+      if (!touches[k]) CHECK(rec[2] == 0.0);
     }
     INFO("touching " << touching << " of " << pairs << ", sliding " << sliding);
     CHECK(touching >= pairs / 4);
     if (friction) CHECK(sliding >= 1);
     // Some vectors touch nowhere (the eight pairs placed apart above).
     int untouched = 0;
-    for (int v = 0; v + 4 <= pairs; v += 4) {
-      bool any = false;
-      for (int k = v; k < v + 4; ++k) any = any || ref.f[kPairForceStride * k] != 0.0 || ref.f[kPairForceStride * k + 1] != 0.0;
-      untouched += !any;
-    }
+    for (int v = 0; v + 4 <= pairs; v += 4)
+      untouched += !(touches[v] || touches[v + 1] || touches[v + 2] || touches[v + 3]);
     CHECK(untouched >= 1);
     for (SimdPath path : supported_simd_paths()) {
       // Windows found per vector, and found once for the list beforehand (as

@@ -122,6 +122,19 @@ void for_each_case(F&& f) {
       }
 }
 
+// Every path's sweep, run(path, particles) returning its max |D|^2, gives
+// the bits of the reference: positions, velocities, forces and the max.
+template <class Run>
+void check_every_path(const Particles& ref, double ref_max, double L, Run&& run) {
+  for (SimdPath path : supported_simd_paths()) {
+    INFO("path " << to_string(path));
+    Particles got = make_particles(L);
+    const double got_max = run(path, got);
+    CHECK(std::memcmp(&got_max, &ref_max, sizeof(double)) == 0);
+    check_same(got, ref);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("the particle sweeps give the scalar sweeps' bits on every path, wrap edge cases included",
@@ -145,14 +158,11 @@ TEST_CASE("the particle sweeps give the scalar sweeps' bits on every path, wrap 
       CHECK(std::isnan(ref.x[26]));
       CHECK(ref_max == 2.5 * 2.5 + ref.Dy[36] * ref.Dy[36]);
     }
-    for (SimdPath path : supported_simd_paths()) {
-      INFO("path " << to_string(path));
-      Particles got = make_particles(L);
+    check_every_path(ref, ref_max, L, [&](SimdPath path, Particles& got) {
       const double got_max = kick_drift_for(path, spin)(kick_args(got, box, gdot), i0, i1);
       close_kick_for(path, spin)(close_args(got, gdot), i0, i1);
-      CHECK(std::memcmp(&got_max, &ref_max, sizeof(double)) == 0);
-      check_same(got, ref);
-    }
+      return got_max;
+    });
   });
 }
 
@@ -167,14 +177,9 @@ TEST_CASE("the fused closing kick, kick and drift gives the bits of the two swee
     // The closing kick added drag to the stored force, and the kick after
     // it used that force: some particle's force changed.
     CHECK_FALSE(same_bits(ref.fx, make_particles(L).fx));
-    for (SimdPath path : supported_simd_paths()) {
-      INFO("path " << to_string(path));
-      Particles got = make_particles(L);
-      const double got_max =
-          close_kick_drift_for(path, spin)(close_args(got, gdot), kick_args(got, box, gdot), i0, i1);
-      CHECK(std::memcmp(&got_max, &ref_max, sizeof(double)) == 0);
-      check_same(got, ref);
-    }
+    check_every_path(ref, ref_max, L, [&](SimdPath path, Particles& got) {
+      return close_kick_drift_for(path, spin)(close_args(got, gdot), kick_args(got, box, gdot), i0, i1);
+    });
   });
 }
 
