@@ -1,9 +1,11 @@
 // The progress line of `rheosweep-worker run --progress` (worker/run/
 // progress_line.h) and the time texts it shares with the scheduler's status
 // (common/duration_text.h); the runner's progress carries the step at which
-// the binding budget ends (common/progress.h), recounted when dt changes.
+// the binding budget ends (common/progress.h), recounted when dt changes, and
+// the step at which the error is predicted to reach its target.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <vector>
 
 #include "common/duration_text.h"
@@ -69,4 +71,88 @@ TEST_CASE("the runner's progress carries the binding budget's step", "[progress]
   run_job(job, hooks);
   REQUIRE(!seen.empty());
   CHECK(seen.back().budget_steps == 3000);
+}
+
+TEST_CASE("the progress line says when the error reaches the target", "[progress]") {
+  Progress p;
+  p.phase = Phase::measuring;
+  p.strain = 38.658;
+  p.strain_target = 600.0;
+  p.steps = 77408650;
+  p.budget_steps = 1200000000;
+  p.rel_error = 0.0581;
+  p.rel_error_target = 0.02;
+  p.particle_steps_per_s = 7.3e7;
+  // Unknown (0): only the budget.
+  CHECK(progress_line(p, 2500) ==
+        "measuring strain 38.658 / 600  steps 77408650  rel.err 0.0581  7.3e+07 p-steps/s  budget ends in 10.7 h");
+  // (5.77e8 - 7.74e7) steps x 2500 / 7.3e7 per s = 17110 s = 4.8 h.
+  p.target_steps = 577408650;
+  CHECK(progress_line(p, 2500) ==
+        "measuring strain 38.658 / 600  steps 77408650  rel.err 0.0581  7.3e+07 p-steps/s  0.02 in about 4.8 h  "
+        "budget ends in 10.7 h");
+  // Past the budget: said so, without a time.
+  p.target_steps = p.budget_steps + 1;
+  CHECK(progress_line(p, 2500).find("  0.02 past the budget  budget ends in 10.7 h") != std::string::npos);
+  // A prediction from an earlier check that the run has passed is not shown.
+  p.target_steps = p.steps;
+  CHECK(progress_line(p, 2500).find("0.02") == std::string::npos);
+}
+
+TEST_CASE("the runner predicts the step its error target is met at", "[progress][runner]") {
+  // The prediction is the steady samples so far times (error / target)^2.
+  // Its scatter is that of the error estimate: 1 / sqrt(2 (B - 1)) with B
+  // batches, 24 % at the floor of 10 (stopping_rule.h), so about 50 % in
+  // the samples. Over one run the predictions centre on its end: a little
+  // past it, as the rule stops at the first check the error is below target.
+  // Targets from the floor (0.03: converged at 2.8x the first prediction's
+  // step) to 25x it (0.01).
+  for (const double target : {0.03, 0.02, 0.015, 0.01}) {
+    CAPTURE(target);
+    JobSpec job = test::small_job();
+    job.run.rel_error = target;
+    job.run.strain_max = 400.0;
+    std::vector<Progress> seen;
+    RunHooks hooks;
+    hooks.progress_interval_s = 0.0;
+    hooks.on_progress = [&](const Progress& p) { seen.push_back(p); };
+    const Result r = run_job(job, hooks);
+    REQUIRE(r.status == Status::converged);
+    std::vector<double> ratio;  // each prediction over the step the run ended at
+    for (const Progress& p : seen) {
+      CHECK(p.rel_error_target == target);
+      if (p.target_steps == 0) continue;
+      if (ratio.empty() || p.target_steps != seen[&p - seen.data() - 1].target_steps)
+        ratio.push_back(static_cast<double>(p.target_steps) / static_cast<double>(r.steps));
+    }
+    REQUIRE(ratio.size() >= 5);
+    CHECK(seen.back().target_steps == 0);  // met: nothing to predict
+    for (const double q : ratio) {
+      CHECK(q > 0.4);
+      CHECK(q < 2.5);
+    }
+    std::sort(ratio.begin(), ratio.end());
+    const double median = ratio[ratio.size() / 2];
+    CHECK(median > 0.8);
+    CHECK(median < 1.4);
+  }
+}
+
+TEST_CASE("past the budget, the prediction says so", "[progress][runner]") {
+  JobSpec job = test::small_job();
+  job.run.strain_max = 10.0;  // the batch floor is met at strain 6.65; 1e-4 is out of reach
+  std::vector<Progress> seen;
+  RunHooks hooks;
+  hooks.progress_interval_s = 0.0;
+  hooks.on_progress = [&](const Progress& p) { seen.push_back(p); };
+  run_job(job, hooks);
+  bool predicted = false;
+  for (const Progress& p : seen)
+    if (p.target_steps > 0) {
+      predicted = true;
+      CHECK(p.target_steps == p.budget_steps + 1);  // clamped just past it
+      const bool shown = progress_line(p, job.n).find("0.0001 past the budget") != std::string::npos;
+      CHECK(shown == (p.phase != Phase::done && p.particle_steps_per_s > 0.0));
+    }
+  CHECK(predicted);
 }

@@ -13,9 +13,16 @@ std::string progress_line(const Progress& p, int n) {
   std::snprintf(buf, sizeof buf, "%-9s strain %.3f / %g  steps %lld  rel.err %s  %.3g p-steps/s", to_string(p.phase),
                 p.strain, p.strain_target, static_cast<long long>(p.steps), rel, p.particle_steps_per_s);
   std::string line = buf;
-  const auto left = p.budget_steps - p.steps;
-  if (p.phase != Phase::done && p.particle_steps_per_s > 0.0 && left > 0)
-    line += "  budget ends in " + duration_text(static_cast<double>(left) * n / p.particle_steps_per_s);
+  if (p.phase == Phase::done || p.particle_steps_per_s <= 0.0) return line;
+  const auto seconds_to = [&](std::int64_t step) {
+    return duration_text(static_cast<double>(step - p.steps) * n / p.particle_steps_per_s);
+  };
+  if (p.target_steps > p.steps) {
+    std::snprintf(buf, sizeof buf, "  %.3g ", p.rel_error_target);
+    line += buf;
+    line += p.target_steps <= p.budget_steps ? "in about " + seconds_to(p.target_steps) : "past the budget";
+  }
+  if (p.budget_steps > p.steps) line += "  budget ends in " + seconds_to(p.budget_steps);
   return line;
 }
 
