@@ -89,11 +89,11 @@ TEST_CASE("the progress line says when the error reaches the target", "[progress
   // (5.77e8 - 7.74e7) steps x 2500 / 7.3e7 per s = 17110 s = 4.8 h.
   p.target_steps = 577408650;
   CHECK(progress_line(p, 2500) ==
-        "measuring strain 38.658 / 600  steps 77408650  rel.err 0.0581  7.3e+07 p-steps/s  0.02 in about 4.8 h  "
+        "measuring strain 38.658 / 600  steps 77408650  rel.err 0.0581  7.3e+07 p-steps/s  target 0.02 in about 4.8 h  "
         "budget ends in 10.7 h");
   // Past the budget: said so, without a time.
   p.target_steps = p.budget_steps + 1;
-  CHECK(progress_line(p, 2500).find("  0.02 past the budget  budget ends in 10.7 h") != std::string::npos);
+  CHECK(progress_line(p, 2500).find("  target 0.02 past the budget  budget ends in 10.7 h") != std::string::npos);
   // A prediction from an earlier check that the run has passed is not shown.
   p.target_steps = p.steps;
   CHECK(progress_line(p, 2500).find("0.02") == std::string::npos);
@@ -151,7 +151,7 @@ TEST_CASE("past the budget, the prediction says so", "[progress][runner]") {
     if (p.target_steps > 0) {
       predicted = true;
       CHECK(p.target_steps == p.budget_steps + 1);  // clamped just past it
-      const bool shown = progress_line(p, job.n).find("0.0001 past the budget") != std::string::npos;
+      const bool shown = progress_line(p, job.n).find("target 0.0001 past the budget") != std::string::npos;
       CHECK(shown == (p.phase != Phase::done && p.particle_steps_per_s > 0.0));
     }
   CHECK(predicted);

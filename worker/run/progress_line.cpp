@@ -18,7 +18,7 @@ std::string progress_line(const Progress& p, int n) {
     return duration_text(static_cast<double>(step - p.steps) * n / p.particle_steps_per_s);
   };
   if (p.target_steps > p.steps) {
-    std::snprintf(buf, sizeof buf, "  %.3g ", p.rel_error_target);
+    std::snprintf(buf, sizeof buf, "  target %.3g ", p.rel_error_target);
     line += buf;
     line += p.target_steps <= p.budget_steps ? "in about " + seconds_to(p.target_steps) : "past the budget";
   }
