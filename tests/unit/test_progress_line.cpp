@@ -6,6 +6,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <vector>
 
 #include "common/duration_text.h"
@@ -13,6 +14,35 @@
 #include "worker/run/progress_line.h"
 
 using namespace rheo;
+
+namespace {
+
+// A report in the measuring phase.
+Progress measuring(double strain, double strain_target, std::int64_t steps, std::int64_t budget_steps,
+                   double rel_error, double particle_steps_per_s) {
+  Progress p;
+  p.phase = Phase::measuring;
+  p.strain = strain;
+  p.strain_target = strain_target;
+  p.steps = steps;
+  p.budget_steps = budget_steps;
+  p.rel_error = rel_error;
+  p.particle_steps_per_s = particle_steps_per_s;
+  return p;
+}
+
+// Every progress report of a run of `job`, and its result.
+std::vector<Progress> reports_of(const JobSpec& job, Result* result = nullptr) {
+  std::vector<Progress> seen;
+  RunHooks hooks;
+  hooks.progress_interval_s = 0.0;
+  hooks.on_progress = [&](const Progress& p) { seen.push_back(p); };
+  const Result r = run_job(job, hooks);
+  if (result) *result = r;
+  return seen;
+}
+
+}  // namespace
 
 TEST_CASE("duration_text: seconds, minutes, hours, days at their edges", "[progress]") {
   CHECK(duration_text(0) == "0 s");
@@ -25,14 +55,7 @@ TEST_CASE("duration_text: seconds, minutes, hours, days at their edges", "[progr
 }
 
 TEST_CASE("the progress line says when the budget ends at the speed so far", "[progress]") {
-  Progress p;
-  p.phase = Phase::measuring;
-  p.strain = 0.3141;
-  p.strain_target = 2.0;
-  p.steps = 6282000;
-  p.budget_steps = 40000000;
-  p.rel_error = 0.1234;
-  p.particle_steps_per_s = 7.0e7;
+  Progress p = measuring(0.3141, 2.0, 6282000, 40000000, 0.1234, 7.0e7);
   // (4e7 - 6.282e6) steps x 1e4 particles / 7e7 per s = 4817 s = 80 min.
   CHECK(progress_line(p, 10000) ==
         "measuring strain 0.314 / 2  steps 6282000  rel.err 0.123  7e+07 p-steps/s  budget ends in 80 min");
@@ -58,31 +81,19 @@ TEST_CASE("the progress line says when the budget ends at the speed so far", "[p
 TEST_CASE("the runner's progress carries the binding budget's step", "[progress][runner]") {
   JobSpec job = test::small_job();  // N = 64, strain 5e-4 per step, strain_max 2 = 4000 steps
   job.run.strain_transient_min = 0.0;
-  std::vector<Progress> seen;
-  RunHooks hooks;
-  hooks.progress_interval_s = 0.0;
-  hooks.on_progress = [&](const Progress& p) { seen.push_back(p); };
-  run_job(job, hooks);
+  std::vector<Progress> seen = reports_of(job);
   REQUIRE(seen.size() >= 2);
   CHECK(seen.back().budget_steps == 4000);
 
-  seen.clear();
   job.run.steps_max = 3000;
-  run_job(job, hooks);
+  seen = reports_of(job);
   REQUIRE(!seen.empty());
   CHECK(seen.back().budget_steps == 3000);
 }
 
 TEST_CASE("the progress line says when the error reaches the target", "[progress]") {
-  Progress p;
-  p.phase = Phase::measuring;
-  p.strain = 38.658;
-  p.strain_target = 600.0;
-  p.steps = 77408650;
-  p.budget_steps = 1200000000;
-  p.rel_error = 0.0581;
+  Progress p = measuring(38.658, 600.0, 77408650, 1200000000, 0.0581, 7.3e7);
   p.rel_error_target = 0.02;
-  p.particle_steps_per_s = 7.3e7;
   // Unknown (0): only the budget.
   CHECK(progress_line(p, 2500) ==
         "measuring strain 38.658 / 600  steps 77408650  rel.err 0.0581  7.3e+07 p-steps/s  budget ends in 10.7 h");
@@ -112,18 +123,16 @@ TEST_CASE("the runner predicts the step its error target is met at", "[progress]
     JobSpec job = test::small_job();
     job.run.rel_error = target;
     job.run.strain_max = 400.0;
-    std::vector<Progress> seen;
-    RunHooks hooks;
-    hooks.progress_interval_s = 0.0;
-    hooks.on_progress = [&](const Progress& p) { seen.push_back(p); };
-    const Result r = run_job(job, hooks);
+    Result r;
+    const std::vector<Progress> seen = reports_of(job, &r);
     REQUIRE(r.status == Status::converged);
-    std::vector<double> ratio;  // each prediction over the step the run ended at
+    std::vector<double> ratio;  // each prediction (once) over the step the run ended at
+    std::int64_t last = 0;
     for (const Progress& p : seen) {
       CHECK(p.rel_error_target == target);
-      if (p.target_steps == 0) continue;
-      if (ratio.empty() || p.target_steps != seen[&p - seen.data() - 1].target_steps)
-        ratio.push_back(static_cast<double>(p.target_steps) / static_cast<double>(r.steps));
+      if (p.target_steps == 0 || p.target_steps == last) continue;
+      last = p.target_steps;
+      ratio.push_back(static_cast<double>(p.target_steps) / static_cast<double>(r.steps));
     }
     REQUIRE(ratio.size() >= 5);
     CHECK(seen.back().target_steps == 0);  // met: nothing to predict
@@ -141,13 +150,8 @@ TEST_CASE("the runner predicts the step its error target is met at", "[progress]
 TEST_CASE("past the budget, the prediction says so", "[progress][runner]") {
   JobSpec job = test::small_job();
   job.run.strain_max = 10.0;  // the batch floor is met at strain 6.65; 1e-4 is out of reach
-  std::vector<Progress> seen;
-  RunHooks hooks;
-  hooks.progress_interval_s = 0.0;
-  hooks.on_progress = [&](const Progress& p) { seen.push_back(p); };
-  run_job(job, hooks);
   bool predicted = false;
-  for (const Progress& p : seen)
+  for (const Progress& p : reports_of(job))
     if (p.target_steps > 0) {
       predicted = true;
       CHECK(p.target_steps == p.budget_steps + 1);  // clamped just past it
