@@ -42,13 +42,16 @@ struct Progress {
   // dt being run, steps_max or particle_steps_max); 0 while unknown. For the
   // worker's own progress line: messages do not carry it (common/messages.cpp).
   std::int64_t budget_steps = 0;
-  // The error target (job.run.rel_error) and the step count at which the
-  // error is predicted to reach it: the steady samples so far times
-  // (rel_error / target)^2, the 1 / sqrt(samples) law of a mean, counted
-  // from the last check of the stopping rule; 0 while unknown (too few
-  // batches, target met, or no target). Worker-only, like budget_steps.
+  // The error target (job.run.rel_error), and the step count at which the
+  // error is predicted to reach it: the steady samples of the last
+  // evaluation (a check of the stopping rule, a resume, a change of dt)
+  // times (rel_error / target)^2, the 1 / sqrt(samples) law of a mean.
+  // target_steps is 0 while unknown (fewer batches than the rule's floor,
+  // the target met) and when the budget ends first, which
+  // target_past_budget says. Worker-only, like budget_steps.
   double rel_error_target = 0.0;
   std::int64_t target_steps = 0;
+  bool target_past_budget = false;
 };
 
 }  // namespace rheo

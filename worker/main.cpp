@@ -44,8 +44,9 @@ int main(int argc, char** argv) {
   run_cmd
       ->add_option("--progress", run.progress_interval_s,
                    "a progress line on stderr every this many seconds (0.1 .. 1e9; 0: never), with when the error "
-                   "is predicted to reach its target and when the job's budget ends, at the speed so far; on a terminal the line is rewritten in place (default: "
-                   "every 5 s on a terminal, none when stderr is redirected)")
+                   "is predicted to reach its target and when the job's budget ends, at the speed so far; on a "
+                   "terminal the line is rewritten in place (default: every 5 s on a terminal, none when stderr "
+                   "is redirected)")
       ->type_name("SECONDS");
   run_cmd->add_option("--snapshot", run.snapshot_prefix,
                       "prefix of the snapshot files of a job asking for \"snapshot\" (default: beside --out)");

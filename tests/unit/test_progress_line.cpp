@@ -97,15 +97,20 @@ TEST_CASE("the progress line says when the error reaches the target", "[progress
   // Unknown (0): only the budget.
   CHECK(progress_line(p, 2500) ==
         "measuring strain 38.658 / 600  steps 77408650  rel.err 0.0581  7.3e+07 p-steps/s  budget ends in 10.7 h");
-  // (5.77e8 - 7.74e7) steps x 2500 / 7.3e7 per s = 17110 s = 4.8 h.
+  // (5.77e8 - 7.74e7) steps x 2500 / 7.3e7 per s = 17123 s = 4.8 h.
   p.target_steps = 577408650;
   CHECK(progress_line(p, 2500) ==
-        "measuring strain 38.658 / 600  steps 77408650  rel.err 0.0581  7.3e+07 p-steps/s  target 0.02 in about 4.8 h  "
+        "measuring strain 38.658 / 600  steps 77408650  rel.err 0.0581  7.3e+07 p-steps/s  target 0.02 in ~4.8 h  "
         "budget ends in 10.7 h");
+  // On the budget's last step: still within it (a sample there is checked).
+  p.target_steps = p.budget_steps;
+  CHECK(progress_line(p, 2500).find("  target 0.02 in ~10.7 h  budget ends in 10.7 h") != std::string::npos);
   // Past the budget: said so, without a time.
-  p.target_steps = p.budget_steps + 1;
+  p.target_steps = 0;
+  p.target_past_budget = true;
   CHECK(progress_line(p, 2500).find("  target 0.02 past the budget  budget ends in 10.7 h") != std::string::npos);
   // A prediction from an earlier check that the run has passed is not shown.
+  p.target_past_budget = false;
   p.target_steps = p.steps;
   CHECK(progress_line(p, 2500).find("0.02") == std::string::npos);
 }
@@ -113,11 +118,15 @@ TEST_CASE("the progress line says when the error reaches the target", "[progress
 TEST_CASE("the runner predicts the step its error target is met at", "[progress][runner]") {
   // The prediction is the steady samples so far times (error / target)^2.
   // Its scatter is that of the error estimate: 1 / sqrt(2 (B - 1)) with B
-  // batches, 24 % at the floor of 10 (stopping_rule.h), so about 50 % in
-  // the samples. Over one run the predictions centre on its end: a little
-  // past it, as the rule stops at the first check the error is below target.
-  // Targets from the floor (0.03: converged at 2.8x the first prediction's
-  // step) to 25x it (0.01).
+  // batches, 24 % at the floor of 10 (stopping_rule.h), so 0.46 in the log
+  // of the samples; every prediction within a factor 2.5 = exp(0.92) is 2
+  // sigma at the floor, more as B grows. Over one run the predictions
+  // centre a little past its end, at most 1.4x: the rule stops at the first
+  // check (every 10 % of the series) at which the fluctuating error is below
+  // target, where the prediction follows the mean crossing; and not below
+  // 0.8x, which would be a prediction biased low (with the square dropped
+  // the medians are 0.46 - 0.76). Targets from the floor (0.03: converged
+  // at 2.8x the first prediction's step) to 25x it (0.01); about 2 s in all.
   for (const double target : {0.03, 0.02, 0.015, 0.01}) {
     CAPTURE(target);
     JobSpec job = test::small_job();
@@ -128,8 +137,9 @@ TEST_CASE("the runner predicts the step its error target is met at", "[progress]
     REQUIRE(r.status == Status::converged);
     std::vector<double> ratio;  // each prediction (once) over the step the run ended at
     std::int64_t last = 0;
+    CHECK(seen.back().rel_error_target == target);
     for (const Progress& p : seen) {
-      CHECK(p.rel_error_target == target);
+      CHECK_FALSE(p.target_past_budget);  // 400 strain units are ample for all four
       if (p.target_steps == 0 || p.target_steps == last) continue;
       last = p.target_steps;
       ratio.push_back(static_cast<double>(p.target_steps) / static_cast<double>(r.steps));
@@ -152,9 +162,9 @@ TEST_CASE("past the budget, the prediction says so", "[progress][runner]") {
   job.run.strain_max = 10.0;  // the batch floor is met at strain 6.65; 1e-4 is out of reach
   bool predicted = false;
   for (const Progress& p : reports_of(job))
-    if (p.target_steps > 0) {
+    if (p.target_past_budget) {
       predicted = true;
-      CHECK(p.target_steps == p.budget_steps + 1);  // clamped just past it
+      CHECK(p.target_steps == 0);
       const bool shown = progress_line(p, job.n).find("target 0.0001 past the budget") != std::string::npos;
       CHECK(shown == (p.phase != Phase::done && p.particle_steps_per_s > 0.0));
     }

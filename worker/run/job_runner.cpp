@@ -79,7 +79,8 @@ struct SteadyState {
   analysis::TBatchMeansResult sigma;
   std::size_t steady_samples = 0;  // samples from the MSER cut on
   double rel_error = -1.0;
-  std::int64_t target_steps = 0;   // Progress::target_steps
+  std::int64_t target_steps = 0;  // Progress::target_steps
+  bool target_past_budget = false;
 };
 
 // CPU seconds of the calling thread (the shearing thread), for pacing checkpoints.
@@ -359,15 +360,18 @@ class Runner {
     st_.sigma = analysis::batch_means_t(sigma.data() + st_.mser.start, st_.steady_samples);
     st_.rel_error = st_.sigma.mean != 0.0 ? st_.sigma.stderr_ / std::fabs(st_.sigma.mean) : -1.0;
     // When the error will reach the target, for the progress line: the
-    // steady samples needed grow as (error / target)^2. Past the budget it
-    // is only said to be past it, so the count is clamped there.
+    // steady samples needed grow as (error / target)^2. Compared in double
+    // first, so that a count past the (possibly saturated) budget is never
+    // converted.
     const double target = job_.run.rel_error;
     if (st_.sigma.enough && target > 0.0 && st_.rel_error > target) {
       const double ratio = st_.rel_error / target;
       const double more = std::ceil(static_cast<double>(st_.steady_samples) * (ratio * ratio - 1.0)) *
                           static_cast<double>(steps_per_sample_);
-      const double left = static_cast<double>(budget_steps_ - counters_.steps);
-      st_.target_steps = counters_.steps + static_cast<std::int64_t>(std::min(more, left + 1.0));
+      if (more < static_cast<double>(budget_steps_ - counters_.steps))
+        st_.target_steps = counters_.steps + static_cast<std::int64_t>(more);
+      else
+        st_.target_past_budget = true;
     }
   }
 
@@ -437,6 +441,7 @@ class Runner {
     if (st_.rel_error >= 0.0) p.rel_error = st_.rel_error;
     p.rel_error_target = job_.run.rel_error;
     p.target_steps = st_.target_steps;
+    p.target_past_budget = st_.target_past_budget;
     const double t = seconds_since(loop_start_);
     p.particle_steps_per_s = t > 0.0 ? static_cast<double>(job_.n) * static_cast<double>(counters_.steps - loop_steps0_) / t : 0.0;
     return p;

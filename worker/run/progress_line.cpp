@@ -17,10 +17,10 @@ std::string progress_line(const Progress& p, int n) {
   const auto seconds_to = [&](std::int64_t step) {
     return duration_text(static_cast<double>(step - p.steps) * n / p.particle_steps_per_s);
   };
-  if (p.target_steps > p.steps) {
+  if (p.target_past_budget || p.target_steps > p.steps) {
     std::snprintf(buf, sizeof buf, "  target %.3g ", p.rel_error_target);
     line += buf;
-    line += p.target_steps <= p.budget_steps ? "in about " + seconds_to(p.target_steps) : "past the budget";
+    line += p.target_past_budget ? "past the budget" : "in ~" + seconds_to(p.target_steps);
   }
   if (p.budget_steps > p.steps) line += "  budget ends in " + seconds_to(p.budget_steps);
   return line;
