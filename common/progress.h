@@ -37,7 +37,7 @@ struct Progress {
   double strain_target = 0.0;  // job.run.strain_max
   std::int64_t steps = 0;
   std::optional<double> rel_error;  // current relative stderr of sigma; unset while unknown
-  double particle_steps_per_s = 0.0;
+  double particle_steps_per_s = 0.0;  // over this session's loop; 0 in its first second
   // The step count at which the job's first budget ends (strain_max at the
   // dt being run, steps_max or particle_steps_max); 0 while unknown. For the
   // worker's own progress line: messages do not carry it (common/messages.cpp).

@@ -87,7 +87,8 @@ wait "$pid" 2>/dev/null || true
   fail "resuming from the checkpoint failed"
 
 # 4. --progress with stderr redirected: one line per report (phase, strain,
-#    steps, error, speed, and when the budget ends at that speed), the
+#    steps, error, speed, and at that speed when the error should reach its
+#    target and when the budget ends), the
 #    strain never falling, the last line the finished job's, and lines at
 #    the interval between the phase changes (at most one per 0.2 s of wall
 #    time beside the four phase changes). Without --progress a redirected
@@ -100,13 +101,14 @@ import re, sys
 lines = open(sys.argv[1]).read().splitlines()
 wall = float(sys.argv[3]) - float(sys.argv[2])
 pat = re.compile(r"^(preparing|transient|measuring|done) +strain ([0-9.]+) / 300  steps (\d+)  rel\.err (-|[0-9.e+-]+)"
-                 r"  ([0-9.e+]+) p-steps/s(  budget ends in [0-9.]+ (s|min|h|days))?$")
+                 r"  ([0-9.e+]+) p-steps/s(  target [0-9.e-]+ (in ~[0-9.]+ (s|min|h|days)|past the budget))?"
+                 r"(  budget ends in [0-9.]+ (s|min|h|days))?$")
 m = [pat.match(l) for l in lines]
 assert all(m), [l for l, x in zip(lines, m) if not x]
-assert m[-1].group(1) == "done" and float(m[-1].group(2)) == 300.0 and not m[-1].group(6), lines[-1]
+assert m[-1].group(1) == "done" and float(m[-1].group(2)) == 300.0 and not m[-1].group(6) and not m[-1].group(9), lines[-1]
 strains = [float(x.group(2)) for x in m]
 assert strains == sorted(strains), strains
-assert any(x.group(1) == "measuring" and x.group(6) for x in m), "no measuring line says when the budget ends"
+assert any(x.group(1) == "measuring" and x.group(9) for x in m), "no measuring line says when the budget ends"
 assert 4 + 2 <= len(lines) <= 4 + wall / 0.2 + 2, (len(lines), wall)
 PY
 "$worker" run "$base/job.json" --set run.strain_max=20 --out "$base/r5.json" 2>"$base/run5.log" || fail "run 5 failed"

@@ -165,8 +165,10 @@ TEST_CASE("past the budget, the prediction says so", "[progress][runner]") {
     if (p.target_past_budget) {
       predicted = true;
       CHECK(p.target_steps == 0);
-      const bool shown = progress_line(p, job.n).find("target 0.0001 past the budget") != std::string::npos;
-      CHECK(shown == (p.phase != Phase::done && p.particle_steps_per_s > 0.0));
+      Progress timed = p;  // a run this short reports no speed (its first second)
+      timed.particle_steps_per_s = 1.0e7;
+      const bool shown = progress_line(timed, job.n).find("target 0.0001 past the budget") != std::string::npos;
+      CHECK(shown == (p.phase != Phase::done));
     }
   CHECK(predicted);
 }

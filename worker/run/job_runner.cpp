@@ -55,6 +55,12 @@ constexpr std::int64_t kHealthInterval = 50;
 // about 20 steps' work at N = 10^4, so at high rates (20 steps per sample)
 // keeping every sample would double the run time; this bounds it to ~2 %.
 constexpr std::int64_t kGoodStateSpacing = 1000;
+// The speed a progress report carries is measured over the loop so far, and
+// reported only once that is this long: over its first steps (50 after a
+// resume took 7.6 ms at N 2500, five times a later step's pace) it would
+// tell a progress line or a scheduler's ETA that the job is five times
+// slower than it is.
+constexpr double kSpeedWindow_s = 1.0;
 
 std::string number(double x) {
   char buf[32];
@@ -443,7 +449,8 @@ class Runner {
     p.target_steps = st_.target_steps;
     p.target_past_budget = st_.target_past_budget;
     const double t = seconds_since(loop_start_);
-    p.particle_steps_per_s = t > 0.0 ? static_cast<double>(job_.n) * static_cast<double>(counters_.steps - loop_steps0_) / t : 0.0;
+    p.particle_steps_per_s =
+        t >= kSpeedWindow_s ? static_cast<double>(job_.n) * static_cast<double>(counters_.steps - loop_steps0_) / t : 0.0;
     return p;
   }
 
