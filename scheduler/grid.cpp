@@ -34,6 +34,12 @@ double number(const std::string& field, const std::string& raw, const std::strin
   return x;
 }
 
+std::string fmt_number(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.15g", x);
+  return buf;
+}
+
 std::vector<std::string> split(const std::string& s, char sep) {
   std::vector<std::string> parts;
   std::size_t start = 0;
@@ -126,10 +132,32 @@ std::vector<double> axis_from_json(const std::string& field, const json& v) {
                   v.dump() + ")");
 }
 
+std::vector<std::uint64_t> seeds_from_axis(const std::string& field, const std::vector<double>& values) {
+  constexpr double kMaxSeed = 9007199254740992.0;  // 2^53
+  std::vector<std::uint64_t> out;
+  out.reserve(values.size());
+  for (double v : values) {
+    if (!(v >= 0.0 && v <= kMaxSeed && std::floor(v) == v))
+      throw GridError(field + ": seeds must be integers in [0, 2^53] (got " + fmt_number(v) + ")");
+    out.push_back(static_cast<std::uint64_t>(v));
+  }
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (std::size_t j = i + 1; j < out.size(); ++j)
+      if (out[i] == out[j]) throw GridError(field + ": seed " + std::to_string(out[i]) + " is given twice");
+  return out;
+}
+
+std::string SweepRequest::shape() const {
+  std::string s = std::to_string(phi.size()) + " phi x " + std::to_string(rate.size()) + " rates";
+  if (!seeds.empty()) s += " x " + std::to_string(seeds.size()) + (seeds.size() == 1 ? " seed" : " seeds");
+  return s;
+}
+
 SweepRequest build_sweep(const GridArgs& args) {
   SweepRequest req;
   std::vector<std::string> sets;
   std::optional<std::vector<double>> phi, rate;
+  std::optional<std::vector<std::uint64_t>> seeds;
   if (args.grid_file) {
     json g;
     try {
@@ -149,42 +177,51 @@ SweepRequest build_sweep(const GridArgs& args) {
         phi = axis_from_json(where + ": phi", v);
       } else if (k == "rate") {
         rate = axis_from_json(where + ": rate", v);
+      } else if (k == "seed") {
+        seeds = seeds_from_axis(where + ": seed", axis_from_json(where + ": seed", v));
       } else if (k == "set") {
         if (!v.is_object())
           throw GridError(where + ": set: must be an object of dotted keys, e.g. {\"run.strain_max\": 3}");
         for (auto s = v.begin(); s != v.end(); ++s) sets.push_back(s.key() + "=" + s.value().dump());
       } else {
-        throw GridError(where + ": " + k + ": unknown key; allowed: sweep, phi, rate, set");
+        throw GridError(where + ": " + k + ": unknown key; allowed: sweep, phi, rate, seed, set");
       }
     }
   }
   if (args.sweep) req.sweep = *args.sweep;
   if (args.phi) phi = parse_axis("--phi", *args.phi);
   if (args.rate) rate = parse_axis("--rate", *args.rate);
+  if (args.seeds) seeds = seeds_from_axis("--seeds", parse_axis("--seeds", *args.seeds));
   if (req.sweep.empty()) throw GridError("--sweep: required (or \"sweep\" in the grid file)");
   if (!phi) throw GridError("--phi: required (or \"phi\" in the grid file)");
   if (!rate) throw GridError("--rate: required (or \"rate\" in the grid file)");
-  if (phi->size() * rate->size() > kMaxPoints)
-    throw GridError("grid: " + std::to_string(phi->size() * rate->size()) + " jobs is more than " +
+  const std::size_t per_point = seeds ? seeds->size() : 1;
+  if (static_cast<double>(phi->size()) * static_cast<double>(rate->size()) * static_cast<double>(per_point) >
+      static_cast<double>(kMaxPoints))
+    throw GridError("grid: " + std::to_string(phi->size() * rate->size() * per_point) + " jobs is more than " +
                     std::to_string(kMaxPoints));
   sets.insert(sets.end(), args.set.begin(), args.set.end());
   for (const std::string& s : sets) {
     const std::string key = s.substr(0, s.find('='));
     if (key == "phi" || key == "rate")
       throw GridError("--set " + key + ": the grid sets " + key + "; use --" + key + " instead");
+    if (key == "seed" && seeds) throw GridError("--set seed: the grid has a seed axis; put the seed in --seeds");
   }
   json base = json::object();
   apply_overrides(base, sets);
   req.phi = *phi;
   req.rate = *rate;
-  req.specs.reserve(phi->size() * rate->size());
+  if (seeds) req.seeds = *seeds;
+  req.specs.reserve(phi->size() * rate->size() * per_point);
   for (double p : *phi)
-    for (double r : *rate) {
-      json spec = base;
-      spec["phi"] = p;
-      spec["rate"] = r;
-      req.specs.push_back(std::move(spec));
-    }
+    for (double r : *rate)
+      for (std::size_t k = 0; k < per_point; ++k) {
+        json spec = base;
+        spec["phi"] = p;
+        spec["rate"] = r;
+        if (seeds) spec["seed"] = (*seeds)[k];
+        req.specs.push_back(std::move(spec));
+      }
   return req;
 }
 

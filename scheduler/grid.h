@@ -9,9 +9,14 @@
 //                                 both included (rounded the same way)
 // and a grid file (JSON) with the same meaning:
 //   {"sweep": "NAME", "phi": [0.78, 0.79] or "0.76:0.80:0.01",
-//    "rate": "1e-6:1e-3:7log", "set": {"run.strain_max": 3, ...}}
+//    "rate": "1e-6:1e-3:7log", "seed": "21:28:1", "set": {"run.strain_max": 3, ...}}
+// The seed axis (--seeds, optional) gives independent runs of every point:
+// the same settings from other random preparations, which the report pools
+// (scheduler/replicas.h). Its values are integers in [0, 2^53], as a list
+// or a linear range; without it every job has the spec's seed.
 // Bad syntax throws GridError with one line naming the field.
 
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -32,6 +37,10 @@ std::vector<double> parse_axis(const std::string& field, const std::string& text
 // numbers.
 std::vector<double> axis_from_json(const std::string& field, const nlohmann::json& value);
 
+// The seed axis: parse_axis / axis_from_json, then every value an integer in
+// [0, 2^53] (a double holds those exactly), else GridError naming `field`.
+std::vector<std::uint64_t> seeds_from_axis(const std::string& field, const std::vector<double>& values);
+
 // x rounded to 12 significant digits (the grid's arithmetic).
 double round12(double x);
 
@@ -41,14 +50,17 @@ double round12(double x);
 struct GridArgs {
   std::optional<std::string> grid_file;
   std::optional<std::string> sweep;
-  std::optional<std::string> phi, rate;
+  std::optional<std::string> phi, rate, seeds;
   std::vector<std::string> set;  // key=value, dotted keys (common/job_json.h)
 };
 
 struct SweepRequest {
   std::string sweep;
   std::vector<double> phi, rate;
-  std::vector<nlohmann::json> specs;  // phi-major, then rate; not yet validated as jobs
+  std::vector<std::uint64_t> seeds;   // empty: no seed axis (the spec's seed)
+  std::vector<nlohmann::json> specs;  // phi-major, then rate, then seed; not yet validated as jobs
+  // "2 phi x 3 rates" or "2 phi x 3 rates x 4 seeds", for the commands' lines.
+  std::string shape() const;
 };
 
 // Throws GridError for the grid, JobError (common/job_json.h) for a malformed

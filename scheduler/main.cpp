@@ -33,9 +33,9 @@ std::optional<std::string> given(const CLI::Option* opt, const std::string& valu
 // The grid flags that submit and run share (scheduler/grid.h); read() gives
 // what was given on the command line.
 struct GridFlags {
-  std::string sweep, phi, rate, grid;
+  std::string sweep, phi, rate, seeds, grid;
   std::vector<std::string> set;
-  const CLI::Option *o_sweep = nullptr, *o_phi = nullptr, *o_rate = nullptr, *o_grid = nullptr;
+  const CLI::Option *o_sweep = nullptr, *o_phi = nullptr, *o_rate = nullptr, *o_seeds = nullptr, *o_grid = nullptr;
 
   GridArgs read() const {
     GridArgs g;
@@ -43,6 +43,7 @@ struct GridFlags {
     g.sweep = given(o_sweep, sweep);
     g.phi = given(o_phi, phi);
     g.rate = given(o_rate, rate);
+    g.seeds = given(o_seeds, seeds);
     g.set = set;
     return g;
   }
@@ -50,10 +51,12 @@ struct GridFlags {
 
 // `grid_name` is "--grid" for submit and the positional "grid" for run.
 void add_grid_flags(CLI::App* cmd, GridFlags& f, const char* grid_name) {
-  f.o_grid = cmd->add_option(grid_name, f.grid, "grid file (JSON: sweep, phi, rate, set)");
+  f.o_grid = cmd->add_option(grid_name, f.grid, "grid file (JSON: sweep, phi, rate, seed, set)");
   f.o_sweep = cmd->add_option("--sweep", f.sweep, "sweep name");
   f.o_phi = cmd->add_option("--phi", f.phi, "packing fractions: 0.78,0.79 or 0.76:0.80:0.01");
   f.o_rate = cmd->add_option("--rate", f.rate, "shear rates: 1e-5,1e-4 or 1e-6:1e-3:7log");
+  f.o_seeds = cmd->add_option("--seeds", f.seeds,
+                              "independent runs of every point, one per seed: 21,22 or 21:28:1 (the report pools them)");
   cmd->add_option("--set", f.set, "job override key=value with a dotted key, e.g. run.strain_max=3")->take_all();
 }
 

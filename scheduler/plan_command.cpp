@@ -75,7 +75,7 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
     std::cout << out.dump(2) << "\n";
     return 0;
   }
-  std::cout << "plan of sweep " << req.sweep << ": " << req.phi.size() << " phi x " << req.rate.size() << " rates, "
+  std::cout << "plan of sweep " << req.sweep << ": " << req.shape() << ", "
             << plan.items.size() << " jobs; model "
             << (model.observations() ? "learned from " + std::to_string(model.observations()) + " finished jobs in " + *o.db
                                      : std::string("prior only (no finished jobs") + (o.db ? " in " + *o.db : "") + ")")

@@ -4,6 +4,8 @@
 #include "scheduler/report.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -12,6 +14,7 @@
 
 #include "scheduler/report_format.h"
 #include "scheduler/report_gnuplot.h"
+#include "scheduler/report_replicas.h"
 
 namespace rheo::report {
 
@@ -124,13 +127,65 @@ std::string distinct(const std::vector<Point>& points, F field) {
   return s.empty() ? "-" : s;
 }
 
+// 3 significant digits, in powers of ten away from 1 (1.42e-04, 0.316, 13.2);
+// and a fraction as a percentage (2.5 %).
+std::string sci3(double x) {
+  char buf[32];
+  const double a = std::fabs(x);
+  std::snprintf(buf, sizeof buf, a != 0.0 && (a < 1e-2 || a >= 1e4) ? "%.2e" : "%.3g", x);
+  return buf;
+}
+
+std::string percent(double fraction) { return fixed(100.0 * fraction, 1) + " %"; }
+
 struct SnapshotShown {
   const Point* point;
   std::string png, svg;  // relative to the out dir
 };
 
+// The index's table of pooled points: sigma of every run, the pooled mean
+// with both errors, and the chi-squared check (scheduler/report_replicas.h).
+std::string replicas_html(const std::vector<Point>& pooled) {
+  std::ostringstream h;
+  h << "<section id=\"replicas\">\n<h2>Independent runs pooled</h2>\n"
+    << "<p>Points with runs from several seeds are drawn as one: the mean over the runs, with the larger of two"
+       " errors, the runs' own (internal) and their scatter (external). χ² compares the runs with their own"
+       " error bars; p below " << shortest(kDisagreeP) << " means they disagree beyond them, and then only the"
+       " scatter between runs measures the point (<a href=\"replicas.csv\">replicas.csv</a>: every"
+       " observable).</p>\n<table>\n<tr><th>φ</th><th>γ̇</th><th>N</th><th>μ</th><th>dt</th><th>runs (seeds)</th>"
+       "<th>σ of each run</th><th>σ pooled</th><th>internal</th><th>external</th><th>χ² / dof</th><th>p</th></tr>\n";
+  for (const Point& p : pooled) {
+    if (p.runs.size() < 2) continue;
+    std::vector<Estimate> sig;
+    std::string seeds, each;
+    for (const Point& r : p.runs) {
+      seeds += (seeds.empty() ? "" : " ") + std::to_string(r.seed);
+      auto it = r.observables.find("sigma");
+      if (it == r.observables.end()) continue;
+      sig.push_back(it->second);
+      each += (each.empty() ? "" : ", ") + sci3(it->second.mean);
+    }
+    h << "<tr><td>" << shortest(p.phi) << "</td><td>" << sci(p.rate) << "</td><td>" << p.n << "</td><td>"
+      << shortest(p.mu) << "</td><td>" << shortest(p.dt) << "</td><td>" << p.runs.size() << " (" << seeds
+      << ")</td><td class=\"each\">" << each << "</td>";
+    if (sig.empty()) {
+      h << "<td colspan=\"5\">no run has σ</td><td></td></tr>\n";
+      continue;
+    }
+    const Pooled q = pool_runs(sig);
+    const double m = q.estimate.mean;
+    h << "<td>" << sci3(m) << " ± " << sci3(q.estimate.stderr_) << "</td><td>" << percent(q.internal / m)
+      << "</td><td>" << percent(q.external / m) << "</td><td>" << fixed(q.chi2, 1) << " / " << q.dof << "</td><td"
+      << (q.p_value < kDisagreeP ? " class=\"skip\"" : "") << ">" << sci3(q.p_value)
+      << (q.p_value < kDisagreeP ? " (disagree)" : "") << "</td></tr>\n";
+  }
+  h << "</table>\n</section>\n";
+  return h.str();
+}
+
 std::string index_html(const std::string& sweep, const Dataset& data, const Summary& summary,
-                       const std::vector<std::string>& caption, const std::vector<SnapshotShown>& snapshots) {
+                       const std::vector<std::string>& caption, const std::vector<SnapshotShown>& snapshots,
+                       const std::vector<Point>& pooled) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>rheosweep report: " << html_escape(sweep) << "</title>\n"
@@ -138,6 +193,8 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
        "figure{margin:2em 0}img{max-width:100%;border:1px solid #ccc}"
        ".skip{color:#a60}.caption{background:#f4f4f4;padding:.5em 1em}"
        ".snaps{display:flex;flex-wrap:wrap;gap:1em}.snaps figure{margin:0;width:300px}"
+       "table{border-collapse:collapse}td,th{padding:.2em .6em;border-bottom:1px solid #ddd;text-align:left;"
+       "white-space:nowrap}td.each{white-space:normal}"
        "</style>\n</head>\n<body>\n"
     << "<h1>Sweep " << html_escape(sweep) << "</h1>\n<p>" << summary.points << " finished results";
   if (!data.source.empty()) h << " from <code>" << html_escape(data.source) << "</code>";
@@ -167,6 +224,7 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
     }
     h << "</figure>\n";
   }
+  if (has_replicas(pooled)) h << replicas_html(pooled);
   h << "<section id=\"snapshots\">\n<h2>Snapshots (as the paper's pictures of rotations and contacts)</h2>\n";
   if (snapshots.empty()) {
     h << "<p class=\"skip\">No snapshot pictures: no finished job has one (observable group snapshot; "
@@ -234,10 +292,22 @@ Summary write_report(const std::string& sweep, const Dataset& data, const std::s
   Summary summary;
   summary.points = data.points.size();
   summary.unreadable = data.unreadable;
-  const std::vector<std::string> caption = caption_lines(data);
+  std::vector<std::string> caption = caption_lines(data);
 
   write_text(out / "results.csv", results_csv(data.points));
   summary.tables.push_back("results.csv");
+  // The figures draw a point's independent runs as one (report_replicas.h).
+  const std::vector<Point> pooled = pool_replicas(data.points);
+  if (has_replicas(pooled)) {
+    write_text(out / "replicas.csv", replicas_csv(pooled));
+    summary.tables.push_back("replicas.csv");
+    std::size_t runs = 0, points = 0;
+    for (const Point& p : pooled)
+      if (p.runs.size() > 1) runs += p.runs.size(), ++points;
+    caption.push_back("independent runs: " + std::to_string(runs) + " runs (seeds) drawn as " +
+                      std::to_string(points) + (points == 1 ? " point" : " points") +
+                      ", their mean with the larger of their own error and their scatter");
+  }
 
   // The report's own copy of its inputs: every result as JSON, and the
   // snapshot pictures beside them under the name the worker gives them
@@ -255,7 +325,7 @@ Summary write_report(const std::string& sweep, const Dataset& data, const std::s
   }
   summary.snapshots = snapshots.size();
 
-  for (auto& fig : build_figures(data.points)) {
+  for (auto& fig : build_figures(pooled)) {
     FigureOutcome o;
     o.name = fig.name;
     o.title = fig.title;
@@ -274,7 +344,7 @@ Summary write_report(const std::string& sweep, const Dataset& data, const std::s
     }
     summary.figures.push_back(std::move(o));
   }
-  write_text(out / "index.html", index_html(sweep, data, summary, caption, snapshots));
+  write_text(out / "index.html", index_html(sweep, data, summary, caption, snapshots, pooled));
   return summary;
 }
 

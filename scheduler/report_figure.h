@@ -3,6 +3,7 @@
 // its selection of what to plot (report_figures.cpp) and its drawing
 // (report_gnuplot.cpp).
 
+#include <cstdint>
 #include <map>
 #include <string>
 #include <vector>
@@ -13,16 +14,21 @@ namespace rheo::report {
 
 // One finished job as the report sees it: the result and the job as run.
 struct Point {
-  std::string job_id;
+  std::string job_id;             // a pooled point: its runs' ids joined by '+'
   double phi = 0.0, rate = 0.0;
   int n = 0;                      // particles (job.n)
+  std::uint64_t seed = 1;         // job.seed
   double mu = 1.0, k_t = 0.5, zeta = 0.1, gamma_n = 0.1, dt = 0.05;  // job.model, job.numerics.dt
+  double k_n = 1.0;               // job.model.kn
   std::string status = "converged";  // converged | budget_exhausted (the result's)
   std::map<std::string, Estimate> observables;
   std::map<std::string, Function1D> functions;
   std::map<std::string, std::string> notes;  // e.g. why xi_v has no fit (xi_v_fit)
   std::string snapshot_png;       // the job's snapshot picture (PNG; SVG beside it), "" when none
   std::string result_json;        // the result as stored, copied to the report's data/ folder
+  // The independent runs this point pools (scheduler/report_replicas.h), in
+  // seed order; empty for a point of one run.
+  std::vector<Point> runs;
   bool converged() const { return status == "converged"; }
 };
 

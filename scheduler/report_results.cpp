@@ -27,7 +27,9 @@ Point point_from_result_json(const std::string& text, const std::string& job_id)
   p.phi = r.job.phi;
   p.rate = r.job.rate;
   p.n = r.job.n;
+  p.seed = r.job.seed;
   p.mu = r.job.model.mu;
+  p.k_n = r.job.model.kn;
   p.k_t = r.job.model.kt;
   p.zeta = r.job.model.zeta;
   p.gamma_n = r.job.model.gamma_n;

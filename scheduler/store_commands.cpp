@@ -115,14 +115,20 @@ void require_sweep(const Store& store, const std::string& sweep) {
 void refuse_changed_settings(const Store& store, const std::string& sweep, const std::vector<json>& specs) {
   if (!store.has_sweep(sweep)) return;
   // One sweep, one set of settings: a job at a (phi, rate) the sweep already
-  // has, but with another id, was asked for with another --set.
+  // has, but with another id, was asked for with another --set. Another seed
+  // alone is not another setting: it is one more independent run of the
+  // point (--seeds), which the report pools.
+  const auto without_seed = [](json full) {
+    full.erase("seed");
+    return full;
+  };
   ResultFilter f;
   f.sweep = sweep;
-  std::map<std::pair<double, double>, std::string> have;  // (phi, rate) -> stored spec
+  std::map<std::pair<double, double>, json> have;  // (phi, rate) -> stored spec, seed left out
   std::set<std::string> have_ids;
   for (auto& r : store.results(f)) {
     have_ids.insert(r.job_id);
-    have.emplace(std::make_pair(r.phi, r.rate), std::move(r.spec_json));
+    have.emplace(std::make_pair(r.phi, r.rate), without_seed(json::parse(r.spec_json)));
   }
   for (const json& spec : specs) {
     const JobIdentity id = job_identity(spec);
@@ -130,8 +136,10 @@ void refuse_changed_settings(const Store& store, const std::string& sweep, const
     const double phi = id.full.at("phi").get<double>(), rate = id.full.at("rate").get<double>();
     auto it = have.find({phi, rate});
     if (it == have.end()) continue;
+    const json mine = without_seed(id.full);
+    if (mine == it->second) continue;
     throw JobError("sweep " + sweep + " already has a job at phi " + fmt("%g", phi) + ", rate " + fmt("%g", rate) +
-                   " with other settings (" + first_difference(json::parse(it->second), id.full) +
+                   " with other settings (" + first_difference(it->second, mine) +
                    "); give these settings another --sweep name, or --variant to add them to this sweep on purpose");
   }
 }
@@ -147,7 +155,7 @@ int submit_command(const std::string& db, const GridArgs& grid, bool warm_start,
     if (!variant) refuse_changed_settings(store, req.sweep, req.specs);
     const SubmitCounts c = store.submit(req.sweep, req.specs, warm_start);
     std::cout << "sweep " << req.sweep << ": " << c.added << " added, " << c.existing << " existing ("
-              << req.phi.size() << " phi x " << req.rate.size() << " rates"
+              << req.shape()
               << (store.warm_start(req.sweep) ? ", warm start" : "") << ")\n";
     return 0;
   });

@@ -130,7 +130,7 @@ TEST_CASE("bad grid files and missing axes are named", "[grid]") {
     return std::string();
   };
   CHECK(err(R"({"sweep": "s", "phi": [0.78], "rate": [1e-4], "rates": 1})") ==
-        "rates: unknown key; allowed: sweep, phi, rate, set");
+        "rates: unknown key; allowed: sweep, phi, rate, seed, set");
   CHECK(err(R"({"sweep": "s", "phi": [0.78, "x"], "rate": [1e-4]})") == "phi[1]: must be a number (got \"x\")");
   CHECK(err(R"({"sweep": "s", "phi": "0.8:0.7:0.1", "rate": [1e-4]})") ==
         "phi: range stop must be >= start (start:stop:step)");
@@ -144,4 +144,58 @@ TEST_CASE("bad grid files and missing axes are named", "[grid]") {
   clash.phi = "0.8";
   clash.set = {"phi=0.7"};
   CHECK_THROWS_WITH(build_sweep(clash), "--set phi: the grid sets phi; use --phi instead");
+}
+
+TEST_CASE("a seed axis gives independent runs of every point, seed innermost", "[grid]") {
+  rheo::test::TempDir dir;
+  GridArgs a;
+  a.sweep = "s";
+  a.phi = "0.79";
+  a.rate = "1e-5,1e-4";
+  a.seeds = "21:23:1";
+  a.set = {"n=64"};
+  const SweepRequest r = build_sweep(a);
+  REQUIRE(r.specs.size() == 6);
+  CHECK(r.seeds == std::vector<std::uint64_t>{21, 22, 23});
+  CHECK(r.shape() == "1 phi x 2 rates x 3 seeds");
+  CHECK(r.specs[0] == json{{"phi", 0.79}, {"rate", 1e-5}, {"n", 64}, {"seed", 21}});
+  CHECK(r.specs[2].at("seed") == 23);
+  CHECK(r.specs[3].at("rate") == 1e-4);
+  CHECK(r.specs[3].at("seed") == 21);
+  for (const json& s : r.specs) CHECK(job_from_json(s).seed == s.at("seed").get<std::uint64_t>());
+  // Without the axis the spec's seed stays, and the shape says nothing of seeds.
+  a.seeds.reset();
+  CHECK(build_sweep(a).shape() == "1 phi x 2 rates");
+  CHECK_FALSE(build_sweep(a).specs[0].contains("seed"));
+  // The grid file's "seed" means the same.
+  const std::string path = dir.file("g.json");
+  std::ofstream(path) << R"({"sweep": "s", "phi": 0.79, "rate": [1e-5, 1e-4], "seed": [21, 22, 23], "set": {"n": 64}})";
+  GridArgs file;
+  file.grid_file = path;
+  CHECK(build_sweep(file).specs == r.specs);
+}
+
+TEST_CASE("bad seed axes are named with what is allowed", "[grid]") {
+  auto err = [](const std::string& seeds, std::vector<std::string> set = {}) {
+    GridArgs a;
+    a.sweep = "s";
+    a.phi = "0.8";
+    a.rate = "1e-4";
+    a.seeds = seeds;
+    a.set = std::move(set);
+    try {
+      build_sweep(a);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(err("21.5") == "--seeds: seeds must be integers in [0, 2^53] (got 21.5)");
+  CHECK(err("-1,2") == "--seeds: seeds must be integers in [0, 2^53] (got -1)");
+  CHECK(err("1e300") == "--seeds: seeds must be integers in [0, 2^53] (got 1e+300)");
+  CHECK(err("3,4,3") == "--seeds: seed 3 is given twice");
+  CHECK(err("1:3:0.5") == "--seeds: seeds must be integers in [0, 2^53] (got 1.5)");
+  CHECK(err("x") == "--seeds: list value 'x' is not a finite number");
+  CHECK(err("1,2", {"seed=5"}) == "--set seed: the grid has a seed axis; put the seed in --seeds");
+  CHECK(err("7").empty());
 }

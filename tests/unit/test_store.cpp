@@ -5,6 +5,7 @@
 #include <catch2/catch.hpp>
 
 #include "scheduler/job_identity.h"
+#include "scheduler/store_commands.h"
 #include "test_store_fixture.h"
 
 using nlohmann::json;
@@ -64,6 +65,27 @@ TEST_CASE("submitting a grid twice adds nothing the second time", "[store]") {
   const SubmitCounts dup = s.submit("a", {small_job(0.80, 1e-5), small_job(0.80, 1e-5)});
   CHECK(dup.added == 1);
   CHECK(dup.existing == 1);
+}
+
+TEST_CASE("more seeds at a sweep's points are runs of the same settings, not a variant", "[store]") {
+  TempDir dir;
+  ManualClock clock;
+  Store s(dir.file("s.db"), &clock);
+  s.submit("a", grid({0.79}, {1e-5}));
+  auto seeded = [](double phi, double rate, int seed, int n = 16) {
+    json j = small_job(phi, rate);
+    j["seed"] = seed;
+    j["n"] = n;
+    return j;
+  };
+  // Seeds 2 and 3 at the point of seed 1 (the default): accepted.
+  CHECK_NOTHROW(refuse_changed_settings(s, "a", {seeded(0.79, 1e-5, 2), seeded(0.79, 1e-5, 3)}));
+  s.submit("a", {seeded(0.79, 1e-5, 2), seeded(0.79, 1e-5, 3)});
+  CHECK(s.status(std::nullopt).counts.at(JobState::queued) == 3);
+  // Another seed with another setting is still another setting, named.
+  CHECK_THROWS_WITH(refuse_changed_settings(s, "a", {seeded(0.79, 1e-5, 4, 32)}),
+                    Catch::Contains("already has a job at phi 0.79, rate 1e-05 with other settings (n 16 there, 32 "
+                                    "here)"));
 }
 
 TEST_CASE("the same job under a second sweep name is linked, not duplicated", "[store]") {

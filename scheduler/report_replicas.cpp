@@ -1,0 +1,172 @@
+#include "scheduler/report_replicas.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+#include <tuple>
+
+#include "common/chi_squared.h"
+#include "scheduler/report_format.h"
+
+namespace rheo::report {
+
+Pooled pool_runs(const std::vector<Estimate>& runs) {
+  if (runs.empty()) throw std::invalid_argument("pool_runs: no runs");
+  Pooled out;
+  out.runs = static_cast<int>(runs.size());
+  const double k = static_cast<double>(runs.size());
+  double sum = 0.0, sum_var = 0.0, n_eff = 0.0, w_sum = 0.0, wx_sum = 0.0;
+  bool all_errors = true;
+  for (const Estimate& e : runs) {
+    sum += e.mean;
+    sum_var += e.stderr_ * e.stderr_;
+    n_eff += e.n_eff;
+    if (!(e.stderr_ > 0.0)) all_errors = false;
+    else w_sum += 1.0 / (e.stderr_ * e.stderr_), wx_sum += e.mean / (e.stderr_ * e.stderr_);
+  }
+  const double mean = sum / k;
+  out.internal = std::sqrt(sum_var) / k;
+  if (runs.size() > 1) {
+    double ss = 0.0;
+    for (const Estimate& e : runs) ss += (e.mean - mean) * (e.mean - mean);
+    out.external = std::sqrt(ss / (k - 1.0)) / std::sqrt(k);
+    out.dof = out.runs - 1;
+    if (all_errors) {
+      const double m_w = wx_sum / w_sum;
+      for (const Estimate& e : runs) out.chi2 += (e.mean - m_w) * (e.mean - m_w) / (e.stderr_ * e.stderr_);
+      out.p_value = chi_squared_sf(out.chi2, out.dof);
+    }
+  }
+  out.estimate.mean = mean;
+  out.estimate.stderr_ = std::max(out.internal, out.external);
+  out.estimate.n_eff = n_eff;
+  return out;
+}
+
+namespace {
+
+using GroupKey = std::tuple<double, double, int, double, double, double, double, double, double>;
+
+GroupKey key_of(const Point& p) { return {p.phi, p.rate, p.n, p.mu, p.k_n, p.k_t, p.gamma_n, p.zeta, p.dt}; }
+
+double sigma_n_eff(const Point& p) {
+  const auto it = p.observables.find("sigma");
+  return it == p.observables.end() ? 0.0 : it->second.n_eff;
+}
+
+// Bin by bin when every run has the function on the same bins; else the
+// first run's.
+Function1D pool_function(const std::vector<const Function1D*>& fs) {
+  for (const Function1D* f : fs)
+    if (f->x != fs.front()->x || f->value.size() != f->x.size() || f->err.size() != f->x.size()) return *fs.front();
+  Function1D out = *fs.front();
+  for (std::size_t b = 0; b < out.x.size(); ++b) {
+    std::vector<Estimate> bin;
+    for (const Function1D* f : fs) bin.push_back({f->value[b], f->err[b], 0.0});
+    const Pooled pb = pool_runs(bin);
+    out.value[b] = pb.estimate.mean;
+    out.err[b] = pb.estimate.stderr_;
+  }
+  return out;
+}
+
+Point pool_group(std::vector<Point> runs) {
+  std::sort(runs.begin(), runs.end(), [](const Point& a, const Point& b) { return a.seed < b.seed; });
+  Point out = runs.front();
+  out.result_json.clear();
+  out.observables.clear();
+  out.functions.clear();
+  out.job_id.clear();
+  bool all_converged = true;
+  std::set<std::string> names, functions;
+  for (const Point& r : runs) {
+    out.job_id += (out.job_id.empty() ? "" : "+") + r.job_id;
+    all_converged = all_converged && r.converged();
+    for (const auto& [n, e] : r.observables) names.insert(n);
+    for (const auto& [n, f] : r.functions) functions.insert(n);
+  }
+  out.status = all_converged ? "converged" : "budget_exhausted";
+  for (const std::string& n : names) {
+    std::vector<Estimate> have;
+    for (const Point& r : runs)
+      if (auto it = r.observables.find(n); it != r.observables.end()) have.push_back(it->second);
+    out.observables[n] = pool_runs(have).estimate;
+  }
+  for (const std::string& n : functions) {
+    std::vector<const Function1D*> have;
+    for (const Point& r : runs)
+      if (auto it = r.functions.find(n); it != r.functions.end()) have.push_back(&it->second);
+    out.functions[n] = pool_function(have);
+  }
+  out.runs = std::move(runs);
+  return out;
+}
+
+}  // namespace
+
+std::vector<Point> pool_replicas(const std::vector<Point>& points) {
+  std::map<GroupKey, std::size_t> slot;  // group -> index into groups
+  std::vector<std::vector<Point>> groups;
+  for (const Point& p : points) {
+    auto [it, fresh] = slot.emplace(key_of(p), groups.size());
+    if (fresh) groups.emplace_back();
+    std::vector<Point>& g = groups[it->second];
+    auto same_seed = std::find_if(g.begin(), g.end(), [&](const Point& q) { return q.seed == p.seed; });
+    if (same_seed == g.end()) {
+      g.push_back(p);
+      continue;
+    }
+    const double a = sigma_n_eff(p), b = sigma_n_eff(*same_seed);
+    if (a > b || (a == b && p.job_id < same_seed->job_id)) *same_seed = p;
+  }
+  std::vector<Point> out;
+  out.reserve(groups.size());
+  for (auto& g : groups) out.push_back(g.size() == 1 ? std::move(g.front()) : pool_group(std::move(g)));
+  std::stable_sort(out.begin(), out.end(), [](const Point& a, const Point& b) {
+    return a.phi != b.phi ? a.phi < b.phi : a.rate < b.rate;
+  });
+  return out;
+}
+
+bool has_replicas(const std::vector<Point>& pooled) {
+  return std::any_of(pooled.begin(), pooled.end(), [](const Point& p) { return p.runs.size() > 1; });
+}
+
+std::string replicas_csv(const std::vector<Point>& pooled) {
+  std::set<std::string> names;
+  for (const Point& p : pooled)
+    if (p.runs.size() > 1)
+      for (const auto& [n, e] : p.observables) names.insert(n);
+  std::ostringstream s;
+  s << "phi,rate,n,mu,dt,runs,seeds";
+  for (const auto& n : names)
+    s << ',' << n << ',' << n << "_err," << n << "_internal," << n << "_external," << n << "_chi2," << n << "_dof,"
+      << n << "_p";
+  s << "\n";
+  for (const Point& p : pooled) {
+    if (p.runs.size() < 2) continue;
+    std::string seeds;
+    for (const Point& r : p.runs) seeds += (seeds.empty() ? "" : " ") + std::to_string(r.seed);
+    s << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << shortest(p.mu) << ',' << shortest(p.dt)
+      << ',' << p.runs.size() << ',' << seeds;
+    for (const auto& n : names) {
+      std::vector<Estimate> have;
+      for (const Point& r : p.runs)
+        if (auto it = r.observables.find(n); it != r.observables.end()) have.push_back(it->second);
+      if (have.empty()) {
+        s << ",,,,,,,";
+        continue;
+      }
+      const Pooled q = pool_runs(have);
+      s << ',' << shortest(q.estimate.mean) << ',' << shortest(q.estimate.stderr_) << ',' << shortest(q.internal)
+        << ',' << shortest(q.external) << ',' << shortest(q.chi2) << ',' << q.dof << ',' << shortest(q.p_value);
+    }
+    s << "\n";
+  }
+  return s.str();
+}
+
+}  // namespace rheo::report

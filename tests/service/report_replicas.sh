@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Independent runs of one point end to end (docs/store.md "Grid syntax",
+# docs/report.md "Independent runs"): `rheosweep run --seeds` runs one job
+# per seed at every point, a later submit adds seeds without --variant, and
+# the report draws each point's runs as one pooled point, with replicas.csv
+# and the index's table agreeing with the results of the runs.
+# Args: $1 source dir, $2 build dir.
+set -euo pipefail
+build=$(cd "${2:?build dir}" && pwd)
+rheosweep=$build/scheduler/rheosweep
+[[ -x $rheosweep ]] || { echo "FAIL: $rheosweep not built" >&2; exit 1; }
+base=$(mktemp -d /tmp/rheo-replicas.XXXXXX)
+trap 'rm -rf "$base"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+db=$base/sweep.db
+common=(--sweep reps --phi 0.80 --rate 1e-2,2e-2 --set n=64 --set observables=flow
+        --set run.strain_max=1.0 --set run.strain_transient_min=0.2)
+
+timeout 180 "$rheosweep" run --db "$db" "${common[@]}" --seeds 1:3:1 --workers 2 >"$base/run.log" 2>&1 ||
+  { tail -n 20 "$base/run.log" >&2; fail "rheosweep run --seeds failed"; }
+n=$(sqlite3 -readonly "$db" "SELECT count(*) FROM jobs WHERE state = 'done'")
+[[ $n == 6 ]] || fail "run --seeds 1:3:1 at 2 points: $n done jobs, want 6"
+seeds=$(sqlite3 -readonly "$db" "SELECT group_concat(s, ',') FROM (SELECT DISTINCT json_extract(spec, '\$.seed') AS s FROM jobs ORDER BY s)")
+[[ $seeds == 1,2,3 ]] || fail "stored seeds: $seeds"
+
+# More seeds at the same points are runs of the same settings: no --variant.
+out=$("$rheosweep" submit --db "$db" "${common[@]}" --seeds 4,5)
+[[ $out == "sweep reps: 4 added, 0 existing (1 phi x 2 rates x 2 seeds)" ]] || fail "submit --seeds: $out"
+"$rheosweep" cancel --db "$db" --sweep reps >/dev/null
+# Another setting at those points is still refused.
+rc=0; "$rheosweep" submit --db "$db" "${common[@]}" --seeds 6 --set model.mu=0.5 2>"$base/err" || rc=$?
+[[ $rc == 2 ]] && grep -q "other settings (model.mu 1.0 there, 0.5 here)" "$base/err" ||
+  fail "another setting with a new seed: $rc $(cat "$base/err")"
+
+rep=$base/report
+timeout 120 "$rheosweep" report --db "$db" --sweep reps --out "$rep" >"$base/report.log" 2>&1 ||
+  { cat "$base/report.log" >&2; fail "rheosweep report failed"; }
+grep -q "6 finished results" "$base/report.log" || { cat "$base/report.log" >&2; fail "report did not use 6 results"; }
+"$rheosweep" results --db "$db" --sweep reps --state done --format csv --columns rate,seed,sigma,sigma_err >"$base/runs.csv"
+
+/usr/bin/python3 - "$rep" "$base/runs.csv" <<'PY'
+import csv, math, sys
+from pathlib import Path
+rep, runs = Path(sys.argv[1]), list(csv.DictReader(open(sys.argv[2])))
+assert len(runs) == 6, runs
+flow = list(csv.DictReader(open(rep / "flow_curve.csv")))
+assert len(flow) == 2, f"flow curve has {len(flow)} points, want 2 (3 runs each pooled)"
+for row in flow:
+    assert row["job_id"].count("+") == 2, row["job_id"]
+reps = list(csv.DictReader(open(rep / "replicas.csv")))
+assert len(reps) == 2, reps
+for r in reps:
+    mine = [x for x in runs if math.isclose(float(x["rate"]), float(r["rate"]))]
+    assert r["runs"] == "3" and r["seeds"] == "1 2 3", r
+    xs = [float(x["sigma"]) for x in mine]
+    es = [float(x["sigma_err"]) for x in mine]
+    mean = sum(xs) / 3
+    internal = math.sqrt(sum(e * e for e in es)) / 3
+    external = math.sqrt(sum((x - mean) ** 2 for x in xs) / 2) / math.sqrt(3)
+    assert math.isclose(float(r["sigma"]), mean, rel_tol=1e-9), (r["sigma"], mean)
+    assert math.isclose(float(r["sigma_internal"]), internal, rel_tol=1e-6), (r["sigma_internal"], internal)
+    assert math.isclose(float(r["sigma_external"]), external, rel_tol=1e-6), (r["sigma_external"], external)
+    assert math.isclose(float(r["sigma_err"]), max(internal, external), rel_tol=1e-6)
+    assert r["sigma_dof"] == "2", r
+    # eta = sigma / rate is drawn from the pooled point.
+    eta = [float(f["eta"]) for f in flow if math.isclose(float(f["sigma"]), mean, rel_tol=1e-9)]
+    assert len(eta) == 1 and math.isclose(eta[0], mean / float(r["rate"]), rel_tol=1e-9), (eta, mean)
+html = (rep / "index.html").read_text()
+assert 'id="replicas"' in html and "3 (1 2 3)" in html, "index has no table of pooled runs"
+assert "6 runs (seeds) drawn as 2 points" in html, "caption does not say what was pooled"
+print("pooled points agree with their runs:", [(r["rate"], r["sigma"], r["sigma_err"]) for r in reps])
+PY
+echo "report_replicas: ok"
