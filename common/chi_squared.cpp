@@ -50,8 +50,8 @@ double incomplete_gamma_q(double a, double x) {
 }
 
 double chi_squared_sf(double chi2, double dof) {
-  if (!(dof > 0.0)) return std::numeric_limits<double>::quiet_NaN();
-  return incomplete_gamma_q(0.5 * dof, 0.5 * std::fmax(chi2, 0.0));
+  if (!(dof > 0.0) || std::isnan(chi2)) return std::numeric_limits<double>::quiet_NaN();
+  return incomplete_gamma_q(0.5 * dof, chi2 > 0.0 ? 0.5 * chi2 : 0.0);
 }
 
 }  // namespace rheo

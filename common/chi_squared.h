@@ -13,7 +13,7 @@ namespace rheo {
 double incomplete_gamma_q(double a, double x);
 
 // P(X >= chi2) for X ~ chi-squared with `dof` > 0 degrees of freedom: the
-// p-value of a chi-squared statistic.
+// p-value of a chi-squared statistic (NaN for a NaN chi2 or dof <= 0).
 double chi_squared_sf(double chi2, double dof);
 
 }  // namespace rheo

@@ -1,5 +1,6 @@
 #include "scheduler/grid.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -32,12 +33,6 @@ double number(const std::string& field, const std::string& raw, const std::strin
   if (end != s.c_str() + s.size() || errno == ERANGE || !std::isfinite(x))
     throw GridError(field + ": " + what + " '" + s + "' is not a finite number");
   return x;
-}
-
-std::string fmt_number(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.15g", x);
-  return buf;
 }
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -132,19 +127,68 @@ std::vector<double> axis_from_json(const std::string& field, const json& v) {
                   v.dump() + ")");
 }
 
-std::vector<std::uint64_t> seeds_from_axis(const std::string& field, const std::vector<double>& values) {
-  constexpr double kMaxSeed = 9007199254740992.0;  // 2^53
-  std::vector<std::uint64_t> out;
-  out.reserve(values.size());
-  for (double v : values) {
-    if (!(v >= 0.0 && v <= kMaxSeed && std::floor(v) == v))
-      throw GridError(field + ": seeds must be integers in [0, 2^53] (got " + fmt_number(v) + ")");
-    out.push_back(static_cast<std::uint64_t>(v));
-  }
-  for (std::size_t i = 0; i < out.size(); ++i)
-    for (std::size_t j = i + 1; j < out.size(); ++j)
-      if (out[i] == out[j]) throw GridError(field + ": seed " + std::to_string(out[i]) + " is given twice");
+namespace {
+
+std::uint64_t seed_number(const std::string& field, const std::string& raw, const std::string& what) {
+  const std::string t = trim(raw);
+  if (t.empty()) throw GridError(field + ": empty " + what);
+  errno = 0;
+  char* end = nullptr;
+  const unsigned long long v = std::strtoull(t.c_str(), &end, 10);
+  if (t[0] == '-' || t[0] == '+' || end != t.c_str() + t.size() || errno == ERANGE)
+    throw GridError(field + ": " + what + " '" + t + "': seeds are integers in [0, 2^64)");
+  return v;
+}
+
+std::vector<std::uint64_t> checked_seeds(const std::string& field, std::vector<std::uint64_t> out) {
+  std::vector<std::uint64_t> sorted = out;
+  std::sort(sorted.begin(), sorted.end());
+  const auto twice = std::adjacent_find(sorted.begin(), sorted.end());
+  if (twice != sorted.end()) throw GridError(field + ": seed " + std::to_string(*twice) + " is given twice");
   return out;
+}
+
+}  // namespace
+
+std::vector<std::uint64_t> parse_seeds(const std::string& field, const std::string& text) {
+  const std::string t = trim(text);
+  if (t.empty()) throw GridError(field + ": empty");
+  if (t.find(':') != std::string::npos) {
+    if (t.find(',') != std::string::npos)
+      throw GridError(field + ": use either a list (21,22) or a range (21:28:1), not both");
+    const auto parts = split(t, ':');
+    if (parts.size() != 3) throw GridError(field + ": a seed range is start:stop:step (got '" + t + "')");
+    const std::uint64_t start = seed_number(field, parts[0], "range start");
+    const std::uint64_t stop = seed_number(field, parts[1], "range stop");
+    const std::uint64_t step = seed_number(field, parts[2], "range step");
+    if (step == 0) throw GridError(field + ": range step must be > 0 (start:stop:step)");
+    if (stop < start) throw GridError(field + ": range stop must be >= start (start:stop:step)");
+    const std::uint64_t count = (stop - start) / step;  // one fewer than the points
+    if (count >= kMaxPoints) throw GridError(field + ": range has more than " + std::to_string(kMaxPoints) + " points");
+    std::vector<std::uint64_t> out;
+    for (std::uint64_t k = 0; k <= count; ++k) out.push_back(start + k * step);
+    return out;
+  }
+  std::vector<std::uint64_t> out;
+  for (const std::string& item : split(t, ',')) out.push_back(seed_number(field, item, "list value"));
+  return checked_seeds(field, std::move(out));
+}
+
+std::vector<std::uint64_t> seeds_from_json(const std::string& field, const json& v) {
+  if (v.is_string()) return parse_seeds(field, v.get<std::string>());
+  if (v.is_number_unsigned()) return {v.get<std::uint64_t>()};
+  if (v.is_array() && !v.empty()) {
+    std::vector<std::uint64_t> out;
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      if (!v[k].is_number_unsigned())
+        throw GridError(field + "[" + std::to_string(k) + "]: seeds are integers in [0, 2^64) (got " + v[k].dump() +
+                        ")");
+      out.push_back(v[k].get<std::uint64_t>());
+    }
+    return checked_seeds(field, std::move(out));
+  }
+  throw GridError(field + ": must be a non-negative integer, a list of them or a string like \"21:28:1\" (got " +
+                  v.dump() + ")");
 }
 
 std::string SweepRequest::shape() const {
@@ -178,7 +222,7 @@ SweepRequest build_sweep(const GridArgs& args) {
       } else if (k == "rate") {
         rate = axis_from_json(where + ": rate", v);
       } else if (k == "seed") {
-        seeds = seeds_from_axis(where + ": seed", axis_from_json(where + ": seed", v));
+        seeds = seeds_from_json(where + ": seed", v);
       } else if (k == "set") {
         if (!v.is_object())
           throw GridError(where + ": set: must be an object of dotted keys, e.g. {\"run.strain_max\": 3}");
@@ -191,7 +235,7 @@ SweepRequest build_sweep(const GridArgs& args) {
   if (args.sweep) req.sweep = *args.sweep;
   if (args.phi) phi = parse_axis("--phi", *args.phi);
   if (args.rate) rate = parse_axis("--rate", *args.rate);
-  if (args.seeds) seeds = seeds_from_axis("--seeds", parse_axis("--seeds", *args.seeds));
+  if (args.seeds) seeds = parse_seeds("--seeds", *args.seeds);
   if (req.sweep.empty()) throw GridError("--sweep: required (or \"sweep\" in the grid file)");
   if (!phi) throw GridError("--phi: required (or \"phi\" in the grid file)");
   if (!rate) throw GridError("--rate: required (or \"rate\" in the grid file)");

@@ -12,8 +12,8 @@
 //    "rate": "1e-6:1e-3:7log", "seed": "21:28:1", "set": {"run.strain_max": 3, ...}}
 // The seed axis (--seeds, optional) gives independent runs of every point:
 // the same settings from other random preparations, which the report pools
-// (scheduler/replicas.h). Its values are integers in [0, 2^53], as a list
-// or a linear range; without it every job has the spec's seed.
+// (scheduler/report_replicas.h). Its values are integers in [0, 2^64), as a
+// list or a linear range; without it every job has the spec's seed.
 // Bad syntax throws GridError with one line naming the field.
 
 #include <cstdint>
@@ -37,9 +37,11 @@ std::vector<double> parse_axis(const std::string& field, const std::string& text
 // numbers.
 std::vector<double> axis_from_json(const std::string& field, const nlohmann::json& value);
 
-// The seed axis: parse_axis / axis_from_json, then every value an integer in
-// [0, 2^53] (a double holds those exactly), else GridError naming `field`.
-std::vector<std::uint64_t> seeds_from_axis(const std::string& field, const std::vector<double>& values);
+// The seed axis: a list "21,22" or a range "21:28:1" of integers in
+// [0, 2^64), parsed as integers (no rounding), each seed at most once; from
+// JSON also a number or a list of numbers. GridError names `field`.
+std::vector<std::uint64_t> parse_seeds(const std::string& field, const std::string& text);
+std::vector<std::uint64_t> seeds_from_json(const std::string& field, const nlohmann::json& value);
 
 // x rounded to 12 significant digits (the grid's arithmetic).
 double round12(double x);

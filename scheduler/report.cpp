@@ -48,17 +48,18 @@ std::string figure_csv(const FigureData& fig) {
   return s.str();
 }
 
-// Every observable of every point: job_id, phi, rate, n, mu, status, NAME, NAME_err, ...
+// Every observable of every point: job_id, phi, rate, n, seed, mu, status, NAME, NAME_err, ...
 std::string results_csv(const std::vector<Point>& points) {
   std::set<std::string> names;
   for (const auto& p : points)
     for (const auto& [n, e] : p.observables) names.insert(n);
   std::ostringstream s;
-  s << "job_id,phi,rate,n,mu,status";
+  s << "job_id,phi,rate,n,seed,mu,status";
   for (const auto& n : names) s << ',' << n << ',' << n << "_err";
   s << "\n";
   for (const auto& p : points) {
-    s << p.job_id << ',' << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << shortest(p.mu)
+    s << p.job_id << ',' << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << p.seed << ','
+      << shortest(p.mu)
       << ',' << p.status;
     for (const auto& n : names) {
       auto it = p.observables.find(n);
@@ -175,9 +176,11 @@ std::string replicas_html(const std::vector<Point>& pooled) {
     const Pooled q = pool_runs(sig);
     const double m = q.estimate.mean;
     h << "<td>" << sci3(m) << " ± " << sci3(q.estimate.stderr_) << "</td><td>" << percent(q.internal / m)
-      << "</td><td>" << percent(q.external / m) << "</td><td>" << fixed(q.chi2, 1) << " / " << q.dof << "</td><td"
-      << (q.p_value < kDisagreeP ? " class=\"skip\"" : "") << ">" << sci3(q.p_value)
-      << (q.p_value < kDisagreeP ? " (disagree)" : "") << "</td></tr>\n";
+      << "</td><td>" << percent(q.external / m) << "</td><td>"
+      << (std::isnan(q.chi2) ? std::string("n/a") : fixed(q.chi2, 1) + " / " + std::to_string(q.dof))
+      << "</td><td" << (q.disagree() ? " class=\"skip\"" : "") << ">"
+      << (std::isnan(q.p_value) ? std::string("n/a (a run without error)") : sci3(q.p_value))
+      << (q.disagree() ? " (disagree)" : "") << "</td></tr>\n";
   }
   h << "</table>\n</section>\n";
   return h.str();
@@ -205,8 +208,8 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
        " (<code>rheosweep report --from-results data/</code> draws this report again).</p>\n"
     << "<div class=\"caption\" id=\"caption\">\n";
   for (const auto& line : caption) h << "<p>" << enhanced_to_html(line) << "</p>\n";
-  h << "<p>Filled symbols: converged (the error target met); open symbols: not converged (budget exhausted, "
-       "target not met). Error bars are one standard error (autocorrelation-aware); ratio bars"
+  h << "<p>Filled symbols: converged (the error target met; by every run, for a point that pools several); open"
+       " symbols: not converged (budget exhausted, target not met). Error bars are one standard error (autocorrelation-aware); ratio bars"
        " treat numerator and denominator as independent.</p>\n</div>\n";
   for (const auto& f : summary.figures) {
     h << "<figure id=\"" << html_escape(f.name) << "\">\n<h2>" << enhanced_to_html(f.title) << "</h2>\n";
@@ -297,7 +300,11 @@ Summary write_report(const std::string& sweep, const Dataset& data, const std::s
   write_text(out / "results.csv", results_csv(data.points));
   summary.tables.push_back("results.csv");
   // The figures draw a point's independent runs as one (report_replicas.h).
-  const std::vector<Point> pooled = pool_replicas(data.points);
+  std::size_t left_out = 0;
+  const std::vector<Point> pooled = pool_replicas(data.points, &left_out);
+  if (left_out)
+    caption.push_back(std::to_string(left_out) + (left_out == 1 ? " result" : " results") +
+                      " left out of the figures: the same seed at the same point as a longer run (one trajectory)");
   if (has_replicas(pooled)) {
     write_text(out / "replicas.csv", replicas_csv(pooled));
     summary.tables.push_back("replicas.csv");

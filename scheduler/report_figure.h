@@ -20,6 +20,7 @@ struct Point {
   std::uint64_t seed = 1;         // job.seed
   double mu = 1.0, k_t = 0.5, zeta = 0.1, gamma_n = 0.1, dt = 0.05;  // job.model, job.numerics.dt
   double k_n = 1.0;               // job.model.kn
+  std::string from_file;          // job.init.from_file ("" : random preparation from the seed)
   std::string status = "converged";  // converged | budget_exhausted (the result's)
   std::map<std::string, Estimate> observables;
   std::map<std::string, Function1D> functions;

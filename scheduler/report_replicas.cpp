@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 #include <sstream>
@@ -9,6 +10,8 @@
 #include <tuple>
 
 #include "common/chi_squared.h"
+#include "common/stopping_rule.h"
+#include "common/student_t.h"
 #include "scheduler/report_format.h"
 
 namespace rheo::report {
@@ -28,14 +31,18 @@ Pooled pool_runs(const std::vector<Estimate>& runs) {
     else w_sum += 1.0 / (e.stderr_ * e.stderr_), wx_sum += e.mean / (e.stderr_ * e.stderr_);
   }
   const double mean = sum / k;
+  const double unknown = std::numeric_limits<double>::quiet_NaN();
   out.internal = std::sqrt(sum_var) / k;
+  out.chi2 = out.p_value = unknown;
   if (runs.size() > 1) {
     double ss = 0.0;
     for (const Estimate& e : runs) ss += (e.mean - mean) * (e.mean - mean);
-    out.external = std::sqrt(ss / (k - 1.0)) / std::sqrt(k);
     out.dof = out.runs - 1;
+    const double t = student_t_quantile(0.5 * (1.0 + stopping::kErrorConfidence), out.dof);
+    out.external = t * std::sqrt(ss / (k - 1.0)) / std::sqrt(k);
     if (all_errors) {
       const double m_w = wx_sum / w_sum;
+      out.chi2 = 0.0;
       for (const Estimate& e : runs) out.chi2 += (e.mean - m_w) * (e.mean - m_w) / (e.stderr_ * e.stderr_);
       out.p_value = chi_squared_sf(out.chi2, out.dof);
     }
@@ -46,11 +53,15 @@ Pooled pool_runs(const std::vector<Estimate>& runs) {
   return out;
 }
 
+bool Pooled::disagree() const { return p_value < kDisagreeP; }
+
 namespace {
 
-using GroupKey = std::tuple<double, double, int, double, double, double, double, double, double>;
+using GroupKey = std::tuple<double, double, int, double, double, double, double, double, double, std::string>;
 
-GroupKey key_of(const Point& p) { return {p.phi, p.rate, p.n, p.mu, p.k_n, p.k_t, p.gamma_n, p.zeta, p.dt}; }
+GroupKey key_of(const Point& p) {
+  return {p.phi, p.rate, p.n, p.mu, p.k_n, p.k_t, p.gamma_n, p.zeta, p.dt, p.from_file};
+}
 
 double sigma_n_eff(const Point& p) {
   const auto it = p.observables.find("sigma");
@@ -107,7 +118,8 @@ Point pool_group(std::vector<Point> runs) {
 
 }  // namespace
 
-std::vector<Point> pool_replicas(const std::vector<Point>& points) {
+std::vector<Point> pool_replicas(const std::vector<Point>& points, std::size_t* left_out) {
+  if (left_out) *left_out = 0;
   std::map<GroupKey, std::size_t> slot;  // group -> index into groups
   std::vector<std::vector<Point>> groups;
   for (const Point& p : points) {
@@ -119,6 +131,7 @@ std::vector<Point> pool_replicas(const std::vector<Point>& points) {
       g.push_back(p);
       continue;
     }
+    if (left_out) ++*left_out;
     const double a = sigma_n_eff(p), b = sigma_n_eff(*same_seed);
     if (a > b || (a == b && p.job_id < same_seed->job_id)) *same_seed = p;
   }
@@ -135,13 +148,19 @@ bool has_replicas(const std::vector<Point>& pooled) {
   return std::any_of(pooled.begin(), pooled.end(), [](const Point& p) { return p.runs.size() > 1; });
 }
 
+namespace {
+
+std::string known(double x) { return std::isnan(x) ? std::string() : shortest(x); }
+
+}  // namespace
+
 std::string replicas_csv(const std::vector<Point>& pooled) {
   std::set<std::string> names;
   for (const Point& p : pooled)
     if (p.runs.size() > 1)
       for (const auto& [n, e] : p.observables) names.insert(n);
   std::ostringstream s;
-  s << "phi,rate,n,mu,dt,runs,seeds";
+  s << "phi,rate,n,mu,k_n,k_t,gamma_n,zeta,dt,runs,seeds";
   for (const auto& n : names)
     s << ',' << n << ',' << n << "_err," << n << "_internal," << n << "_external," << n << "_chi2," << n << "_dof,"
       << n << "_p";
@@ -150,8 +169,9 @@ std::string replicas_csv(const std::vector<Point>& pooled) {
     if (p.runs.size() < 2) continue;
     std::string seeds;
     for (const Point& r : p.runs) seeds += (seeds.empty() ? "" : " ") + std::to_string(r.seed);
-    s << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << shortest(p.mu) << ',' << shortest(p.dt)
-      << ',' << p.runs.size() << ',' << seeds;
+    s << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << shortest(p.mu) << ','
+      << shortest(p.k_n) << ',' << shortest(p.k_t) << ',' << shortest(p.gamma_n) << ',' << shortest(p.zeta) << ','
+      << shortest(p.dt) << ',' << p.runs.size() << ',' << seeds;
     for (const auto& n : names) {
       std::vector<Estimate> have;
       for (const Point& r : p.runs)
@@ -162,7 +182,7 @@ std::string replicas_csv(const std::vector<Point>& pooled) {
       }
       const Pooled q = pool_runs(have);
       s << ',' << shortest(q.estimate.mean) << ',' << shortest(q.estimate.stderr_) << ',' << shortest(q.internal)
-        << ',' << shortest(q.external) << ',' << shortest(q.chi2) << ',' << q.dof << ',' << shortest(q.p_value);
+        << ',' << shortest(q.external) << ',' << known(q.chi2) << ',' << q.dof << ',' << known(q.p_value);
     }
     s << "\n";
   }

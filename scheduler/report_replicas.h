@@ -12,12 +12,17 @@
 //             preparations; weighting by 1/e_i^2 would favour the runs whose
 //             level gives the smaller error)
 //   internal  sqrt(sum e_i^2) / k: the mean's error if the runs agree
-//   external  sd(x_i) / sqrt(k): the mean's error from their scatter
+//   external  t_{k-1}((1 + 0.6827) / 2) sd(x_i) / sqrt(k): the mean's error
+//             from their scatter, with the Student-t factor that makes
+//             mean +- error cover the truth with the 0.6827 every run's
+//             error has (docs/result.md, "Errors"); 1.84 at k = 2, 1.32 at
+//             3, 1.08 at 8
 //   error     max(internal, external): never below what the runs report,
 //             larger when they disagree
 //   chi2      sum ((x_i - m_w) / e_i)^2 about the 1/e^2-weighted mean m_w,
 //             on k - 1 degrees of freedom, and its p-value: below 0.01 the
-//             runs disagree beyond their own error bars.
+//             runs disagree beyond their own error bars. Not known (NaN)
+//             for one run, or when a run has no error.
 
 #include <string>
 #include <vector>
@@ -27,41 +32,45 @@
 
 namespace rheo::report {
 
+// p_value below this: the runs disagree (the report's table says so).
+inline constexpr double kDisagreeP = 0.01;
+
 struct Pooled {
   Estimate estimate;      // mean, error (as above), n_eff summed over runs
   double internal = 0.0;
   double external = 0.0;  // 0 for one run
-  double chi2 = 0.0;
+  double chi2 = 0.0;      // NaN when not known (above)
   int dof = 0;            // k - 1
-  double p_value = 1.0;   // 1 for one run, or when a run has no error
+  double p_value = 0.0;   // NaN when not known
   int runs = 0;
+  bool disagree() const;  // p_value < kDisagreeP (false when not known)
 };
 
 // Throws std::invalid_argument for an empty list.
 Pooled pool_runs(const std::vector<Estimate>& runs);
 
-// p_value below this: the runs disagree (the report's table says so).
-inline constexpr double kDisagreeP = 0.01;
 
 // The points with those of one group pooled into one: a group is the points
-// with the same phi, rate, N, model (mu, k_n, k_t, gamma_n, zeta) and dt;
-// run budgets, observables and seed may differ. Two runs of a group with the
-// same seed are one trajectory to different lengths, not independent: the
-// one whose sigma has the larger n_eff is kept (ties: the smaller job id).
+// with the same phi, rate, N, model (mu, k_n, k_t, gamma_n, zeta), dt asked
+// for and initial-state file; run budgets, observables and seed may differ.
+// Two runs of a group with the same seed are one trajectory to different
+// lengths, not independent: the one whose sigma has the larger n_eff is kept
+// (ties: the smaller job id), and *left_out counts the others.
 // A pooled point carries its runs in `runs` (seed order), every observable
 // pooled over the runs that have it, each function pooled bin by bin when
 // all its runs share the bins (else the first run's), the first run's
 // notes and snapshot, and status converged only when every run converged.
 // Points of one run come back as they were. Order: (phi, rate), then the
 // input order of each group's first point.
-std::vector<Point> pool_replicas(const std::vector<Point>& points);
+std::vector<Point> pool_replicas(const std::vector<Point>& points, std::size_t* left_out = nullptr);
 
 // True when some point of `pooled` has more than one run.
 bool has_replicas(const std::vector<Point>& pooled);
 
 // replicas.csv: one row per pooled point with more than one run: phi, rate,
-// n, mu, dt, runs, seeds (space-separated), then for every observable NAME,
-// NAME_err, NAME_internal, NAME_external, NAME_chi2, NAME_dof, NAME_p.
+// n, mu, k_n, k_t, gamma_n, zeta, dt, runs, seeds (space-separated), then
+// for every observable NAME, NAME_err, NAME_internal, NAME_external,
+// NAME_chi2, NAME_dof, NAME_p (chi2 and p empty when not known).
 std::string replicas_csv(const std::vector<Point>& pooled);
 
 }  // namespace rheo::report

@@ -30,6 +30,7 @@ Point point_from_result_json(const std::string& text, const std::string& job_id)
   p.seed = r.job.seed;
   p.mu = r.job.model.mu;
   p.k_n = r.job.model.kn;
+  p.from_file = r.job.init.from_file;
   p.k_t = r.job.model.kt;
   p.zeta = r.job.model.zeta;
   p.gamma_n = r.job.model.gamma_n;

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -117,18 +118,21 @@ void refuse_changed_settings(const Store& store, const std::string& sweep, const
   // One sweep, one set of settings: a job at a (phi, rate) the sweep already
   // has, but with another id, was asked for with another --set. Another seed
   // alone is not another setting: it is one more independent run of the
-  // point (--seeds), which the report pools.
+  // point (--seeds), which the report pools. A point may hold several
+  // settings already (--variant): a new seed of any of them is accepted.
+  // Stored specs go through job_identity again, so that one stored by an
+  // older binary, without a key added since, reads with today's defaults.
   const auto without_seed = [](json full) {
     full.erase("seed");
     return full;
   };
   ResultFilter f;
   f.sweep = sweep;
-  std::map<std::pair<double, double>, json> have;  // (phi, rate) -> stored spec, seed left out
+  std::map<std::pair<double, double>, std::vector<json>> have;  // (phi, rate) -> stored settings, seed left out
   std::set<std::string> have_ids;
   for (auto& r : store.results(f)) {
     have_ids.insert(r.job_id);
-    have.emplace(std::make_pair(r.phi, r.rate), without_seed(json::parse(r.spec_json)));
+    have[{r.phi, r.rate}].push_back(without_seed(job_identity(json::parse(r.spec_json)).full));
   }
   for (const json& spec : specs) {
     const JobIdentity id = job_identity(spec);
@@ -137,9 +141,9 @@ void refuse_changed_settings(const Store& store, const std::string& sweep, const
     auto it = have.find({phi, rate});
     if (it == have.end()) continue;
     const json mine = without_seed(id.full);
-    if (mine == it->second) continue;
+    if (std::find(it->second.begin(), it->second.end(), mine) != it->second.end()) continue;
     throw JobError("sweep " + sweep + " already has a job at phi " + fmt("%g", phi) + ", rate " + fmt("%g", rate) +
-                   " with other settings (" + first_difference(it->second, mine) +
+                   " with other settings (" + first_difference(it->second.front(), mine) +
                    "); give these settings another --sweep name, or --variant to add them to this sweep on purpose");
   }
 }

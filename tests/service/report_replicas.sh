@@ -56,7 +56,9 @@ for r in reps:
     es = [float(x["sigma_err"]) for x in mine]
     mean = sum(xs) / 3
     internal = math.sqrt(sum(e * e for e in es)) / 3
-    external = math.sqrt(sum((x - mean) ** 2 for x in xs) / 2) / math.sqrt(3)
+    # The Student-t factor at 2 dof for a 0.6827 interval: (2p - 1) / sqrt(2p(1 - p)), p = 0.84134.
+    p = 0.5 * (1 + math.erf(1 / math.sqrt(2)))
+    external = (2 * p - 1) / math.sqrt(2 * p * (1 - p)) * math.sqrt(sum((x - mean) ** 2 for x in xs) / 2) / math.sqrt(3)
     assert math.isclose(float(r["sigma"]), mean, rel_tol=1e-9), (r["sigma"], mean)
     assert math.isclose(float(r["sigma_internal"]), internal, rel_tol=1e-6), (r["sigma_internal"], internal)
     assert math.isclose(float(r["sigma_external"]), external, rel_tol=1e-6), (r["sigma_external"], external)

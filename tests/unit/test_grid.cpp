@@ -167,12 +167,21 @@ TEST_CASE("a seed axis gives independent runs of every point, seed innermost", "
   a.seeds.reset();
   CHECK(build_sweep(a).shape() == "1 phi x 2 rates");
   CHECK_FALSE(build_sweep(a).specs[0].contains("seed"));
-  // The grid file's "seed" means the same.
+  // Seeds are integers, never rounded: 15 digits stay 15 digits.
+  a.seeds = "123456789012345:123456789012347:1";
+  const SweepRequest big = build_sweep(a);
+  CHECK(big.seeds == std::vector<std::uint64_t>{123456789012345, 123456789012346, 123456789012347});
+  CHECK(big.specs[1].at("seed") == 123456789012346u);
+  // The grid file's "seed" means the same, as a list or as a range.
   const std::string path = dir.file("g.json");
   std::ofstream(path) << R"({"sweep": "s", "phi": 0.79, "rate": [1e-5, 1e-4], "seed": [21, 22, 23], "set": {"n": 64}})";
   GridArgs file;
   file.grid_file = path;
   CHECK(build_sweep(file).specs == r.specs);
+  std::ofstream(path) << R"({"sweep": "s", "phi": 0.79, "rate": [1e-5, 1e-4], "seed": "21:23:1", "set": {"n": 64}})";
+  CHECK(build_sweep(file).specs == r.specs);
+  std::ofstream(path) << R"({"sweep": "s", "phi": 0.79, "rate": [1e-5], "seed": [21, 2.5]})";
+  CHECK_THROWS_WITH(build_sweep(file), Catch::EndsWith(": seed[1]: seeds are integers in [0, 2^64) (got 2.5)"));
 }
 
 TEST_CASE("bad seed axes are named with what is allowed", "[grid]") {
@@ -190,12 +199,19 @@ TEST_CASE("bad seed axes are named with what is allowed", "[grid]") {
     }
     return std::string();
   };
-  CHECK(err("21.5") == "--seeds: seeds must be integers in [0, 2^53] (got 21.5)");
-  CHECK(err("-1,2") == "--seeds: seeds must be integers in [0, 2^53] (got -1)");
-  CHECK(err("1e300") == "--seeds: seeds must be integers in [0, 2^53] (got 1e+300)");
+  const std::string allowed = "': seeds are integers in [0, 2^64)";
+  CHECK(err("21.5") == "--seeds: list value '21.5" + allowed);
+  CHECK(err("-1,2") == "--seeds: list value '-1" + allowed);
+  CHECK(err("1e3") == "--seeds: list value '1e3" + allowed);
+  CHECK(err("18446744073709551616") == "--seeds: list value '18446744073709551616" + allowed);
+  CHECK(err("1:3:0.5") == "--seeds: range step '0.5" + allowed);
+  CHECK(err("x") == "--seeds: list value 'x" + allowed);
   CHECK(err("3,4,3") == "--seeds: seed 3 is given twice");
-  CHECK(err("1:3:0.5") == "--seeds: seeds must be integers in [0, 2^53] (got 1.5)");
-  CHECK(err("x") == "--seeds: list value 'x' is not a finite number");
+  CHECK(err("5:1:1") == "--seeds: range stop must be >= start (start:stop:step)");
+  CHECK(err("1:5:0") == "--seeds: range step must be > 0 (start:stop:step)");
+  CHECK(err("1:5") == "--seeds: a seed range is start:stop:step (got '1:5')");
+  CHECK(err("0:18446744073709551615:1").rfind("--seeds: range has more than", 0) == 0);
   CHECK(err("1,2", {"seed=5"}) == "--set seed: the grid has a seed axis; put the seed in --seeds");
+  CHECK(err("18446744073709551615").empty());
   CHECK(err("7").empty());
 }

@@ -86,6 +86,11 @@ TEST_CASE("more seeds at a sweep's points are runs of the same settings, not a v
   CHECK_THROWS_WITH(refuse_changed_settings(s, "a", {seeded(0.79, 1e-5, 4, 32)}),
                     Catch::Contains("already has a job at phi 0.79, rate 1e-05 with other settings (n 16 there, 32 "
                                     "here)"));
+  // With a variant at the point (--variant skips the check), new seeds of
+  // either setting are runs of it.
+  s.submit("a", {seeded(0.79, 1e-5, 1, 32)});
+  CHECK_NOTHROW(refuse_changed_settings(s, "a", {seeded(0.79, 1e-5, 7, 32), seeded(0.79, 1e-5, 8, 16)}));
+  CHECK_THROWS(refuse_changed_settings(s, "a", {seeded(0.79, 1e-5, 9, 64)}));
 }
 
 TEST_CASE("the same job under a second sweep name is linked, not duplicated", "[store]") {
