@@ -79,6 +79,16 @@ inline double auto_dt(const JobSpec& job) {
   return contact_time(job.model) * std::clamp(x, kMinOverTc, kMaxOverTc);
 }
 
+// The law's bound on |bias of sigma| / sigma at any dt: what a result at
+// that dt may carry, whether "auto" chose it or not. Where several runs are
+// pooled (scheduler/report_replicas.h) the pooled error can fall below the
+// bias the rule allowed each run (a quarter of each run's own target), so
+// the report sets the two side by side.
+inline double bias_bound(double rate, double dt, const ModelParams& m) {
+  const double x = dt / contact_time(m);
+  return bias_coefficient(rate) * std::pow(x, kBiasOrder);
+}
+
 // The power balance's bound for a job whose dt the rule chose: the closure
 // (docs/model.md "Power balance") may not exceed the bias allowed on sigma.
 // The run halves dt when the engine's energy audit (with the stored energy's

@@ -152,9 +152,11 @@ std::string replicas_html(const std::vector<Point>& pooled) {
     << "<p>Points with runs from several seeds are drawn as one: the mean over the runs, with the larger of two"
        " errors, the runs' own (internal) and their scatter (external). χ² compares the runs with their own"
        " error bars; p below " << shortest(kDisagreeP) << " means they disagree beyond them, and then only the"
-       " scatter between runs measures the point (<a href=\"replicas.csv\">replicas.csv</a>: every"
-       " observable).</p>\n<table>\n<tr><th>φ</th><th>γ̇</th><th>N</th><th>μ</th><th>dt</th><th>runs (seeds)</th>"
-       "<th>σ of each run</th><th>σ pooled</th><th>internal</th><th>external</th><th>χ² / dof</th><th>p</th></tr>\n";
+       " scatter between runs measures the point. The dt bias bound is the dt rule's bound on the bias of σ at the"
+       " runs' dt (docs/accuracy.md); where it is above the pooled error, a smaller dt is needed for what the runs"
+       " resolve together (<a href=\"replicas.csv\">replicas.csv</a>: every observable).</p>\n<table>\n<tr><th>φ</th><th>γ̇</th><th>N</th><th>μ</th><th>dt</th><th>runs (seeds)</th>"
+       "<th>σ of each run</th><th>σ pooled</th><th>internal</th><th>external</th><th>χ² / dof</th><th>p</th>"
+       "<th>dt bias bound</th></tr>\n";
   for (const Point& p : pooled) {
     if (p.runs.size() < 2) continue;
     std::vector<Estimate> sig;
@@ -170,7 +172,7 @@ std::string replicas_html(const std::vector<Point>& pooled) {
       << shortest(p.mu) << "</td><td>" << shortest(p.dt) << "</td><td>" << p.runs.size() << " (" << seeds
       << ")</td><td class=\"each\">" << each << "</td>";
     if (sig.empty()) {
-      h << "<td colspan=\"5\">no run has σ</td><td></td></tr>\n";
+      h << "<td colspan=\"6\">no run has σ</td></tr>\n";
       continue;
     }
     const Pooled q = pool_runs(sig);
@@ -180,7 +182,11 @@ std::string replicas_html(const std::vector<Point>& pooled) {
       << (std::isnan(q.chi2) ? std::string("n/a") : fixed(q.chi2, 1) + " / " + std::to_string(q.dof))
       << "</td><td" << (q.disagree() ? " class=\"skip\"" : "") << ">"
       << (std::isnan(q.p_value) ? std::string("n/a (a run without error)") : sci3(q.p_value))
-      << (q.disagree() ? " (disagree)" : "") << "</td></tr>\n";
+      << (q.disagree() ? " (disagree)" : "") << "</td>";
+    const double bound = dt_bias_bound(p);
+    const bool above = bound > q.estimate.stderr_ / m;
+    h << "<td" << (above ? " class=\"skip\"" : "") << ">" << percent(bound) << (above ? " (above the error)" : "")
+      << "</td></tr>\n";
   }
   h << "</table>\n</section>\n";
   return h.str();

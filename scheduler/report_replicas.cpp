@@ -10,6 +10,7 @@
 #include <tuple>
 
 #include "common/chi_squared.h"
+#include "common/dt_rule.h"
 #include "common/stopping_rule.h"
 #include "common/student_t.h"
 #include "scheduler/report_format.h"
@@ -144,6 +145,13 @@ std::vector<Point> pool_replicas(const std::vector<Point>& points, std::size_t* 
   return out;
 }
 
+double dt_bias_bound(const Point& p) {
+  ModelParams m;
+  m.kn = p.k_n;
+  m.gamma_n = p.gamma_n;
+  return dt_rule::bias_bound(p.rate, p.dt, m);
+}
+
 bool has_replicas(const std::vector<Point>& pooled) {
   return std::any_of(pooled.begin(), pooled.end(), [](const Point& p) { return p.runs.size() > 1; });
 }
@@ -160,7 +168,7 @@ std::string replicas_csv(const std::vector<Point>& pooled) {
     if (p.runs.size() > 1)
       for (const auto& [n, e] : p.observables) names.insert(n);
   std::ostringstream s;
-  s << "phi,rate,n,mu,k_n,k_t,gamma_n,zeta,dt,runs,seeds";
+  s << "phi,rate,n,mu,k_n,k_t,gamma_n,zeta,dt,dt_bias_bound,runs,seeds";
   for (const auto& n : names)
     s << ',' << n << ',' << n << "_err," << n << "_internal," << n << "_external," << n << "_chi2," << n << "_dof,"
       << n << "_p";
@@ -171,7 +179,7 @@ std::string replicas_csv(const std::vector<Point>& pooled) {
     for (const Point& r : p.runs) seeds += (seeds.empty() ? "" : " ") + std::to_string(r.seed);
     s << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << shortest(p.mu) << ','
       << shortest(p.k_n) << ',' << shortest(p.k_t) << ',' << shortest(p.gamma_n) << ',' << shortest(p.zeta) << ','
-      << shortest(p.dt) << ',' << p.runs.size() << ',' << seeds;
+      << shortest(p.dt) << ',' << shortest(dt_bias_bound(p)) << ',' << p.runs.size() << ',' << seeds;
     for (const auto& n : names) {
       std::vector<Estimate> have;
       for (const Point& r : p.runs)

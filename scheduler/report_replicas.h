@@ -67,8 +67,13 @@ std::vector<Point> pool_replicas(const std::vector<Point>& points, std::size_t* 
 // True when some point of `pooled` has more than one run.
 bool has_replicas(const std::vector<Point>& pooled);
 
+// The dt rule's bound on the relative bias of sigma at a point's dt
+// (common/dt_rule.h bias_bound): beside a pooled error it says whether dt
+// is small enough for what the runs together resolve.
+double dt_bias_bound(const Point& p);
+
 // replicas.csv: one row per pooled point with more than one run: phi, rate,
-// n, mu, k_n, k_t, gamma_n, zeta, dt, runs, seeds (space-separated), then
+// n, mu, k_n, k_t, gamma_n, zeta, dt, dt_bias_bound, runs, seeds (space-separated), then
 // for every observable NAME, NAME_err, NAME_internal, NAME_external,
 // NAME_chi2, NAME_dof, NAME_p (chi2 and p empty when not known).
 std::string replicas_csv(const std::vector<Point>& pooled);

@@ -8,8 +8,10 @@
 #include <cmath>
 #include <random>
 
+#include "common/dt_rule.h"
 #include "common/stopping_rule.h"
 #include "common/student_t.h"
+#include "scheduler/report_format.h"
 #include "scheduler/report_replicas.h"
 
 using namespace rheo;
@@ -166,10 +168,12 @@ TEST_CASE("runs that differ only in seed pool, other dt stays apart, one traject
   CHECK_FALSE(has_replicas(single));
   // The table: one row per pooled point of several runs, every column.
   const std::string csv = replicas_csv(pooled);
-  CHECK_THAT(csv, Catch::StartsWith("phi,rate,n,mu,k_n,k_t,gamma_n,zeta,dt,runs,seeds,sigma,sigma_err,"
-                                    "sigma_internal,sigma_external,sigma_chi2,sigma_dof,sigma_p\n"));
-  CHECK_THAT(csv, Catch::Contains("\n0.79,1e-05,2500,1,1,0.5,0.1,0.1,0.05,2,21 22,"));
-  CHECK_THAT(csv, Catch::Contains("\n0.79,1e-05,2500,1,1,0.5,0.1,0.1,0.4,2,21 23,"));
+  CHECK_THAT(csv, Catch::StartsWith("phi,rate,n,mu,k_n,k_t,gamma_n,zeta,dt,dt_bias_bound,runs,seeds,sigma,"
+                                    "sigma_err,sigma_internal,sigma_external,sigma_chi2,sigma_dof,sigma_p\n"));
+  CHECK_THAT(csv, Catch::Contains("\n0.79,1e-05,2500,1,1,0.5,0.1,0.1,0.05," + shortest(dt_bias_bound(dt05)) +
+                                  ",2,21 22,"));
+  CHECK_THAT(csv, Catch::Contains("\n0.79,1e-05,2500,1,1,0.5,0.1,0.1,0.4," + shortest(dt_bias_bound(dt4)) +
+                                  ",2,21 23,"));
 }
 
 TEST_CASE("same-seed ties go to the smaller id, an observable of some runs pools over those", "[replicas]") {
@@ -187,4 +191,23 @@ TEST_CASE("same-seed ties go to the smaller id, an observable of some runs pools
   CHECK(p.observables.at("sigma").mean == Approx(2.5));
   CHECK(p.observables.at("z").mean == 4.0);  // one run has z: that run's estimate
   CHECK(p.observables.at("z").stderr_ == 0.2);
+}
+
+TEST_CASE("the dt bias bound beside a pooled error is the dt rule's own", "[replicas]") {
+  // dt "auto" at a 10 % target allows a bias of a quarter of it, 2.5 %: the
+  // bound at that dt says so. Pooled over many runs the error falls below
+  // 2.5 %, which is why the report shows the bound next to it.
+  JobSpec job;
+  job.phi = 0.79;
+  job.rate = 1e-5;
+  job.run.rel_error = 0.1;
+  Point p = run(31, 1.3e-4, 0.013e-4, "x", dt_rule::auto_dt(job));
+  CHECK(dt_bias_bound(p) == Approx(dt_rule::kBiasFraction * 0.1));
+  // At the 2 % target the rule's dt is smaller and the bound is 0.5 %; it
+  // grows as dt^2: dt 0.4 at rate 1e-5, a bound of 7.82 (0.4 / t_c)^2.
+  job.run.rel_error = 0.02;
+  p.dt = dt_rule::auto_dt(job);
+  CHECK(dt_bias_bound(p) == Approx(0.005));
+  p.dt = 0.4;
+  CHECK(dt_bias_bound(p) == Approx(7.82 * std::pow(0.4 / dt_rule::contact_time(ModelParams{}), 2)));
 }
