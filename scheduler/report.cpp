@@ -144,6 +144,22 @@ struct SnapshotShown {
   std::string png, svg;  // relative to the out dir
 };
 
+// Up to this many runs the table lists each run's sigma; above, their range and median.
+constexpr std::size_t kListRuns = 8;
+
+// The runs' seeds (in seed order) with consecutive ones as ranges: "31-72", "1 3-5".
+std::string seed_ranges(const std::vector<Point>& runs) {
+  std::string out;
+  for (std::size_t i = 0; i < runs.size();) {
+    std::size_t j = i;
+    while (j + 1 < runs.size() && runs[j + 1].seed == runs[j].seed + 1) ++j;
+    out += (out.empty() ? "" : " ") + std::to_string(runs[i].seed);
+    if (j > i) out += "-" + std::to_string(runs[j].seed);
+    i = j + 1;
+  }
+  return out;
+}
+
 // The index's table of pooled points: sigma of every run, the pooled mean
 // with both errors, and the chi-squared check (scheduler/report_replicas.h).
 std::string replicas_html(const std::vector<Point>& pooled) {
@@ -160,17 +176,24 @@ std::string replicas_html(const std::vector<Point>& pooled) {
   for (const Point& p : pooled) {
     if (p.runs.size() < 2) continue;
     std::vector<Estimate> sig;
-    std::string seeds, each;
+    std::string each;
     for (const Point& r : p.runs) {
-      seeds += (seeds.empty() ? "" : " ") + std::to_string(r.seed);
       auto it = r.observables.find("sigma");
       if (it == r.observables.end()) continue;
       sig.push_back(it->second);
       each += (each.empty() ? "" : ", ") + sci3(it->second.mean);
     }
+    if (sig.size() > kListRuns) {  // the range and the median instead of a long list
+      std::vector<double> v;
+      for (const Estimate& e : sig) v.push_back(e.mean);
+      std::sort(v.begin(), v.end());
+      const std::size_t k = v.size();
+      const double median = k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
+      each = sci3(v.front()) + " to " + sci3(v.back()) + ", median " + sci3(median);
+    }
     h << "<tr><td>" << shortest(p.phi) << "</td><td>" << sci(p.rate) << "</td><td>" << p.n << "</td><td>"
-      << shortest(p.mu) << "</td><td>" << shortest(p.dt) << "</td><td>" << p.runs.size() << " (" << seeds
-      << ")</td><td class=\"each\">" << each << "</td>";
+      << shortest(p.mu) << "</td><td>" << sci3(p.dt) << "</td><td class=\"each\">" << p.runs.size() << " ("
+      << seed_ranges(p.runs) << ")</td><td class=\"each\">" << each << "</td>";
     if (sig.empty()) {
       h << "<td colspan=\"6\">no run has σ</td></tr>\n";
       continue;
@@ -202,8 +225,8 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
        "figure{margin:2em 0}img{max-width:100%;border:1px solid #ccc}"
        ".skip{color:#a60}.caption{background:#f4f4f4;padding:.5em 1em}"
        ".snaps{display:flex;flex-wrap:wrap;gap:1em}.snaps figure{margin:0;width:300px}"
-       "table{border-collapse:collapse}td,th{padding:.2em .6em;border-bottom:1px solid #ddd;text-align:left;"
-       "white-space:nowrap}td.each{white-space:normal}"
+       "table{border-collapse:collapse;font-size:85%}td,th{padding:.2em .4em;border-bottom:1px solid #ddd;text-align:left;"
+       "white-space:nowrap}td.each{white-space:normal;min-width:9em}"
        "</style>\n</head>\n<body>\n"
     << "<h1>Sweep " << html_escape(sweep) << "</h1>\n<p>" << summary.points << " finished results";
   if (!data.source.empty()) h << " from <code>" << html_escape(data.source) << "</code>";

@@ -68,7 +68,7 @@ for r in reps:
     eta = [float(f["eta"]) for f in flow if math.isclose(float(f["sigma"]), mean, rel_tol=1e-9)]
     assert len(eta) == 1 and math.isclose(eta[0], mean / float(r["rate"]), rel_tol=1e-9), (eta, mean)
 html = (rep / "index.html").read_text()
-assert 'id="replicas"' in html and "3 (1 2 3)" in html, "index has no table of pooled runs"
+assert 'id="replicas"' in html and "3 (1-3)" in html, "index has no table of pooled runs"
 assert "6 runs (seeds) drawn as 2 points" in html, "caption does not say what was pooled"
 print("pooled points agree with their runs:", [(r["rate"], r["sigma"], r["sigma_err"]) for r in reps])
 PY
