@@ -191,7 +191,7 @@ std::string replicas_html(const std::vector<Point>& pooled) {
       const double median = k % 2 ? v[k / 2] : 0.5 * (v[k / 2 - 1] + v[k / 2]);
       each = sci3(v.front()) + " to " + sci3(v.back()) + ", median " + sci3(median);
     }
-    h << "<tr><td>" << shortest(p.phi) << "</td><td>" << sci(p.rate) << "</td><td>" << p.n << "</td><td>"
+    h << "<tr><td>" << shortest(p.phi) << "</td><td class=\"nobr\">" << sci(p.rate) << "</td><td>" << p.n << "</td><td>"
       << shortest(p.mu) << "</td><td>" << sci3(p.dt) << "</td><td class=\"each\">" << p.runs.size() << " ("
       << seed_ranges(p.runs) << ")</td><td class=\"each\">" << each << "</td>";
     if (sig.empty()) {
@@ -226,7 +226,7 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
        ".skip{color:#a60}.caption{background:#f4f4f4;padding:.5em 1em}"
        ".snaps{display:flex;flex-wrap:wrap;gap:1em}.snaps figure{margin:0;width:300px}"
        "table{border-collapse:collapse;font-size:85%}td,th{padding:.2em .4em;border-bottom:1px solid #ddd;text-align:left;"
-       "white-space:nowrap}td.each{white-space:normal;min-width:9em}"
+       "}td.each{min-width:9em}.nobr{white-space:nowrap}"
        "</style>\n</head>\n<body>\n"
     << "<h1>Sweep " << html_escape(sweep) << "</h1>\n<p>" << summary.points << " finished results";
   if (!data.source.empty()) h << " from <code>" << html_escape(data.source) << "</code>";
