@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -128,17 +127,6 @@ std::string distinct(const std::vector<Point>& points, F field) {
   return s.empty() ? "-" : s;
 }
 
-// 3 significant digits, in powers of ten away from 1 (1.42e-04, 0.316, 13.2);
-// and a fraction as a percentage (2.5 %).
-std::string sci3(double x) {
-  char buf[32];
-  const double a = std::fabs(x);
-  std::snprintf(buf, sizeof buf, a != 0.0 && (a < 1e-2 || a >= 1e4) ? "%.2e" : "%.3g", x);
-  return buf;
-}
-
-std::string percent(double fraction) { return fixed(100.0 * fraction, 1) + " %"; }
-
 struct SnapshotShown {
   const Point* point;
   std::string png, svg;  // relative to the out dir
@@ -175,14 +163,9 @@ std::string replicas_html(const std::vector<Point>& pooled) {
        "<th>dt bias bound</th></tr>\n";
   for (const Point& p : pooled) {
     if (p.runs.size() < 2) continue;
-    std::vector<Estimate> sig;
+    const std::vector<Estimate> sig = run_estimates(p.runs, "sigma");
     std::string each;
-    for (const Point& r : p.runs) {
-      auto it = r.observables.find("sigma");
-      if (it == r.observables.end()) continue;
-      sig.push_back(it->second);
-      each += (each.empty() ? "" : ", ") + sci3(it->second.mean);
-    }
+    for (const Estimate& e : sig) each += (each.empty() ? "" : ", ") + sci3(e.mean);
     if (sig.size() > kListRuns) {  // the range and the median instead of a long list
       std::vector<double> v;
       for (const Estimate& e : sig) v.push_back(e.mean);

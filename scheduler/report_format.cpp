@@ -65,4 +65,13 @@ std::string sci(double x) {
   return m + buf;
 }
 
+std::string sci3(double x) {
+  char buf[32];
+  const double a = std::fabs(x);
+  std::snprintf(buf, sizeof buf, a != 0.0 && (a < 1e-2 || a >= 1e4) ? "%.2e" : "%.3g", x);
+  return buf;
+}
+
+std::string percent(double fraction) { return fixed(100.0 * fraction, 1) + " %"; }
+
 }  // namespace rheo::report

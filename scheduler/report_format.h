@@ -26,4 +26,11 @@ std::string power_of_ten(double x);
 // The same as plain text for HTML and the terminal: "1e-06", "2e-07", "3.16e-04".
 std::string sci(double x);
 
+// 3 significant digits, in powers of ten away from 1, for the index's
+// tables: 1.42e-04, 0.316, 13.2.
+std::string sci3(double x);
+
+// A fraction as a percentage with one decimal: 0.025 -> "2.5 %".
+std::string percent(double fraction);
+
 }  // namespace rheo::report

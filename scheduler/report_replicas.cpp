@@ -85,6 +85,17 @@ Function1D pool_function(const std::vector<const Function1D*>& fs) {
   return out;
 }
 
+}  // namespace
+
+std::vector<Estimate> run_estimates(const std::vector<Point>& runs, const std::string& name) {
+  std::vector<Estimate> out;
+  for (const Point& r : runs)
+    if (auto it = r.observables.find(name); it != r.observables.end()) out.push_back(it->second);
+  return out;
+}
+
+namespace {
+
 Point pool_group(std::vector<Point> runs) {
   std::sort(runs.begin(), runs.end(), [](const Point& a, const Point& b) { return a.seed < b.seed; });
   Point out = runs.front();
@@ -101,12 +112,7 @@ Point pool_group(std::vector<Point> runs) {
     for (const auto& [n, f] : r.functions) functions.insert(n);
   }
   out.status = all_converged ? "converged" : "budget_exhausted";
-  for (const std::string& n : names) {
-    std::vector<Estimate> have;
-    for (const Point& r : runs)
-      if (auto it = r.observables.find(n); it != r.observables.end()) have.push_back(it->second);
-    out.observables[n] = pool_runs(have).estimate;
-  }
+  for (const std::string& n : names) out.observables[n] = pool_runs(run_estimates(runs, n)).estimate;
   for (const std::string& n : functions) {
     std::vector<const Function1D*> have;
     for (const Point& r : runs)
@@ -181,9 +187,7 @@ std::string replicas_csv(const std::vector<Point>& pooled) {
       << shortest(p.k_n) << ',' << shortest(p.k_t) << ',' << shortest(p.gamma_n) << ',' << shortest(p.zeta) << ','
       << shortest(p.dt) << ',' << shortest(dt_bias_bound(p)) << ',' << p.runs.size() << ',' << seeds;
     for (const auto& n : names) {
-      std::vector<Estimate> have;
-      for (const Point& r : p.runs)
-        if (auto it = r.observables.find(n); it != r.observables.end()) have.push_back(it->second);
+      const std::vector<Estimate> have = run_estimates(p.runs, n);
       if (have.empty()) {
         s << ",,,,,,,";
         continue;
