@@ -26,7 +26,7 @@ scheme, is refused in one line saying what to write instead.
 
 `rheosweep results` columns, in csv and json: `job_id sweep phi rate state
 attempt status reason strain steady_state_strain steps wall_s
-particle_steps_per_s target_met n seed mu`, then `NAME NAME_err NAME_n_eff`
+particle_steps_per_s target_met n seed mu dt`, then `NAME NAME_err NAME_n_eff`
 for every observable (the headline ones always, then every other one a job
 measured, docs/result.md), then `provenance.KEY` for every provenance key.
 The table shows the headline ones (`job_id sweep phi rate state status strain` and

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "scheduler/report_dt_check.h"
 #include "scheduler/report_format.h"
 #include "scheduler/report_gnuplot.h"
 #include "scheduler/report_replicas.h"
@@ -47,19 +48,18 @@ std::string figure_csv(const FigureData& fig) {
   return s.str();
 }
 
-// Every observable of every point: job_id, phi, rate, n, seed, mu, status, NAME, NAME_err, ...
+// Every observable of every point: job_id, phi, rate, n, seed, mu, dt, status, NAME, NAME_err, ...
 std::string results_csv(const std::vector<Point>& points) {
   std::set<std::string> names;
   for (const auto& p : points)
     for (const auto& [n, e] : p.observables) names.insert(n);
   std::ostringstream s;
-  s << "job_id,phi,rate,n,seed,mu,status";
+  s << "job_id,phi,rate,n,seed,mu,dt,status";
   for (const auto& n : names) s << ',' << n << ',' << n << "_err";
   s << "\n";
   for (const auto& p : points) {
     s << p.job_id << ',' << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << p.seed << ','
-      << shortest(p.mu)
-      << ',' << p.status;
+      << shortest(p.mu) << ',' << shortest(p.dt) << ',' << p.status;
     for (const auto& n : names) {
       auto it = p.observables.find(n);
       if (it == p.observables.end()) s << ",,";
@@ -198,6 +198,39 @@ std::string replicas_html(const std::vector<Point>& pooled) {
   return h.str();
 }
 
+// The index's table of points run at two timesteps (scheduler/report_dt_check.h):
+// sigma's measured difference from the smallest dt, unpaired and over the
+// seeds run at both, beside the dt rule's bound.
+std::string dt_checks_html(const std::vector<DtCheck>& checks) {
+  const auto signed_percent = [](double x) { return (x >= 0.0 ? "+" : "") + percent(x); };
+  const auto runs = [](const Point& p) { return std::to_string(p.runs.empty() ? 1 : p.runs.size()); };
+  std::ostringstream h;
+  h << "<section id=\"dt-checks\">\n<h2>dt checked against a smaller dt</h2>\n"
+    << "<p>Points run at more than one timestep: σ at each dt against σ at the smallest, as the difference of"
+       " the pooled means and, where the same seeds ran at both dt (the same preparations), as the mean of the"
+       " differences seed by seed, with the larger of the pairs' own errors and their scatter. r is the"
+       " correlation of the seeds' levels at the two dt: near 1, a seed's preparation sets its level and the"
+       " pairs cancel it. The dt bias bound is the dt rule's (docs/accuracy.md); a difference well inside its"
+       " error checks the dt only to that error (<a href=\"dt_checks.csv\">dt_checks.csv</a>: every"
+       " observable).</p>\n<table>\n<tr><th>φ</th><th>γ̇</th><th>N</th><th>μ</th><th>dt (runs)</th>"
+       "<th>against dt (runs)</th><th>σ difference</th><th>seeds at both</th><th>paired difference</th><th>r</th>"
+       "<th>dt bias bound</th></tr>\n";
+  for (const DtCheck& c : checks) {
+    if (c.observable != "sigma") continue;
+    const Point& p = *c.point;
+    h << "<tr><td>" << shortest(p.phi) << "</td><td class=\"nobr\">" << sci(p.rate) << "</td><td>" << p.n
+      << "</td><td>" << shortest(p.mu) << "</td><td>" << sci3(p.dt) << " (" << runs(p) << ")</td><td>"
+      << sci3(c.reference->dt) << " (" << runs(*c.reference) << ")</td><td>" << signed_percent(c.difference)
+      << " ± " << percent(c.difference_err) << "</td><td>" << c.paired << "</td><td>"
+      << (std::isnan(c.paired_difference) ? std::string("n/a")
+                                          : signed_percent(c.paired_difference) + " ± " + percent(c.paired_err))
+      << "</td><td>" << (std::isnan(c.correlation) ? std::string("n/a") : fixed(c.correlation, 2)) << "</td><td>"
+      << percent(c.bias_bound) << "</td></tr>\n";
+  }
+  h << "</table>\n</section>\n";
+  return h.str();
+}
+
 std::string index_html(const std::string& sweep, const Dataset& data, const Summary& summary,
                        const std::vector<std::string>& caption, const std::vector<SnapshotShown>& snapshots,
                        const std::vector<Point>& pooled) {
@@ -240,6 +273,7 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
     h << "</figure>\n";
   }
   if (has_replicas(pooled)) h << replicas_html(pooled);
+  if (const std::vector<DtCheck> checks = dt_checks(pooled); !checks.empty()) h << dt_checks_html(checks);
   h << "<section id=\"snapshots\">\n<h2>Snapshots (as the paper's pictures of rotations and contacts)</h2>\n";
   if (snapshots.empty()) {
     h << "<p class=\"skip\">No snapshot pictures: no finished job has one (observable group snapshot; "
@@ -317,6 +351,10 @@ Summary write_report(const std::string& sweep, const Dataset& data, const std::s
   if (left_out)
     caption.push_back(std::to_string(left_out) + (left_out == 1 ? " result" : " results") +
                       " left out of the figures: the same seed at the same point as a longer run (one trajectory)");
+  if (const std::vector<DtCheck> checks = dt_checks(pooled); !checks.empty()) {
+    write_text(out / "dt_checks.csv", dt_checks_csv(checks));
+    summary.tables.push_back("dt_checks.csv");
+  }
   if (has_replicas(pooled)) {
     write_text(out / "replicas.csv", replicas_csv(pooled));
     summary.tables.push_back("replicas.csv");

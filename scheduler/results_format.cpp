@@ -41,7 +41,7 @@ const std::vector<std::string>& job_columns() {
   static const std::vector<std::string> c = {
       "job_id", "sweep",  "phi",    "rate", "state",       "attempt",          "status",
       "reason", "strain", "steady_state_strain", "steps", "wall_s", "particle_steps_per_s", "target_met",
-      "n",      "seed",   "mu"};
+      "n",      "seed",   "mu",   "dt"};
   return c;
 }
 
@@ -151,7 +151,8 @@ ResultsTable results_table(const std::vector<ResultRow>& rows) {
                            has ? json(r.target_met) : json(nullptr),
                            at_path(spec, {"n"}),
                            at_path(spec, {"seed"}),
-                           at_path(spec, {"model", "mu"})};
+                           at_path(spec, {"model", "mu"}),
+                           at_path(spec, {"numerics", "dt"})};
     for (const auto& n : observables) {
       json est = at_path(res, {"observables", n.c_str()});
       if (est.is_object()) {

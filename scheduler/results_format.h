@@ -3,7 +3,8 @@
 // pandas, JSON for programs. All three carry the same columns (docs/cli.md,
 // docs/result.md), in this order:
 //   job_id sweep phi rate state attempt status reason strain
-//   steady_state_strain steps wall_s particle_steps_per_s target_met n seed mu
+//   steady_state_strain steps wall_s particle_steps_per_s target_met n seed mu dt
+//                              (dt: the job's numerics.dt, the number "auto" chose)
 //   NAME NAME_err NAME_n_eff   for every observable: the headline ones
 //                              (sqlite_schema.h headline_observables()) always,
 //                              then every other one some job measured, by name

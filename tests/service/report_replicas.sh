@@ -3,7 +3,10 @@
 # docs/report.md "Independent runs"): `rheosweep run --seeds` runs one job
 # per seed at every point, a later submit adds seeds without --variant, and
 # the report draws each point's runs as one pooled point, with replicas.csv
-# and the index's table agreeing with the results of the runs.
+# and the index's table agreeing with the results of the runs. Two of the
+# seeds run again at a smaller dt (a --variant) are then compared with the
+# pooled point, paired by seed (dt_checks.csv, "dt checked against a smaller
+# dt").
 # Args: $1 source dir, $2 build dir.
 set -euo pipefail
 build=$(cd "${2:?build dir}" && pwd)
@@ -71,5 +74,39 @@ html = (rep / "index.html").read_text()
 assert 'id="replicas"' in html and "3 (1-3)" in html, "index has no table of pooled runs"
 assert "6 runs (seeds) drawn as 2 points" in html, "caption does not say what was pooled"
 print("pooled points agree with their runs:", [(r["rate"], r["sigma"], r["sigma_err"]) for r in reps])
+PY
+# The same preparations at a smaller dt: seeds 1 and 2 at rate 1e-2 (run
+# also resumes the cancelled seeds 4 and 5, so dt 0.05 pools five runs).
+timeout 120 "$rheosweep" run --db "$db" --sweep reps --phi 0.80 --rate 1e-2 --set n=64 --set observables=flow \
+  --set run.strain_max=1.0 --set run.strain_transient_min=0.2 --set numerics.dt=0.025 --seeds 1,2 --variant \
+  --workers 2 >"$base/run2.log" 2>&1 || { tail -n 20 "$base/run2.log" >&2; fail "run --variant at dt 0.025 failed"; }
+rep2=$base/report2
+timeout 120 "$rheosweep" report --db "$db" --sweep reps --out "$rep2" >"$base/report2.log" 2>&1 ||
+  { cat "$base/report2.log" >&2; fail "rheosweep report (two dt) failed"; }
+"$rheosweep" results --db "$db" --sweep reps --state done --format csv \
+  --columns rate,seed,dt,sigma,sigma_err >"$base/runs2.csv"
+/usr/bin/python3 - "$rep2" "$base/runs2.csv" <<'PY'
+import csv, math, sys
+from pathlib import Path
+rep, runs = Path(sys.argv[1]), list(csv.DictReader(open(sys.argv[2])))
+at = lambda dt: {int(r["seed"]): (float(r["sigma"]), float(r["sigma_err"])) for r in runs
+                 if math.isclose(float(r["rate"]), 1e-2) and math.isclose(float(r["dt"]), dt)}
+big, small = at(0.05), at(0.025)
+assert sorted(big) == [1, 2, 3, 4, 5] and sorted(small) == [1, 2], (big, small)
+checks = [c for c in csv.DictReader(open(rep / "dt_checks.csv")) if c["observable"] == "sigma"]
+assert len(checks) == 1, checks
+c = checks[0]
+assert (c["dt"], c["runs"], c["dt_ref"], c["runs_ref"], c["paired"]) == ("0.05", "5", "0.025", "2", "2"), c
+m_big = sum(x for x, _ in big.values()) / 5
+m_small = sum(x for x, _ in small.values()) / 2
+assert math.isclose(float(c["difference"]), m_big / m_small - 1, rel_tol=1e-9, abs_tol=1e-12), (c, m_big, m_small)
+d = [(big[s][0] - small[s][0]) / m_small for s in (1, 2)]
+assert math.isclose(float(c["paired_difference"]), sum(d) / 2, rel_tol=1e-9, abs_tol=1e-12), (c, d)
+internal = math.sqrt(sum(big[s][1] ** 2 + small[s][1] ** 2 for s in (1, 2))) / 2 / abs(m_small)
+assert float(c["paired_err"]) >= internal * (1 - 1e-9), (c, internal)
+assert c["correlation"] == "", c  # two pairs: no correlation
+html = (rep / "index.html").read_text()
+assert 'id="dt-checks"' in html and "dt checked against a smaller dt" in html, "index has no dt check"
+print("dt check agrees with its runs:", c["difference"], c["paired_difference"], c["paired_err"])
 PY
 echo "report_replicas: ok"
