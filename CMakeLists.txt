@@ -33,12 +33,13 @@ pkg_check_modules(SODIUM REQUIRED IMPORTED_TARGET libsodium)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # PNG snapshots (worker/io)
 
 # Provenance baked into every result: version, commit, compiler and flags.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR} OUTPUT_VARIABLE RHEO_GIT_COMMIT
-  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT RHEO_GIT_COMMIT)
-  set(RHEO_GIT_COMMIT "unknown")
-endif()
+# The commit is read when the build runs (cmake/git_commit.cmake), the rest
+# when cmake configures.
+add_custom_target(rheo_git_commit
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/git_commit.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/git_commit.h
+  VERBATIM)
 string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
 set(RHEO_CXX_FLAGS "${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
 if(RHEO_NATIVE)

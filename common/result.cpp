@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "build_info.h"
+#include "git_commit.h"
 
 namespace rheo {
 
