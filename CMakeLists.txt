@@ -35,8 +35,11 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)  # PNG snapshots (worker
 # Provenance baked into every result: version, commit, compiler and flags.
 # The commit is read when the build runs (cmake/git_commit.cmake), the rest
 # when cmake configures.
+find_package(Git QUIET)
+set(RHEO_GIT_COMMIT "" CACHE STRING "the commit to name in provenance where the source has no .git (default: read from git)")
 add_custom_target(rheo_git_commit
   COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -DOUT=${CMAKE_BINARY_DIR}/generated/git_commit.h
+          -DGIT=${GIT_EXECUTABLE} -DFIXED=${RHEO_GIT_COMMIT}
           -P ${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/git_commit.h
   VERBATIM)

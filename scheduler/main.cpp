@@ -151,7 +151,7 @@ void add_results(CLI::App& app, int& rc) {
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand(
-      "results", "Jobs and their results: every observable with its error and n_eff, N, seed, mu, provenance");
+      "results", "Jobs and their results: every observable with its error and n_eff, N, seed, mu, dt, provenance");
   add_db(cmd, a->db);
   auto* sweep = cmd->add_option("--sweep", a->sweep, "only this sweep");
   auto* phi = cmd->add_option("--phi", a->phi, "only this packing fraction, as printed (0.8), or a range LO:HI");

@@ -201,7 +201,7 @@ std::string replicas_html(const std::vector<Point>& pooled) {
 // The index's table of points run at two timesteps (scheduler/report_dt_check.h):
 // sigma's measured difference from the smallest dt, unpaired and over the
 // seeds run at both, beside the dt rule's bound.
-std::string dt_checks_html(const std::vector<DtCheck>& checks) {
+std::string dt_checks_html(const std::vector<DtCheck>& checks, std::size_t left_out) {
   const auto signed_percent = [](double x) { return (x >= 0.0 ? "+" : "") + percent(x); };
   const auto runs = [](const Point& p) { return std::to_string(p.runs.empty() ? 1 : p.runs.size()); };
   std::ostringstream h;
@@ -212,7 +212,11 @@ std::string dt_checks_html(const std::vector<DtCheck>& checks) {
        " correlation of the seeds' levels at the two dt: near 1, a seed's preparation sets its level and the"
        " pairs cancel it. The dt bias bound is the dt rule's (docs/accuracy.md); a difference well inside its"
        " error checks the dt only to that error (<a href=\"dt_checks.csv\">dt_checks.csv</a>: every"
-       " observable).</p>\n<table>\n<tr><th>φ</th><th>γ̇</th><th>N</th><th>μ</th><th>dt (runs)</th>"
+       " observable; the bias bound is σ's on every row)."
+    << (left_out ? " " + std::to_string(left_out) + (left_out == 1 ? " point" : " points") +
+                       " left out: a run's dt changed on the way (a retry at a smaller dt, dt halved)."
+                 : std::string())
+    << "</p>\n<table>\n<tr><th>φ</th><th>γ̇</th><th>N</th><th>μ</th><th>dt (runs)</th>"
        "<th>against dt (runs)</th><th>σ difference</th><th>seeds at both</th><th>paired difference</th><th>r</th>"
        "<th>dt bias bound</th></tr>\n";
   for (const DtCheck& c : checks) {
@@ -220,8 +224,10 @@ std::string dt_checks_html(const std::vector<DtCheck>& checks) {
     const Point& p = *c.point;
     h << "<tr><td>" << shortest(p.phi) << "</td><td class=\"nobr\">" << sci(p.rate) << "</td><td>" << p.n
       << "</td><td>" << shortest(p.mu) << "</td><td>" << sci3(p.dt) << " (" << runs(p) << ")</td><td>"
-      << sci3(c.reference->dt) << " (" << runs(*c.reference) << ")</td><td>" << signed_percent(c.difference)
-      << " ± " << percent(c.difference_err) << "</td><td>" << c.paired << "</td><td>"
+      << sci3(c.reference->dt) << " (" << runs(*c.reference) << ")</td><td>"
+      << (std::isnan(c.difference) ? std::string("n/a (σ = 0 at the smaller dt)")
+                                   : signed_percent(c.difference) + " ± " + percent(c.difference_err))
+      << "</td><td>" << c.paired << "</td><td>"
       << (std::isnan(c.paired_difference) ? std::string("n/a")
                                           : signed_percent(c.paired_difference) + " ± " + percent(c.paired_err))
       << "</td><td>" << (std::isnan(c.correlation) ? std::string("n/a") : fixed(c.correlation, 2)) << "</td><td>"
@@ -233,7 +239,8 @@ std::string dt_checks_html(const std::vector<DtCheck>& checks) {
 
 std::string index_html(const std::string& sweep, const Dataset& data, const Summary& summary,
                        const std::vector<std::string>& caption, const std::vector<SnapshotShown>& snapshots,
-                       const std::vector<Point>& pooled) {
+                       const std::vector<Point>& pooled, const std::vector<DtCheck>& checks,
+                       std::size_t dt_left_out) {
   std::ostringstream h;
   h << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n"
     << "<title>rheosweep report: " << html_escape(sweep) << "</title>\n"
@@ -273,7 +280,7 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
     h << "</figure>\n";
   }
   if (has_replicas(pooled)) h << replicas_html(pooled);
-  if (const std::vector<DtCheck> checks = dt_checks(pooled); !checks.empty()) h << dt_checks_html(checks);
+  if (!checks.empty()) h << dt_checks_html(checks, dt_left_out);
   h << "<section id=\"snapshots\">\n<h2>Snapshots (as the paper's pictures of rotations and contacts)</h2>\n";
   if (snapshots.empty()) {
     h << "<p class=\"skip\">No snapshot pictures: no finished job has one (observable group snapshot; "
@@ -351,7 +358,13 @@ Summary write_report(const std::string& sweep, const Dataset& data, const std::s
   if (left_out)
     caption.push_back(std::to_string(left_out) + (left_out == 1 ? " result" : " results") +
                       " left out of the figures: the same seed at the same point as a longer run (one trajectory)");
-  if (const std::vector<DtCheck> checks = dt_checks(pooled); !checks.empty()) {
+  // Tables written only for some sweeps: a folder reused for another sweep
+  // keeps no stale copy.
+  std::size_t dt_left_out = 0;
+  const std::vector<DtCheck> checks = dt_checks(pooled, &dt_left_out);
+  fs::remove(out / "dt_checks.csv", ec);
+  fs::remove(out / "replicas.csv", ec);
+  if (!checks.empty()) {
     write_text(out / "dt_checks.csv", dt_checks_csv(checks));
     summary.tables.push_back("dt_checks.csv");
   }
@@ -401,7 +414,7 @@ Summary write_report(const std::string& sweep, const Dataset& data, const std::s
     }
     summary.figures.push_back(std::move(o));
   }
-  write_text(out / "index.html", index_html(sweep, data, summary, caption, snapshots, pooled));
+  write_text(out / "index.html", index_html(sweep, data, summary, caption, snapshots, pooled, checks, dt_left_out));
   return summary;
 }
 

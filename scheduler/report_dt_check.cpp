@@ -55,8 +55,11 @@ DtCheck compare(const Point& p, const Point& ref, const std::string& name) {
   c.observable = name;
   const Estimate& a = *find(p, name);
   const Estimate& b = *find(ref, name);
-  c.difference = a.mean / b.mean - 1.0;
-  c.difference_err = std::hypot(a.stderr_ / b.mean, a.mean * b.stderr_ / (b.mean * b.mean));
+  c.difference = c.difference_err = kUnknown;
+  if (b.mean != 0.0) {
+    c.difference = a.mean / b.mean - 1.0;
+    c.difference_err = std::hypot(a.stderr_ / b.mean, a.mean * b.stderr_ / (b.mean * b.mean));
+  }
   c.bias_bound = dt_bias_bound(p);
   // The seeds run at both dt: one pair each (pool_replicas keeps one run per seed).
   std::map<std::uint64_t, const Estimate*> at_ref;
@@ -69,13 +72,14 @@ DtCheck compare(const Point& p, const Point& ref, const std::string& name) {
     const auto it = at_ref.find(r->seed);
     if (!e || it == at_ref.end()) continue;
     const Estimate& f = *it->second;
-    pairs.push_back({(e->mean - f.mean) / b.mean, std::hypot(e->stderr_, f.stderr_) / std::abs(b.mean), 0.0});
+    const double scale = b.mean != 0.0 ? b.mean : 1.0;  // not used when the mean is 0 (below)
+    pairs.push_back({(e->mean - f.mean) / scale, std::hypot(e->stderr_, f.stderr_) / std::abs(scale), 0.0});
     level.push_back(e->mean);
     level_ref.push_back(f.mean);
   }
   c.paired = static_cast<int>(pairs.size());
   c.paired_difference = c.paired_err = c.correlation = kUnknown;
-  if (pairs.size() >= 2) {
+  if (pairs.size() >= 2 && b.mean != 0.0) {
     const Pooled q = pool_runs(pairs);
     c.paired_difference = q.estimate.mean;
     c.paired_err = q.estimate.stderr_;
@@ -86,9 +90,20 @@ DtCheck compare(const Point& p, const Point& ref, const std::string& name) {
 
 }  // namespace
 
-std::vector<DtCheck> dt_checks(const std::vector<Point>& pooled) {
-  std::map<FamilyKey, std::vector<const Point*>> families;
-  for (const Point& p : pooled) families[family_of(p)].push_back(&p);
+bool dt_changed(const Point& p) {
+  for (const Point* r : runs_of(p))
+    for (const char* note : {"retry", "dt_halved", "dt_change"})
+      if (r->notes.count(note)) return true;
+  return false;
+}
+
+std::vector<DtCheck> dt_checks(const std::vector<Point>& pooled, std::size_t* left_out) {
+  if (left_out) *left_out = 0;
+  std::map<FamilyKey, std::vector<const Point*>> families, changed;
+  for (const Point& p : pooled) (dt_changed(p) ? changed : families)[family_of(p)].push_back(&p);
+  if (left_out)
+    for (const auto& [key, members] : changed)
+      if (members.size() > 1 || families.count(key)) *left_out += members.size();
   std::vector<DtCheck> out;
   for (auto& [key, members] : families) {
     if (members.size() < 2) continue;
@@ -124,7 +139,7 @@ std::string dt_checks_csv(const std::vector<DtCheck>& checks) {
     const Point& p = *c.point;
     s << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << shortest(p.mu) << ',' << shortest(p.dt)
       << ',' << run_count(p) << ',' << shortest(c.reference->dt) << ',' << run_count(*c.reference) << ','
-      << c.observable << ',' << shortest(c.difference) << ',' << shortest(c.difference_err) << ',' << c.paired << ','
+      << c.observable << ',' << known(c.difference) << ',' << known(c.difference_err) << ',' << c.paired << ','
       << known(c.paired_difference) << ',' << known(c.paired_err) << ',' << known(c.correlation) << ','
       << shortest(c.bias_bound) << "\n";
   }

@@ -26,11 +26,17 @@
 
 namespace rheo::report {
 
+// A run whose dt changed on the way (a retry at a smaller dt, "retry"; dt
+// "auto" halved during the run, "dt_halved"; a resume at another dt,
+// "dt_change": notes of docs/result.md) did not run at one dt, so a point
+// with such a run is compared with nothing.
+bool dt_changed(const Point& p);
+
 struct DtCheck {
   const Point* point = nullptr;      // the pooled point at dt
   const Point* reference = nullptr;  // the same point at the smallest dt
   std::string observable;
-  double difference = 0.0, difference_err = 0.0;  // relative to the reference's mean
+  double difference = 0.0, difference_err = 0.0;  // relative to the reference's mean; NaN when that is 0
   int paired = 0;                                  // seeds run at both dt
   double paired_difference = 0.0, paired_err = 0.0;  // NaN when paired < 2
   double correlation = 0.0;                          // NaN when paired < 3 or a level does not vary
@@ -40,12 +46,16 @@ struct DtCheck {
 // The checks of every observable that both the point and its reference
 // have, for every point of `pooled` that has the same phi, rate, N, model and
 // initial file as another at a smaller dt. Order: (phi, rate), dt from the
-// largest, observables by name. The result points into `pooled`.
-std::vector<DtCheck> dt_checks(const std::vector<Point>& pooled);
+// largest, observables by name. The result points into `pooled`, which must
+// outlive it. Points with dt_changed() are left out, and *left_out counts
+// those that had a family to be compared in.
+std::vector<DtCheck> dt_checks(const std::vector<Point>& pooled, std::size_t* left_out = nullptr);
+std::vector<DtCheck> dt_checks(std::vector<Point>&&, std::size_t* = nullptr) = delete;  // would dangle
 
 // dt_checks.csv: phi, rate, n, mu, dt, runs, dt_ref, runs_ref, observable,
 // difference, difference_err, paired, paired_difference, paired_err,
-// correlation, dt_bias_bound (empty where not known).
+// correlation, dt_bias_bound (sigma's, on every observable's row; empty
+// where not known).
 std::string dt_checks_csv(const std::vector<DtCheck>& checks);
 
 }  // namespace rheo::report

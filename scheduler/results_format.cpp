@@ -152,7 +152,10 @@ ResultsTable results_table(const std::vector<ResultRow>& rows) {
                            at_path(spec, {"n"}),
                            at_path(spec, {"seed"}),
                            at_path(spec, {"model", "mu"}),
-                           at_path(spec, {"numerics", "dt"})};
+                           nullptr};
+    // dt: the one the result ran at (a retry may halve it), else the spec's.
+    v.back() = has ? at_path(res, {"job", "numerics", "dt"}) : json(nullptr);
+    if (v.back().is_null()) v.back() = at_path(spec, {"numerics", "dt"});
     for (const auto& n : observables) {
       json est = at_path(res, {"observables", n.c_str()});
       if (est.is_object()) {

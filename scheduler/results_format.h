@@ -4,7 +4,8 @@
 // docs/result.md), in this order:
 //   job_id sweep phi rate state attempt status reason strain
 //   steady_state_strain steps wall_s particle_steps_per_s target_met n seed mu dt
-//                              (dt: the job's numerics.dt, the number "auto" chose)
+//                              (dt: numerics.dt of the result's job, the dt
+//                              it ran at; the stored spec's before a result)
 //   NAME NAME_err NAME_n_eff   for every observable: the headline ones
 //                              (sqlite_schema.h headline_observables()) always,
 //                              then every other one some job measured, by name

@@ -103,7 +103,15 @@ assert math.isclose(float(c["difference"]), m_big / m_small - 1, rel_tol=1e-9, a
 d = [(big[s][0] - small[s][0]) / m_small for s in (1, 2)]
 assert math.isclose(float(c["paired_difference"]), sum(d) / 2, rel_tol=1e-9, abs_tol=1e-12), (c, d)
 internal = math.sqrt(sum(big[s][1] ** 2 + small[s][1] ** 2 for s in (1, 2))) / 2 / abs(m_small)
-assert float(c["paired_err"]) >= internal * (1 - 1e-9), (c, internal)
+# Two pairs: the scatter's error with the Student-t factor at 1 dof, tan(pi (p - 1/2)).
+p = 0.5 * (1 + math.erf(1 / math.sqrt(2)))
+external = math.tan(math.pi * (p - 0.5)) * abs(d[0] - d[1]) / math.sqrt(2) / math.sqrt(2)
+assert math.isclose(float(c["paired_err"]), max(internal, external), rel_tol=1e-6), (c, internal, external)
+# The unpaired error from the two pooled errors, as replicas.csv has them.
+pooled = {float(r["dt"]): r for r in csv.DictReader(open(rep / "replicas.csv")) if math.isclose(float(r["rate"]), 1e-2)}
+e_big, e_small = float(pooled[0.05]["sigma_err"]), float(pooled[0.025]["sigma_err"])
+want = math.hypot(e_big / m_small, m_big * e_small / m_small ** 2)
+assert math.isclose(float(c["difference_err"]), want, rel_tol=1e-6), (c, want)
 assert c["correlation"] == "", c  # two pairs: no correlation
 html = (rep / "index.html").read_text()
 assert 'id="dt-checks"' in html and "dt checked against a smaller dt" in html, "index has no dt check"

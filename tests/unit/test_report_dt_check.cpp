@@ -3,6 +3,7 @@
 // compared with which, and the CSV.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 
 #include "common/dt_rule.h"
@@ -64,7 +65,8 @@ TEST_CASE("dt check: levels of their own per run, the correlation, too few pairs
   // (covariance 0.5 over variances 1 and 1, divided alike).
   std::vector<Point> points = {run(1, 0.05, 1.0, 0.1), run(2, 0.05, 2.0, 0.1), run(3, 0.05, 3.0, 0.1),
                                run(1, 0.2, 1.0, 0.1), run(2, 0.2, 3.0, 0.1), run(3, 0.2, 2.0, 0.1)};
-  std::vector<DtCheck> checks = dt_checks(pool_replicas(points));
+  const std::vector<Point> pooled = pool_replicas(points);
+  std::vector<DtCheck> checks = dt_checks(pooled);
   REQUIRE(checks.size() == 1);
   CHECK(checks[0].correlation == Approx(0.5));
   CHECK(checks[0].paired_difference == Approx(0.0).margin(1e-15));
@@ -110,8 +112,52 @@ TEST_CASE("dt check: only the same point at another dt is compared, always with 
     CHECK(std::isnan(c.paired_difference));
   }
   CHECK(checks[0].difference == Approx(0.2));
-  // No point at two dt: no check.
-  CHECK(dt_checks(pool_replicas({run(1, 0.1, 1.1, 0.1), run(2, 0.1, 1.0, 0.1), other_mu})).empty());
+  // No point at two dt: no check; another N is another family.
+  Point other_n = run(1, 0.05, 1.0, 0.1);
+  other_n.n = 1000;
+  const std::vector<Point> one_dt = pool_replicas({run(1, 0.1, 1.1, 0.1), run(2, 0.1, 1.0, 0.1), other_mu, other_n});
+  CHECK(dt_checks(one_dt).empty());
+}
+
+TEST_CASE("dt check: a run whose dt changed is compared with nothing, and a zero reference is not known",
+          "[replicas][dt]") {
+  // A retry at half the dt (the broker's "retry" note) would otherwise be
+  // the smallest dt of the point and the reference of every other run.
+  Point retried = run(3, 0.025, 1.0, 0.1);
+  retried.notes["retry"] = "attempt 2 at dt 0.025 (dt halved after an unstable run)";
+  Point halved = run(4, 0.2, 1.0, 0.1);
+  halved.notes["dt_halved"] = "the power balance left its bound";
+  const std::vector<Point> pooled =
+      pool_replicas({run(1, 0.1, 1.1, 0.1), run(2, 0.1, 1.2, 0.1), run(1, 0.05, 1.0, 0.1), retried, halved});
+  std::size_t left_out = 0;
+  const std::vector<DtCheck> checks = dt_checks(pooled, &left_out);
+  REQUIRE(checks.size() == 1);
+  CHECK(checks[0].reference->dt == 0.05);
+  CHECK(checks[0].point->dt == 0.1);
+  CHECK(checks[0].point->runs.size() == 2);
+  CHECK(left_out == 2);  // the retry's point and the halved run's
+  // A pooled point with one such run is left out as a whole.
+  Point halved_too = run(5, 0.1, 1.0, 0.1);
+  halved_too.notes["dt_halved"] = "the power balance left its bound";
+  const std::vector<Point> mixed = pool_replicas({run(1, 0.1, 1.1, 0.1), halved_too, run(1, 0.05, 1.0, 0.1)});
+  CHECK(dt_checks(mixed, &left_out).empty());
+  CHECK(left_out == 1);
+  CHECK(dt_changed(retried));
+  CHECK_FALSE(dt_changed(run(1, 0.1, 1.1, 0.1)));
+  // A reference mean of 0 (an observable that vanishes): no relative difference.
+  Point a = run(1, 0.1, 1.0, 0.1), b = run(1, 0.05, 1.0, 0.1), a2 = run(2, 0.1, 1.0, 0.1), b2 = run(2, 0.05, 1.0, 0.1);
+  a.observables["rattler_fraction"] = {0.01, 0.001, 10.0};
+  a2.observables["rattler_fraction"] = {0.02, 0.001, 10.0};
+  b.observables["rattler_fraction"] = b2.observables["rattler_fraction"] = {0.0, 0.0, 10.0};
+  const std::vector<Point> zero = pool_replicas({a, a2, b, b2});
+  const std::vector<DtCheck> zc = dt_checks(zero);
+  REQUIRE(zc.size() == 2);
+  const DtCheck& r = zc[0].observable == "rattler_fraction" ? zc[0] : zc[1];
+  CHECK(r.observable == "rattler_fraction");
+  CHECK(std::isnan(r.difference));
+  CHECK(std::isnan(r.difference_err));
+  CHECK(std::isnan(r.paired_difference));
+  CHECK(dt_checks_csv(zc).find("rattler_fraction,,,2,,,,") != std::string::npos);
 }
 
 TEST_CASE("dt_checks.csv: one row per check, empty where not known", "[replicas][dt]") {

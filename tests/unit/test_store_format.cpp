@@ -20,8 +20,8 @@ using rheo::test::TempDir;
 
 namespace {
 // Two jobs of sweep "s": (0.78, 1e-4) done with sigma 2e-4 and one observable
-// beyond the headline ones (rattler_fraction, not a store column), (0.79,
-// 1e-4) queued.
+// beyond the headline ones (rattler_fraction, not a store column), run at
+// half its stored dt (as a retry runs), (0.79, 1e-4) queued.
 std::vector<ResultRow> two_rows(const TempDir& dir) {
   ManualClock clock(1000.0);
   Store s(dir.file("s.db"), &clock);
@@ -32,6 +32,7 @@ std::vector<ResultRow> two_rows(const TempDir& dir) {
   REQUIRE(l->spec["phi"] == 0.78);
   json r = json::parse(result_for(l->spec, 2.0e-4));
   r["observables"]["rattler_fraction"] = {{"mean", 0.125}, {"stderr", 0.0125}, {"n_eff", 33.0}};
+  r["job"]["numerics"]["dt"] = 0.5 * l->spec["numerics"]["dt"].get<double>();
   REQUIRE(s.complete(l->job_id, l->attempt, r.dump()));
   return s.results({});
 }
@@ -46,13 +47,13 @@ std::vector<std::string> split(const std::string& line) {
 }
 }  // namespace
 
-TEST_CASE("results JSON: every observable with err and n_eff, N, seed, mu, provenance", "[store][format]") {
+TEST_CASE("results JSON: every observable with err and n_eff, N, seed, mu, dt, provenance", "[store][format]") {
   TempDir dir;
   const json j = json::parse(results_to_json(results_table(two_rows(dir))).dump());
   REQUIRE(j.is_array());
   REQUIRE(j.size() == 2);
   for (const json& o : j) {
-    for (const char* k : {"job_id", "sweep", "phi", "rate", "state", "n", "seed", "mu", "rattler_fraction",
+    for (const char* k : {"job_id", "sweep", "phi", "rate", "state", "n", "seed", "mu", "dt", "rattler_fraction",
                           "rattler_fraction_err", "rattler_fraction_n_eff", "provenance.version"})
       CHECK(o.contains(k));
     for (const std::string& n : headline_observables()) {
@@ -70,10 +71,12 @@ TEST_CASE("results JSON: every observable with err and n_eff, N, seed, mu, prove
   CHECK(j[0]["n"] == 16);
   CHECK(j[0]["mu"] == 0.5);
   CHECK(j[0]["seed"] == 1);
+  CHECK(j[0]["dt"] == 0.025);  // the dt the result ran at, not the stored spec's 0.05
   CHECK(j[0]["provenance.version"] == current_provenance().version);
   CHECK(j[0]["closure"].is_null());  // not measured by this result
   CHECK(j[1]["state"] == "queued");
   CHECK(j[1]["n"] == 16);  // from the stored job: known before it ran
+  CHECK(j[1]["dt"] == 0.05);
   CHECK(j[1]["sigma"].is_null());
   CHECK(j[1]["status"].is_null());
   CHECK(j[1]["provenance.version"].is_null());
