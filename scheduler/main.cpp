@@ -102,6 +102,7 @@ void add_plan(CLI::App& app, int& rc) {
     std::string db;
     GridFlags grid;
     rheo::PlanOptions plan;
+    double pooled_error = 0.0;
   };
   auto a = std::make_shared<Args>();
   auto* cmd = app.add_subcommand("plan", "Predict a grid's cost before it runs: strain, steps, CPU time, makespan");
@@ -111,9 +112,12 @@ void add_plan(CLI::App& app, int& rc) {
   cmd->add_flag("--warm-start", a->plan.warm_start, "chain each phi from high to low rate, as submit --warm-start");
   cmd->add_option("--order", a->plan.order, "queue order: lpt (longest first) or rate")->capture_default_str();
   cmd->add_option("--format", a->plan.format, "table or json")->capture_default_str();
-  cmd->callback([a, &rc, db] {
+  auto* pooled = cmd->add_option("--pooled-error", a->pooled_error,
+                                 "with --db: the runs a point's pooled sigma needs for this relative error, e.g. 0.02");
+  cmd->callback([a, &rc, db, pooled] {
     rheo::PlanOptions o = a->plan;
     o.db = given(db, a->db);
+    if (pooled->count()) o.pooled_error = a->pooled_error;
     rc = rheo::plan_command(a->grid.read(), o);
   });
 }

@@ -9,6 +9,9 @@
 #include "common/job_json.h"
 #include "scheduler/job_identity.h"
 #include "scheduler/plan.h"
+#include "scheduler/plan_pooled.h"
+#include "scheduler/report.h"
+#include "scheduler/report_replicas.h"
 #include "scheduler/store.h"
 
 namespace rheo {
@@ -30,6 +33,9 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
     throw Usage("--workers: must be in [1, 100000] (got " + std::to_string(o.workers) + ")");
   if (o.format != "table" && o.format != "json")
     throw Usage("--format: must be table or json (got \"" + o.format + "\")");
+  if (o.pooled_error && !(*o.pooled_error > 0.0 && *o.pooled_error < 1.0))
+    throw Usage("--pooled-error: must be in (0, 1), a relative error such as 0.02 (got " + fmt("%g", *o.pooled_error) +
+                ")");
   const schedule::Order order = schedule::order_from_string("--order", o.order);
   const SweepRequest req = build_sweep(grid);
   std::vector<PlanItem> items;
@@ -41,10 +47,16 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
     items.push_back(std::move(it));
   }
   std::vector<cost::Observation> obs;
+  std::vector<report::Point> pooled;  // the sweep's finished runs, pooled as the report pools them
   if (o.db) {
     if (!std::filesystem::exists(*o.db)) throw Usage("--db " + *o.db + ": no such database");
-    obs = Store(*o.db).cost_observations();
+    const Store store(*o.db);
+    obs = store.cost_observations();
+    if (store.has_sweep(req.sweep)) pooled = report::pool_replicas(report::load_store(store, req.sweep, "").points);
   }
+  std::vector<JobSpec> planned;
+  for (const PlanItem& it : items) planned.push_back(it.job);
+  const std::vector<PooledForecast> forecasts = forecast_pooled(pooled, planned, o.pooled_error.value_or(0.0));
   const cost::Model model(std::move(obs));
   const Plan plan = make_plan(model, items, o.workers, order);
   const schedule::Order other = order == schedule::Order::lpt ? schedule::Order::rate : schedule::Order::lpt;
@@ -72,6 +84,18 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
                           {"particle_steps_per_s", speed},
                           {"makespan_s", {{schedule::to_string(order), plan.schedule.makespan},
                                           {schedule::to_string(other), alt.schedule.makespan}}}};
+    nlohmann::json pooled_out = nlohmann::json::array();
+    for (const PooledForecast& f : forecasts) {
+      const report::Point& p = *f.point;
+      nlohmann::json row = {{"phi", p.phi},          {"rate", p.rate},       {"n", p.n},
+                            {"mu", p.mu},            {"dt", p.dt},           {"stored_runs", f.stored},
+                            {"planned_runs", f.planned}, {"scatter", f.scatter}, {"own_error", f.own},
+                            {"pooled_error_now", f.now}, {"pooled_error_planned", f.forecast}};
+      if (o.pooled_error) row["runs_for_target"] = f.needed ? nlohmann::json(f.needed) : nlohmann::json(nullptr);
+      pooled_out.push_back(row);
+    }
+    out["pooled"] = pooled_out;
+    if (o.pooled_error) out["pooled_error_target"] = *o.pooled_error;
     std::cout << out.dump(2) << "\n";
     return 0;
   }
@@ -97,6 +121,25 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
             << schedule::to_string(order) << " order), " << fmt("%.0f", alt.schedule.makespan) << " s ("
             << schedule::to_string(other) << " order)" << (o.warm_start ? "; warm-start chains respected" : "")
             << "\n";
+  if (forecasts.empty()) return 0;
+  std::cout << "pooled sigma at points where sweep " << req.sweep
+            << " has runs (relative errors; the report pools a point's runs, docs/report.md):\n";
+  std::printf("%-8s %-9s %6s %5s %8s %7s %8s %7s %7s %8s %8s", "phi", "rate", "n", "mu", "dt", "stored", "scatter",
+              "own", "now", "planned", "then");
+  if (o.pooled_error) std::printf("  runs for %s", fmt("%g %%", 100.0 * *o.pooled_error).c_str());
+  std::printf("\n");
+  for (const PooledForecast& f : forecasts) {
+    const report::Point& p = *f.point;
+    std::printf("%-8.4g %-9.3g %6d %5.3g %8.4g %7d %7.1f%% %6.1f%% %6.1f%% %8d %7.1f%%", p.phi, p.rate, p.n, p.mu, p.dt,
+                f.stored, 100.0 * f.scatter, 100.0 * f.own, 100.0 * f.now, f.planned, 100.0 * f.forecast);
+    if (o.pooled_error) {
+      if (f.needed)
+        std::printf("  %d (%d more)", f.needed, std::max(0, f.needed - f.stored - f.planned));
+      else
+        std::printf("  more than %d", kMaxForecastRuns);
+    }
+    std::printf("\n");
+  }
   return 0;
 }
 

@@ -48,6 +48,10 @@ struct Summary {
   std::vector<std::string> tables;   // CSV files written, relative to the out dir
 };
 
+// The point a job's settings make, with no result yet: phi, rate, N, seed,
+// model, dt and initial file (what pool_replicas groups by).
+Point point_of_job(const JobSpec& job);
+
 // One result JSON (docs/result.md) as a point; job_id empty: the job's
 // identity (scheduler/job_identity.h) from the result's `job`. Throws
 // std::runtime_error (or a JSON error) when the text is not a result.

@@ -64,6 +64,12 @@ GroupKey key_of(const Point& p) {
   return {p.phi, p.rate, p.n, p.mu, p.k_n, p.k_t, p.gamma_n, p.zeta, p.dt, p.from_file};
 }
 
+}  // namespace
+
+bool pools_with(const Point& a, const Point& b) { return key_of(a) == key_of(b); }
+
+namespace {
+
 double sigma_n_eff(const Point& p) {
   const auto it = p.observables.find("sigma");
   return it == p.observables.end() ? 0.0 : it->second.n_eff;

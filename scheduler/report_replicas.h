@@ -64,6 +64,9 @@ Pooled pool_runs(const std::vector<Estimate>& runs);
 // input order of each group's first point.
 std::vector<Point> pool_replicas(const std::vector<Point>& points, std::size_t* left_out = nullptr);
 
+// True when a and b are of one group (above).
+bool pools_with(const Point& a, const Point& b);
+
 // The estimates of observable `name` of those of `runs` that have it, in order.
 std::vector<Estimate> run_estimates(const std::vector<Point>& runs, const std::string& name);
 

@@ -17,24 +17,29 @@ namespace rheo::report {
 
 namespace fs = std::filesystem;
 
+Point point_of_job(const JobSpec& job) {
+  Point p;
+  p.phi = job.phi;
+  p.rate = job.rate;
+  p.n = job.n;
+  p.seed = job.seed;
+  p.mu = job.model.mu;
+  p.k_n = job.model.kn;
+  p.from_file = job.init.from_file;
+  p.k_t = job.model.kt;
+  p.zeta = job.model.zeta;
+  p.gamma_n = job.model.gamma_n;
+  p.dt = job.numerics.dt;
+  return p;
+}
+
 Point point_from_result_json(const std::string& text, const std::string& job_id) {
   const nlohmann::json j = nlohmann::json::parse(text);
   if (!j.is_object() || !j.contains("observables") || !j.contains("job"))
     throw std::runtime_error("not a result JSON (no \"observables\" and \"job\")");
   Result r = result_from_json(j);
-  Point p;
+  Point p = point_of_job(r.job);
   p.job_id = job_id.empty() ? job_identity(j.at("job")).id : job_id;
-  p.phi = r.job.phi;
-  p.rate = r.job.rate;
-  p.n = r.job.n;
-  p.seed = r.job.seed;
-  p.mu = r.job.model.mu;
-  p.k_n = r.job.model.kn;
-  p.from_file = r.job.init.from_file;
-  p.k_t = r.job.model.kt;
-  p.zeta = r.job.model.zeta;
-  p.gamma_n = r.job.model.gamma_n;
-  p.dt = r.job.numerics.dt;
   p.status = to_string(r.status);
   p.observables = std::move(r.observables);
   p.functions = std::move(r.functions);

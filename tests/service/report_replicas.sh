@@ -117,4 +117,34 @@ html = (rep / "index.html").read_text()
 assert 'id="dt-checks"' in html and "dt checked against a smaller dt" in html, "index has no dt check"
 print("dt check agrees with its runs:", c["difference"], c["paired_difference"], c["paired_err"])
 PY
+# The plan forecasts the pooled error of a point with more seeds, from the
+# runs the store holds there (scheduler/plan_pooled.h).
+"$rheosweep" plan --db "$db" --sweep reps --phi 0.80 --rate 1e-2 --set n=64 --set observables=flow \
+  --set run.strain_max=1.0 --set run.strain_transient_min=0.2 --seeds 1:8:1 --pooled-error 0.02 --format json \
+  >"$base/plan.json" 2>"$base/plan.err" || fail "plan --pooled-error failed: $(cat "$base/plan.err")"
+/usr/bin/python3 - "$base/plan.json" "$base/runs2.csv" "$rep2/replicas.csv" <<'PY'
+import csv, json, math, sys
+plan = json.load(open(sys.argv[1]))
+runs = [r for r in csv.DictReader(open(sys.argv[2]))
+        if math.isclose(float(r["rate"]), 1e-2) and math.isclose(float(r["dt"]), 0.05)]
+rep = [r for r in csv.DictReader(open(sys.argv[3]))
+       if math.isclose(float(r["rate"]), 1e-2) and math.isclose(float(r["dt"]), 0.05)]
+assert len(plan["pooled"]) == 1, plan["pooled"]  # dt 0.025 is not planned
+f = plan["pooled"][0]
+assert (f["stored_runs"], f["planned_runs"], f["dt"]) == (5, 3, 0.05), f  # seeds 6 - 8 are new
+xs = [float(r["sigma"]) for r in runs]
+m = sum(xs) / 5
+scatter = math.sqrt(sum((x - m) ** 2 for x in xs) / 4) / m
+own = sum(float(r["sigma_err"]) / float(r["sigma"]) for r in runs) / 5
+assert math.isclose(f["scatter"], scatter, rel_tol=1e-9), (f, scatter)
+assert math.isclose(f["own_error"], own, rel_tol=1e-9), (f, own)
+now = float(rep[0]["sigma_err"]) / float(rep[0]["sigma"])  # as the report pools them
+assert math.isclose(f["pooled_error_now"], now, rel_tol=1e-9), (f, now)
+assert f["pooled_error_planned"] < f["pooled_error_now"], f
+assert f["runs_for_target"] is None or f["runs_for_target"] >= 2, f
+print("plan forecast agrees with the stored runs:", f["scatter"], f["pooled_error_now"], f["pooled_error_planned"],
+      f["runs_for_target"])
+PY
+rc=0; "$rheosweep" plan --db "$db" "${common[@]}" --seeds 1 --pooled-error 2 2>"$base/err" || rc=$?
+[[ $rc == 2 ]] && grep -q "^rheosweep: --pooled-error: must be in (0, 1)" "$base/err" || fail "--pooled-error 2: $rc $(cat "$base/err")"
 echo "report_replicas: ok"

@@ -1,0 +1,84 @@
+// The forecast of a point's pooled sigma error (scheduler/plan_pooled.h):
+// the expected error at k runs on worked numbers, the fewest runs for a
+// target, and which stored runs and planned seeds count.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "common/stopping_rule.h"
+#include "common/student_t.h"
+#include "scheduler/plan_pooled.h"
+#include "scheduler/report_replicas.h"
+
+using namespace rheo;
+
+namespace {
+
+double t_factor(int dof) { return student_t_quantile(0.5 * (1.0 + stopping::kErrorConfidence), dof); }
+
+report::Point run(std::uint64_t seed, double sigma, double rel_err, double dt = 0.1) {
+  report::Point p;
+  p.job_id = "j" + std::to_string(seed);
+  p.phi = 0.79;
+  p.rate = 1e-5;
+  p.n = 2500;
+  p.seed = seed;
+  p.dt = dt;
+  p.observables["sigma"] = {sigma, rel_err * sigma, 20.0};
+  return p;
+}
+
+JobSpec job(std::uint64_t seed, double dt = 0.1) {
+  JobSpec j;
+  j.phi = 0.79;
+  j.rate = 1e-5;
+  j.n = 2500;
+  j.seed = seed;
+  j.numerics.dt = dt;
+  return j;
+}
+
+}  // namespace
+
+TEST_CASE("pooled error at k runs: the larger of the own error and the t-scaled scatter over sqrt(k)", "[plan][pooled]") {
+  // The 42 runs at (0.79, 1e-5): scatter 14.8 %, own 9 %. At 42 runs the
+  // external error rules, t_41 x 14.8 % / sqrt(42).
+  CHECK(pooled_error_at(0.148, 0.09, 42) == Approx(t_factor(41) * 0.148 / std::sqrt(42.0)));
+  CHECK(pooled_error_at(0.148, 0.09, 42) == Approx(0.0230).epsilon(0.01));
+  // Runs that agree (scatter below their own error): the internal one.
+  CHECK(pooled_error_at(0.05, 0.09, 9) == Approx(0.03));
+  CHECK(pooled_error_at(0.3, 0.09, 1) == Approx(0.09));  // one run is its own error
+  // The fewest runs for 2 %: k passes, k - 1 does not.
+  const int k = runs_for(0.148, 0.09, 0.02);
+  CHECK(pooled_error_at(0.148, 0.09, k) <= 0.02);
+  CHECK(pooled_error_at(0.148, 0.09, k - 1) > 0.02);
+  CHECK(k == Approx(56).margin(1));  // (t 14.8 / 2)^2 with t near 1.01
+  CHECK(runs_for(0.01, 0.01, 0.5) == 2);
+  CHECK(runs_for(0.5, 0.5, 1e-4) == 0);  // beyond kMaxForecastRuns
+}
+
+TEST_CASE("pooled forecast: the stored runs of a planned point and the new seeds", "[plan][pooled]") {
+  // Three stored runs at dt 0.1, levels 0.9, 1.0, 1.1 (scatter 0.1), 5 %
+  // each; one stored run at dt 0.05 (too few for a scatter).
+  const std::vector<report::Point> pooled =
+      report::pool_replicas({run(1, 0.9, 0.05), run(2, 1.0, 0.05), run(3, 1.1, 0.05), run(1, 1.0, 0.05, 0.05)});
+  // Planned: seeds 1 - 5 at dt 0.1 (two new), seed 5 twice, seed 9 at dt 0.05.
+  const std::vector<JobSpec> planned = {job(1), job(2), job(3), job(4), job(5), job(5), job(9, 0.05)};
+  const std::vector<PooledForecast> f = forecast_pooled(pooled, planned, 0.02);
+  REQUIRE(f.size() == 1);
+  CHECK(f[0].point->dt == 0.1);
+  CHECK(f[0].stored == 3);
+  CHECK(f[0].planned == 2);
+  CHECK(f[0].scatter == Approx(0.1));
+  CHECK(f[0].own == Approx(0.05));
+  // Now: the report's pooled error of the three, t_2 x sd 0.1 / sqrt(3)
+  // against the internal sqrt(3 x 0.05^2) / 3.
+  CHECK(f[0].now == Approx(t_factor(2) * 0.1 / std::sqrt(3.0)));
+  CHECK(f[0].forecast == Approx(pooled_error_at(0.1, 0.05, 5)));
+  CHECK(f[0].needed == runs_for(0.1, 0.05, 0.02));
+  // No target: nothing needed; a plan elsewhere: no forecast.
+  CHECK(forecast_pooled(pooled, planned, 0.0)[0].needed == 0);
+  JobSpec elsewhere = job(7);
+  elsewhere.rate = 1e-4;
+  CHECK(forecast_pooled(pooled, {elsewhere}, 0.02).empty());
+}
