@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 
 #include <nlohmann/json.hpp>
 
@@ -33,6 +34,8 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
     throw Usage("--workers: must be in [1, 100000] (got " + std::to_string(o.workers) + ")");
   if (o.format != "table" && o.format != "json")
     throw Usage("--format: must be table or json (got \"" + o.format + "\")");
+  if (o.pooled_error && !o.db)
+    throw Usage("--pooled-error: needs --db, the store whose runs at the planned points measure their scatter");
   if (o.pooled_error && !(*o.pooled_error > 0.0 && *o.pooled_error < 1.0))
     throw Usage("--pooled-error: must be in (0, 1), a relative error such as 0.02 (got " + fmt("%g", *o.pooled_error) +
                 ")");
@@ -48,15 +51,27 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
   }
   std::vector<cost::Observation> obs;
   std::vector<report::Point> pooled;  // the sweep's finished runs, pooled as the report pools them
+  std::map<std::string, JobState> state_of;  // the sweep's jobs in the store
   if (o.db) {
     if (!std::filesystem::exists(*o.db)) throw Usage("--db " + *o.db + ": no such database");
-    const Store store(*o.db);
+    const Store store(*o.db, Store::ReadOnly{});
     obs = store.cost_observations();
-    if (store.has_sweep(req.sweep)) pooled = report::pool_replicas(report::load_store(store, req.sweep, "").points);
+    if (store.has_sweep(req.sweep)) {
+      pooled = report::pool_replicas(report::load_store(store, req.sweep, "").points);
+      ResultFilter filter;
+      filter.sweep = req.sweep;
+      for (const ResultRow& row : store.results(filter)) state_of[row.job_id] = row.state;
+    }
   }
   std::vector<JobSpec> planned;
-  for (const PlanItem& it : items) planned.push_back(it.job);
-  const std::vector<PooledForecast> forecasts = forecast_pooled(pooled, planned, o.pooled_error.value_or(0.0));
+  std::vector<bool> will_run;
+  for (const PlanItem& it : items) {
+    planned.push_back(it.job);
+    const auto st = state_of.find(it.job_id);
+    will_run.push_back(st == state_of.end() || st->second == JobState::queued || st->second == JobState::running);
+  }
+  const std::vector<PooledForecast> forecasts =
+      forecast_pooled(pooled, planned, will_run, o.pooled_error.value_or(0.0));
   const cost::Model model(std::move(obs));
   const Plan plan = make_plan(model, items, o.workers, order);
   const schedule::Order other = order == schedule::Order::lpt ? schedule::Order::rate : schedule::Order::lpt;
@@ -121,7 +136,12 @@ int run_plan(const GridArgs& grid, const PlanOptions& o) {
             << schedule::to_string(order) << " order), " << fmt("%.0f", alt.schedule.makespan) << " s ("
             << schedule::to_string(other) << " order)" << (o.warm_start ? "; warm-start chains respected" : "")
             << "\n";
-  if (forecasts.empty()) return 0;
+  if (forecasts.empty()) {
+    if (o.pooled_error)
+      std::cout << "pooled sigma: no planned point has two or more finished runs with sigma in sweep " << req.sweep
+                << " (same N, model and dt) to measure its scatter\n";
+    return 0;
+  }
   std::cout << "pooled sigma at points where sweep " << req.sweep
             << " has runs (relative errors; the report pools a point's runs, docs/report.md):\n";
   std::printf("%-8s %-9s %6s %5s %8s %7s %8s %7s %7s %8s %8s", "phi", "rate", "n", "mu", "dt", "stored", "scatter",

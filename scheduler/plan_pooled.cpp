@@ -36,45 +36,39 @@ int runs_for(double scatter, double own, double target) {
 }
 
 std::vector<PooledForecast> forecast_pooled(const std::vector<report::Point>& pooled,
-                                            const std::vector<JobSpec>& planned, double target) {
+                                            const std::vector<JobSpec>& planned, const std::vector<bool>& will_run,
+                                            double target) {
+  std::vector<report::Point> planned_points;
+  for (const JobSpec& j : planned) planned_points.push_back(report::point_of_job(j));
   std::vector<PooledForecast> out;
   for (const report::Point& p : pooled) {
-    const std::vector<report::Point> one = {p};
-    const std::vector<report::Point>& runs = p.runs.empty() ? one : p.runs;
-    std::vector<double> level, rel;
+    if (p.runs.size() < 2) continue;
+    // The runs the report pools for sigma, and the pooled error it gives them.
+    const std::vector<Estimate> est = report::run_estimates(p.runs, "sigma");
+    if (est.size() < 2) continue;
+    const report::Pooled now = report::pool_runs(est);
+    const double m = now.estimate.mean;
+    if (!(m > 0.0)) continue;
     std::set<std::uint64_t> seeds;
-    for (const report::Point& r : runs) {
-      seeds.insert(r.seed);
-      const auto it = r.observables.find("sigma");
-      if (it == r.observables.end() || !(it->second.mean > 0.0)) continue;
-      level.push_back(it->second.mean);
-      rel.push_back(it->second.stderr_ / it->second.mean);
-    }
-    if (level.size() < 2) continue;
+    for (const report::Point& r : p.runs) seeds.insert(r.seed);
     bool in_plan = false;
-    std::set<std::uint64_t> fresh;  // planned seeds the point has not run (a job planned twice counts once)
-    for (const JobSpec& j : planned) {
-      if (!report::pools_with(report::point_of_job(j), p)) continue;
+    std::set<std::uint64_t> fresh;  // a seed planned twice counts once
+    for (std::size_t i = 0; i < planned.size(); ++i) {
+      if (!report::pools_with(planned_points[i], p)) continue;
       in_plan = true;
-      if (!seeds.count(j.seed)) fresh.insert(j.seed);
+      if (will_run[i] && !seeds.count(planned[i].seed)) fresh.insert(planned[i].seed);
     }
     if (!in_plan) continue;
     PooledForecast f;
     f.point = &p;
-    f.stored = static_cast<int>(level.size());
+    f.stored = static_cast<int>(est.size());
     f.planned = static_cast<int>(fresh.size());
-    const double k = static_cast<double>(level.size());
-    double mean = 0.0, own = 0.0;
-    for (std::size_t i = 0; i < level.size(); ++i) mean += level[i], own += rel[i];
-    mean /= k;
-    double ss = 0.0;
-    for (double x : level) ss += (x - mean) * (x - mean);
-    f.scatter = std::sqrt(ss / (k - 1.0)) / mean;
-    f.own = own / k;
-    std::vector<Estimate> est;
-    for (std::size_t i = 0; i < level.size(); ++i) est.push_back({level[i], rel[i] * level[i], 0.0});
-    const report::Pooled now = report::pool_runs(est);
-    f.now = now.estimate.stderr_ / now.estimate.mean;
+    const double k = static_cast<double>(est.size());
+    double ss = 0.0, e2 = 0.0;
+    for (const Estimate& e : est) ss += (e.mean - m) * (e.mean - m), e2 += e.stderr_ * e.stderr_;
+    f.scatter = std::sqrt(ss / (k - 1.0)) / m;
+    f.own = std::sqrt(e2 / k) / m;
+    f.now = now.estimate.stderr_ / m;
     f.forecast = pooled_error_at(f.scatter, f.own, f.stored + f.planned);
     if (target > 0.0) f.needed = runs_for(f.scatter, f.own, target);
     out.push_back(f);

@@ -364,6 +364,10 @@ Summary write_report(const std::string& sweep, const Dataset& data, const std::s
   const std::vector<DtCheck> checks = dt_checks(pooled, &dt_left_out);
   fs::remove(out / "dt_checks.csv", ec);
   fs::remove(out / "replicas.csv", ec);
+  if (dt_left_out)
+    caption.push_back(std::to_string(dt_left_out) + (dt_left_out == 1 ? " point" : " points") +
+                      " not compared with the same point at another dt: a run's dt changed on the way (a retry at a"
+                      " smaller dt, dt halved)");
   if (!checks.empty()) {
     write_text(out / "dt_checks.csv", dt_checks_csv(checks));
     summary.tables.push_back("dt_checks.csv");

@@ -24,8 +24,9 @@ std::string head(const std::string& sql) {
 
 }  // namespace
 
-Db::Db(const std::string& path, int busy_timeout_ms) {
-  const int flags = SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX;
+Db::Db(const std::string& path, int busy_timeout_ms, bool read_only) {
+  const int flags =
+      (read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) | SQLITE_OPEN_NOMUTEX;
   if (sqlite3_open_v2(path.c_str(), &db_, flags, nullptr) != SQLITE_OK) {
     const std::string msg = db_ ? sqlite3_errmsg(db_) : "out of memory";
     sqlite3_close(db_);
@@ -37,8 +38,10 @@ Db::Db(const std::string& path, int busy_timeout_ms) {
   // 32 MiB of page cache: a 100 000-job submit keeps its indexes in memory.
   // The first statement is where a file that is not a database shows itself.
   char* err = nullptr;
-  if (sqlite3_exec(db_, "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON; "
-                        "PRAGMA cache_size=-32768;", nullptr, nullptr, &err) != SQLITE_OK) {
+  const char* setup = read_only ? "PRAGMA foreign_keys=ON; PRAGMA cache_size=-32768; PRAGMA user_version;"
+                                : "PRAGMA journal_mode=WAL; PRAGMA synchronous=NORMAL; PRAGMA foreign_keys=ON; "
+                                  "PRAGMA cache_size=-32768;";
+  if (sqlite3_exec(db_, setup, nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string msg = err ? err : sqlite3_errmsg(db_);
     sqlite3_free(err);
     sqlite3_close(db_);

@@ -23,8 +23,9 @@ class Db {
  public:
   // Opens or creates `path`; sets journal_mode=WAL, synchronous=NORMAL (WAL
   // keeps commits atomic and durable against process crashes), busy_timeout
-  // and foreign_keys=ON.
-  explicit Db(const std::string& path, int busy_timeout_ms = 5000);
+  // and foreign_keys=ON. read_only: opens an existing file for reading only
+  // (no journal-mode change, nothing created).
+  explicit Db(const std::string& path, int busy_timeout_ms = 5000, bool read_only = false);
   ~Db();
   Db(const Db&) = delete;
   Db& operator=(const Db&) = delete;

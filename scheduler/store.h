@@ -62,6 +62,12 @@ class Store {
   // clock: null means SystemClock; the store keeps the pointer, the caller
   // keeps the clock alive.
   explicit Store(const std::string& path, const Clock* clock = nullptr);
+  // Opens an existing store for reading only: nothing is created, migrated
+  // or written (`plan --db`). Throws StoreError for a missing file, a file
+  // that is not a store, or a schema other than this binary's (a writing
+  // command upgrades an older one).
+  struct ReadOnly {};
+  Store(const std::string& path, ReadOnly);
   ~Store();
   Store(const Store&) = delete;
   Store& operator=(const Store&) = delete;

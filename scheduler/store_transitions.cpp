@@ -33,6 +33,17 @@ Store::Store(const std::string& path, const Clock* clock)
   migrate(*db_);
 }
 
+Store::Store(const std::string& path, ReadOnly)
+    : path_(path), clock_(&system_clock_), db_(std::make_unique<Db>(path, 5000, /*read_only=*/true)) {
+  const int have = db_->user_version();
+  if (have == 0) throw StoreError(path + ": not a rheosweep store (no schema)");
+  if (have != kSchemaVersion)
+    throw StoreError(path + ": store schema version " + std::to_string(have) + ", this rheosweep reads " +
+                     std::to_string(kSchemaVersion) +
+                     (have < kSchemaVersion ? ": any writing command (submit, resume, run) upgrades it"
+                                            : ": use a newer binary"));
+}
+
 Store::~Store() = default;
 
 double Store::now() const { return clock_->now(); }

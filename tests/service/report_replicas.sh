@@ -118,10 +118,14 @@ assert 'id="dt-checks"' in html and "dt checked against a smaller dt" in html, "
 print("dt check agrees with its runs:", c["difference"], c["paired_difference"], c["paired_err"])
 PY
 # The plan forecasts the pooled error of a point with more seeds, from the
-# runs the store holds there (scheduler/plan_pooled.h).
+# runs the store holds there (scheduler/plan_pooled.h), and writes nothing.
+# The store's content: the file and its write-ahead log (a reader may create an empty one).
+store_sum() { { cat "$db"; if [[ -e $db-wal ]]; then cat "$db-wal"; fi; } | sha256sum; }
+sum_before=$(store_sum)
 "$rheosweep" plan --db "$db" --sweep reps --phi 0.80 --rate 1e-2 --set n=64 --set observables=flow \
   --set run.strain_max=1.0 --set run.strain_transient_min=0.2 --seeds 1:8:1 --pooled-error 0.02 --format json \
   >"$base/plan.json" 2>"$base/plan.err" || fail "plan --pooled-error failed: $(cat "$base/plan.err")"
+[[ $(store_sum) == "$sum_before" ]] || fail "plan --db changed the store"
 /usr/bin/python3 - "$base/plan.json" "$base/runs2.csv" "$rep2/replicas.csv" <<'PY'
 import csv, json, math, sys
 plan = json.load(open(sys.argv[1]))
@@ -135,16 +139,27 @@ assert (f["stored_runs"], f["planned_runs"], f["dt"]) == (5, 3, 0.05), f  # seed
 xs = [float(r["sigma"]) for r in runs]
 m = sum(xs) / 5
 scatter = math.sqrt(sum((x - m) ** 2 for x in xs) / 4) / m
-own = sum(float(r["sigma_err"]) / float(r["sigma"]) for r in runs) / 5
+own = math.sqrt(sum(float(r["sigma_err"]) ** 2 for r in runs) / 5) / m  # rms error over the mean
 assert math.isclose(f["scatter"], scatter, rel_tol=1e-9), (f, scatter)
 assert math.isclose(f["own_error"], own, rel_tol=1e-9), (f, own)
 now = float(rep[0]["sigma_err"]) / float(rep[0]["sigma"])  # as the report pools them
 assert math.isclose(f["pooled_error_now"], now, rel_tol=1e-9), (f, now)
 assert f["pooled_error_planned"] < f["pooled_error_now"], f
-assert f["runs_for_target"] is None or f["runs_for_target"] >= 2, f
+# At the stored runs alone the forecast is the pooled error now.
+t = {4: 1.1417}  # t_4(0.8413), Student's t tables
+at5 = max(own / math.sqrt(5), t[4] * scatter / math.sqrt(5))
+assert math.isclose(at5, now, rel_tol=2e-3), (at5, now)
+assert f["runs_for_target"] is None or f["runs_for_target"] >= 8, f
 print("plan forecast agrees with the stored runs:", f["scatter"], f["pooled_error_now"], f["pooled_error_planned"],
       f["runs_for_target"])
 PY
 rc=0; "$rheosweep" plan --db "$db" "${common[@]}" --seeds 1 --pooled-error 2 2>"$base/err" || rc=$?
 [[ $rc == 2 ]] && grep -q "^rheosweep: --pooled-error: must be in (0, 1)" "$base/err" || fail "--pooled-error 2: $rc $(cat "$base/err")"
+rc=0; "$rheosweep" plan "${common[@]}" --seeds 1 --pooled-error 0.02 2>"$base/err" || rc=$?
+[[ $rc == 2 ]] && grep -q "^rheosweep: --pooled-error: needs --db" "$base/err" || fail "--pooled-error without --db: $rc"
+# An empty file is not given a schema (a writing open would create one).
+: >"$base/empty.db"
+rc=0; "$rheosweep" plan --db "$base/empty.db" "${common[@]}" --seeds 1 2>"$base/err" || rc=$?
+[[ $rc == 2 && ! -s $base/empty.db ]] && grep -q "not a rheosweep store" "$base/err" ||
+  fail "plan --db on an empty file: $rc, $(stat -c %s "$base/empty.db") bytes, $(cat "$base/err")"
 echo "report_replicas: ok"

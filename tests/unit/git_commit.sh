@@ -24,10 +24,10 @@ mkdir -p "$repo/sub"
 head=$(git -C "$repo" rev-parse --short=12 HEAD)
 
 [[ $(named "$repo") == "$head" ]] || fail "clean checkout: $(named "$repo"), want $head"
-before=$(stat -c %Y.%N "$base/out.h" 2>/dev/null || stat -c %Y "$base/out.h")
+before=$(stat -c %.9Y "$base/out.h")
 sleep 1.1
 named "$repo" >/dev/null
-after=$(stat -c %Y.%N "$base/out.h" 2>/dev/null || stat -c %Y "$base/out.h")
+after=$(stat -c %.9Y "$base/out.h")
 [[ $before == "$after" ]] || fail "unchanged commit rewrote the header"
 touch "$repo/f"
 [[ $(named "$repo") == "$head" ]] || fail "touched, unchanged file: $(named "$repo")"

@@ -62,23 +62,51 @@ TEST_CASE("pooled forecast: the stored runs of a planned point and the new seeds
   // each; one stored run at dt 0.05 (too few for a scatter).
   const std::vector<report::Point> pooled =
       report::pool_replicas({run(1, 0.9, 0.05), run(2, 1.0, 0.05), run(3, 1.1, 0.05), run(1, 1.0, 0.05, 0.05)});
-  // Planned: seeds 1 - 5 at dt 0.1 (two new), seed 5 twice, seed 9 at dt 0.05.
-  const std::vector<JobSpec> planned = {job(1), job(2), job(3), job(4), job(5), job(5), job(9, 0.05)};
-  const std::vector<PooledForecast> f = forecast_pooled(pooled, planned, 0.02);
+  // Planned: seeds 1 - 6 at dt 0.1 (three new, of which seed 6 was cancelled
+  // in the store and does not run again), seed 5 twice, seed 9 at dt 0.05.
+  const std::vector<JobSpec> planned = {job(1), job(2), job(3), job(4), job(5), job(5), job(6), job(9, 0.05)};
+  const std::vector<bool> will_run = {true, true, true, true, true, true, false, true};
+  const std::vector<PooledForecast> f = forecast_pooled(pooled, planned, will_run, 0.02);
   REQUIRE(f.size() == 1);
   CHECK(f[0].point->dt == 0.1);
   CHECK(f[0].stored == 3);
   CHECK(f[0].planned == 2);
   CHECK(f[0].scatter == Approx(0.1));
-  CHECK(f[0].own == Approx(0.05));
+  // The rms error over the mean: sqrt((0.045^2 + 0.05^2 + 0.055^2) / 3).
+  CHECK(f[0].own == Approx(std::sqrt((0.045 * 0.045 + 0.05 * 0.05 + 0.055 * 0.055) / 3.0)));
   // Now: the report's pooled error of the three, t_2 x sd 0.1 / sqrt(3)
-  // against the internal sqrt(3 x 0.05^2) / 3.
+  // against the internal sqrt(sum e^2) / 3.
   CHECK(f[0].now == Approx(t_factor(2) * 0.1 / std::sqrt(3.0)));
-  CHECK(f[0].forecast == Approx(pooled_error_at(0.1, 0.05, 5)));
-  CHECK(f[0].needed == runs_for(0.1, 0.05, 0.02));
+  CHECK(f[0].forecast == Approx(pooled_error_at(f[0].scatter, f[0].own, 5)));
+  CHECK(f[0].forecast < f[0].now);
+  CHECK(f[0].needed == runs_for(f[0].scatter, f[0].own, 0.02));
   // No target: nothing needed; a plan elsewhere: no forecast.
-  CHECK(forecast_pooled(pooled, planned, 0.0)[0].needed == 0);
+  CHECK(forecast_pooled(pooled, planned, will_run, 0.0)[0].needed == 0);
   JobSpec elsewhere = job(7);
   elsewhere.rate = 1e-4;
-  CHECK(forecast_pooled(pooled, {elsewhere}, 0.02).empty());
+  CHECK(forecast_pooled(pooled, {elsewhere}, {true}, 0.02).empty());
+}
+
+TEST_CASE("pooled forecast: with no new seeds it is the report's pooled error, whichever error rules",
+          "[plan][pooled]") {
+  // Runs that agree at level 1 with errors 1 %, 1 % and 10 %: the internal
+  // error rules, sqrt(0.0001 + 0.0001 + 0.01) / 3 = 3.37 %, and a forecast
+  // at the same three runs must say the same.
+  const std::vector<report::Point> agree =
+      report::pool_replicas({run(1, 1.0, 0.01), run(2, 1.0, 0.01), run(3, 1.0, 0.10)});
+  std::vector<PooledForecast> f = forecast_pooled(agree, {job(1)}, {true}, 0.0);
+  REQUIRE(f.size() == 1);
+  CHECK(f[0].planned == 0);
+  CHECK(f[0].now == Approx(std::sqrt(0.0102) / 3.0));
+  CHECK(f[0].forecast == Approx(f[0].now));
+  // Runs that scatter: the external error rules, and again forecast == now.
+  const std::vector<report::Point> scatter =
+      report::pool_replicas({run(1, 0.8, 0.01), run(2, 1.0, 0.02), run(3, 1.3, 0.01), run(4, 1.1, 0.03)});
+  f = forecast_pooled(scatter, {job(2)}, {true}, 0.0);
+  REQUIRE(f.size() == 1);
+  CHECK(f[0].now > f[0].own / 2.0);  // the scatter's
+  CHECK(f[0].forecast == Approx(f[0].now));
+  // A point whose runs have no positive mean is not forecast.
+  const std::vector<report::Point> zero = report::pool_replicas({run(1, 0.0, 0.1), run(2, 0.0, 0.1)});
+  CHECK(forecast_pooled(zero, {job(3)}, {true}, 0.02).empty());
 }
