@@ -9,6 +9,7 @@
 #include "common/student_t.h"
 #include "scheduler/plan_pooled.h"
 #include "scheduler/report_replicas.h"
+#include "tests/unit/report_point_fixture.h"
 
 using namespace rheo;
 
@@ -17,15 +18,7 @@ namespace {
 double t_factor(int dof) { return student_t_quantile(0.5 * (1.0 + stopping::kErrorConfidence), dof); }
 
 report::Point run(std::uint64_t seed, double sigma, double rel_err, double dt = 0.1) {
-  report::Point p;
-  p.job_id = "j" + std::to_string(seed);
-  p.phi = 0.79;
-  p.rate = 1e-5;
-  p.n = 2500;
-  p.seed = seed;
-  p.dt = dt;
-  p.observables["sigma"] = {sigma, rel_err * sigma, 20.0};
-  return p;
+  return report::testing::sigma_run(seed, sigma, rel_err * sigma, dt);
 }
 
 JobSpec job(std::uint64_t seed, double dt = 0.1) {

@@ -9,23 +9,14 @@
 #include "common/dt_rule.h"
 #include "scheduler/report_dt_check.h"
 #include "scheduler/report_replicas.h"
+#include "tests/unit/report_point_fixture.h"
 
 using namespace rheo;
 using namespace rheo::report;
 
 namespace {
 
-Point run(std::uint64_t seed, double dt, double sigma, double err) {
-  Point p;
-  p.job_id = "j" + std::to_string(seed) + "_" + std::to_string(dt);
-  p.phi = 0.79;
-  p.rate = 1e-5;
-  p.n = 2500;
-  p.seed = seed;
-  p.dt = dt;
-  p.observables["sigma"] = {sigma, err, 50.0};
-  return p;
-}
+Point run(std::uint64_t seed, double dt, double sigma, double err) { return testing::sigma_run(seed, sigma, err, dt); }
 
 }  // namespace
 

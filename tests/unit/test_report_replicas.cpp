@@ -13,6 +13,7 @@
 #include "common/student_t.h"
 #include "scheduler/report_format.h"
 #include "scheduler/report_replicas.h"
+#include "tests/unit/report_point_fixture.h"
 
 using namespace rheo;
 using namespace rheo::report;
@@ -20,15 +21,7 @@ using namespace rheo::report;
 namespace {
 
 Point run(std::uint64_t seed, double sigma, double err, const std::string& id, double dt = 0.05) {
-  Point p;
-  p.job_id = id;
-  p.phi = 0.79;
-  p.rate = 1e-5;
-  p.n = 2500;
-  p.seed = seed;
-  p.dt = dt;
-  p.observables["sigma"] = {sigma, err, 50.0};
-  return p;
+  return testing::sigma_run(seed, sigma, err, dt, id);
 }
 
 }  // namespace
