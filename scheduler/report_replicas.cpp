@@ -151,8 +151,12 @@ std::vector<Point> pool_replicas(const std::vector<Point>& points, std::size_t* 
   std::vector<Point> out;
   out.reserve(groups.size());
   for (auto& g : groups) out.push_back(g.size() == 1 ? std::move(g.front()) : pool_group(std::move(g)));
+  // At one (phi, rate), the larger dt first (as the dt checks list them),
+  // so that the order does not depend on the order of the inputs.
   std::stable_sort(out.begin(), out.end(), [](const Point& a, const Point& b) {
-    return a.phi != b.phi ? a.phi < b.phi : a.rate < b.rate;
+    if (a.phi != b.phi) return a.phi < b.phi;
+    if (a.rate != b.rate) return a.rate < b.rate;
+    return a.dt > b.dt;
   });
   return out;
 }

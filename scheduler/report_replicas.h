@@ -60,8 +60,8 @@ Pooled pool_runs(const std::vector<Estimate>& runs);
 // pooled over the runs that have it, each function pooled bin by bin when
 // all its runs share the bins (else the first run's), the first run's
 // notes and snapshot, and status converged only when every run converged.
-// Points of one run come back as they were. Order: (phi, rate), then the
-// input order of each group's first point.
+// Points of one run come back as they were. Order: (phi, rate), the larger
+// dt first, then the input order of each group's first point.
 std::vector<Point> pool_replicas(const std::vector<Point>& points, std::size_t* left_out = nullptr);
 
 // True when a and b are of one group (above).
