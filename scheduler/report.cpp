@@ -203,7 +203,7 @@ std::string replicas_html(const std::vector<Point>& pooled) {
 // seeds run at both, beside the dt rule's bound.
 std::string dt_checks_html(const std::vector<DtCheck>& checks, std::size_t left_out) {
   const auto signed_percent = [](double x) { return (x >= 0.0 ? "+" : "") + percent(x); };
-  const auto runs = [](const Point& p) { return std::to_string(p.runs.empty() ? 1 : p.runs.size()); };
+  const auto runs = [](const Point& p) { return std::to_string(run_count(p)); };
   std::ostringstream h;
   h << "<section id=\"dt-checks\">\n<h2>dt checked against a smaller dt</h2>\n"
     << "<p>Points run at more than one timestep: σ at each dt against σ at the smallest, as the difference of"

@@ -123,14 +123,6 @@ std::vector<DtCheck> dt_checks(const std::vector<Point>& pooled, std::size_t* le
   return out;
 }
 
-namespace {
-
-std::string known(double x) { return std::isnan(x) ? std::string() : shortest(x); }
-
-std::size_t run_count(const Point& p) { return p.runs.empty() ? 1 : p.runs.size(); }
-
-}  // namespace
-
 std::string dt_checks_csv(const std::vector<DtCheck>& checks) {
   std::ostringstream s;
   s << "phi,rate,n,mu,dt,runs,dt_ref,runs_ref,observable,difference,difference_err,paired,paired_difference,"
@@ -139,8 +131,10 @@ std::string dt_checks_csv(const std::vector<DtCheck>& checks) {
     const Point& p = *c.point;
     s << shortest(p.phi) << ',' << shortest(p.rate) << ',' << p.n << ',' << shortest(p.mu) << ',' << shortest(p.dt)
       << ',' << run_count(p) << ',' << shortest(c.reference->dt) << ',' << run_count(*c.reference) << ','
-      << c.observable << ',' << known(c.difference) << ',' << known(c.difference_err) << ',' << c.paired << ','
-      << known(c.paired_difference) << ',' << known(c.paired_err) << ',' << known(c.correlation) << ','
+      << c.observable << ',' << shortest_or_empty(c.difference) << ','
+      << shortest_or_empty(c.difference_err) << ',' << c.paired << ','
+      << shortest_or_empty(c.paired_difference) << ',' << shortest_or_empty(c.paired_err) << ','
+      << shortest_or_empty(c.correlation) << ','
       << shortest(c.bias_bound) << "\n";
   }
   return s.str();

@@ -72,6 +72,8 @@ std::string sci3(double x) {
   return buf;
 }
 
+std::string shortest_or_empty(double x) { return std::isnan(x) ? std::string() : shortest(x); }
+
 std::string percent(double fraction) { return fixed(100.0 * fraction, 1) + " %"; }
 
 }  // namespace rheo::report

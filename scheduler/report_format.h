@@ -11,6 +11,9 @@ namespace rheo::report {
 // Shortest text that reads back to the same double (0.79, not 0.79000000000000004).
 std::string shortest(double x);
 
+// The same, and "" for NaN (a CSV cell for a value that is not known).
+std::string shortest_or_empty(double x);
+
 // x with exactly `decimals` digits after the point.
 std::string fixed(double x, int decimals);
 

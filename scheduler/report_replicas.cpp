@@ -172,11 +172,7 @@ bool has_replicas(const std::vector<Point>& pooled) {
   return std::any_of(pooled.begin(), pooled.end(), [](const Point& p) { return p.runs.size() > 1; });
 }
 
-namespace {
-
-std::string known(double x) { return std::isnan(x) ? std::string() : shortest(x); }
-
-}  // namespace
+std::size_t run_count(const Point& p) { return p.runs.empty() ? 1 : p.runs.size(); }
 
 std::string replicas_csv(const std::vector<Point>& pooled) {
   std::set<std::string> names;
@@ -204,7 +200,8 @@ std::string replicas_csv(const std::vector<Point>& pooled) {
       }
       const Pooled q = pool_runs(have);
       s << ',' << shortest(q.estimate.mean) << ',' << shortest(q.estimate.stderr_) << ',' << shortest(q.internal)
-        << ',' << shortest(q.external) << ',' << known(q.chi2) << ',' << q.dof << ',' << known(q.p_value);
+        << ',' << shortest(q.external) << ',' << shortest_or_empty(q.chi2) << ',' << q.dof << ','
+        << shortest_or_empty(q.p_value);
     }
     s << "\n";
   }

@@ -70,6 +70,9 @@ bool pools_with(const Point& a, const Point& b);
 // The estimates of observable `name` of those of `runs` that have it, in order.
 std::vector<Estimate> run_estimates(const std::vector<Point>& runs, const std::string& name);
 
+// The runs a point stands for: its pooled runs, or 1 for a point of one run.
+std::size_t run_count(const Point& p);
+
 // True when some point of `pooled` has more than one run.
 bool has_replicas(const std::vector<Point>& pooled);
 
