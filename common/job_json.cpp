@@ -204,4 +204,10 @@ json read_json_file(const std::string& path) {
   }
 }
 
+JobSpec load_job_file(const std::string& path, const std::vector<std::string>& sets) {
+  json j = read_json_file(path);
+  apply_overrides(j, sets);
+  return job_from_json(j);
+}
+
 }  // namespace rheo

@@ -37,4 +37,8 @@ void apply_overrides(nlohmann::json& job, const std::vector<std::string>& assign
 // Reads a job file; throws JobError with the path on I/O or parse errors.
 nlohmann::json read_json_file(const std::string& path);
 
+// A job file with "--set" overrides applied, validated: read_json_file,
+// apply_overrides, job_from_json. Throws JobError.
+JobSpec load_job_file(const std::string& path, const std::vector<std::string>& sets);
+
 }  // namespace rheo

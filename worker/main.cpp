@@ -11,6 +11,7 @@
 #include "worker/process/worker_process.h"
 #include "worker/run/analyze_command.h"
 #include "worker/run/run_command.h"
+#include "worker/run/series_command.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"shears a packing of frictional soft disks to steady state"};
@@ -88,6 +89,17 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   analyze_cmd->add_option("--snapshot-prefix", analyze.snapshot_prefix, "snapshot files PREFIX.{xyz,png,svg}");
 
+  // series: the sampled scalar series of a checkpoint as CSV (worker/run/series_command.h).
+  rheo::SeriesOptions series;
+  CLI::App* series_cmd =
+      app.add_subcommand("series", "Write the sampled scalar series of a job's checkpoint as CSV (stdout or --out)");
+  series_cmd->add_option("job", series.job_path, "the job file the checkpoint belongs to (JSON)")->required();
+  series_cmd->add_option("checkpoint", series.checkpoint_path, "checkpoint file (run --checkpoint)")->required();
+  series_cmd->add_option("--set", series.sets, "the same overrides as the run");
+  series_cmd->add_option("--columns", series.columns, "columns, in this order (default all: docs/result.md)")
+      ->delimiter(',');
+  series_cmd->add_option("--out", series.out_path, "write the CSV here (atomically)");
+
   if (argc == 2 && std::string(argv[1]) == "--help-markdown") {
     std::cout << rheo::cli_markdown(app, "rheosweep-worker");
     return 0;
@@ -101,6 +113,7 @@ int main(int argc, char** argv) {
   if (*run_cmd) return rheo::run_command(run);
   if (*validate_cmd) return rheo::validate_command(validate_path, validate_sets);
   if (*analyze_cmd) return rheo::analyze_command(analyze, std::cout, std::cerr);
+  if (*series_cmd) return rheo::series_command(series, std::cout, std::cerr);
   if (!connect.endpoint.empty()) {
     if (idle_exit >= 0) connect.idle_exit_s = idle_exit;
     if (silence_exit >= 0) connect.silence_exit_s = silence_exit;
@@ -112,6 +125,6 @@ int main(int argc, char** argv) {
     }
     return rheo::connect_command(connect);
   }
-  std::cerr << "rheosweep-worker: give a subcommand (run, validate, analyze) or --connect ENDPOINT (see --help)\n";
+  std::cerr << "rheosweep-worker: give a subcommand (run, validate, analyze, series) or --connect ENDPOINT (see --help)\n";
   return 2;
 }

@@ -86,7 +86,7 @@ expect_bad "bad_job.json: not valid JSON: parse error at line 2, column" "$worke
 
 # The worker's usage names every subcommand; --checkpoint-every is the old name.
 rc=0; "$worker" >"$base/out" 2>"$base/err" || rc=$?
-[[ $rc == 2 ]] && grep -q "give a subcommand (run, validate, analyze)" "$base/err" || fail "worker usage: $(cat "$base/err")"
+[[ $rc == 2 ]] && grep -q "give a subcommand (run, validate, analyze, series)" "$base/err" || fail "worker usage: $(cat "$base/err")"
 rc=0; "$worker" run "$base/missing.json" --checkpoint-every 5 2>"$base/err" || rc=$?
 [[ $rc == 2 ]] || fail "run with --checkpoint-every and a missing job exited $rc"
 grep -q "^rheosweep-worker run: --checkpoint-every is deprecated; use --checkpoint-interval$" "$base/err" ||

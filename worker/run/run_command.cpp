@@ -30,12 +30,6 @@ namespace {
 std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop = true; }
 
-JobSpec load_job(const std::string& path, const std::vector<std::string>& sets) {
-  nlohmann::json j = read_json_file(path);
-  apply_overrides(j, sets);
-  return job_from_json(j);
-}
-
 bool write_atomically(const std::string& path, const void* data, std::size_t size, std::string* why = nullptr) {
   return write_file_atomically(path, data, size, why);
 }
@@ -86,7 +80,7 @@ void keep_result(const std::string& out_path, const std::string& why, const std:
 
 int validate_command(const std::string& job_path, const std::vector<std::string>& sets) {
   try {
-    load_job(job_path, sets);
+    load_job_file(job_path, sets);
   } catch (const JobError& e) {
     std::cerr << e.what() << "\n";
     return 2;
@@ -112,7 +106,7 @@ int run_command(const RunCommandOptions& o) {
   }
   JobSpec job;
   try {
-    job = load_job(o.job_path, o.sets);
+    job = load_job_file(o.job_path, o.sets);
   } catch (const JobError& e) {
     std::cerr << e.what() << "\n";
     return 2;
