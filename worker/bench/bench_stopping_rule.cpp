@@ -109,6 +109,7 @@ struct Replay {
 // whole_err: the error of the mean of all of x; the rest of the series, n
 // samples fewer, is taken to have whole_err sqrt(N / (N - n)).
 double g_confirm = 0.0;  // --confirm
+double g_two_stage = 0.0;  // --two-stage
 
 // Whether the target holds at the check point n of x[start, start + n) and,
 // with --confirm F, also projected from every earlier check point n_j >= F n
@@ -145,6 +146,21 @@ void replay(const std::vector<double>& x, double whole_err, double spacing, doub
     bool stopped = false;
     rheo::analysis::TBatchMeansResult b;
     while (start + n < x.size()) {
+      if (g_two_stage > 0.0) {
+        b = rheo::analysis::batch_means_t(x.data() + start, n, rule);
+        if (b.enough && b.mean != 0.0) {
+          const double rel = b.stderr_ / std::fabs(b.mean);
+          const auto end = static_cast<std::size_t>(
+              std::ceil(static_cast<double>(n) * std::max(1.0, g_two_stage * rel * rel / (target * target))));
+          if (start + end >= x.size()) break;
+          n = end;
+          b = rheo::analysis::batch_means_t(x.data() + start, n, rule);
+          stopped = true;
+          break;
+        }
+        n += divisor == 0 ? 1 : std::max<std::size_t>(1, n / divisor);
+        continue;
+      }
       if (stop_here(x, start, n, target, rule, divisor, b)) {
         stopped = true;
         break;
@@ -253,6 +269,9 @@ int main(int argc, char** argv) {
   app.add_option("--confirm", g_confirm,
                  "with --series: the target must also hold, projected as 1/sqrt(samples), at every earlier check "
                  "point with at least this fraction of the samples (0: off)");
+  app.add_option("--two-stage", g_two_stage,
+                 "with --series: a two-stage rule instead; at the first check with enough batches, the end is fixed "
+                 "at n max(1, C (error / target)^2) and the run stops there without looking again (C: this factor)");
   app.add_option("--series", series, "replay on these CSV series (strain and sigma columns) instead of AR(1) ones");
   app.add_option("--steady-from", steady_from,
                  "with --series: the steady part starts after this strain (one for all, or a comma list, one per file: "
