@@ -4,7 +4,8 @@
 # rows at the end of a run to strain 1.5), strain rising by sample_strain, and
 # the mean of sigma over the steady part equal to the result's (the same
 # samples; docs/result.md). Refusals: an unknown column, a checkpoint of
-# another job, a missing file; each one line, exit 2, nothing on stdout.
+# another job, a missing file, a bad job, an --out in no directory; each
+# one line, exit 2, nothing on stdout.
 # Called as: test_series_cli.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
 build=$2
@@ -48,5 +49,6 @@ refused() {  # refused EXPECTED-TEXT ARGS...: exit 2, one line naming it, no std
 refused "--columns: unknown column 'tau'" "$dir/job.json" "$dir/ck.bin" --columns strain,tau
 refused "belongs to another job" "$dir/job.json" "$dir/ck.bin" --set seed=4
 refused "$dir/none.bin: cannot open checkpoint" "$dir/job.json" "$dir/none.bin"
-refused "phi" "$dir/job.json" "$dir/ck.bin" --set phi=2
+refused "job.phi: must be in (0, 1) (got 2)" "$dir/job.json" "$dir/ck.bin" --set phi=2
+refused "--out $dir/no/s.csv: directory $dir/no does not exist" "$dir/job.json" "$dir/ck.bin" --out "$dir/no/s.csv"
 echo "series CLI ok"

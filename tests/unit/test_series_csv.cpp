@@ -91,15 +91,29 @@ TEST_CASE("series CSV: chosen columns in the order asked", "[series_csv]") {
                     Catch::Contains("--columns: unknown column 'tau'") && Catch::Contains("allowed: step, strain"));
 }
 
+TEST_CASE("series CSV: CRLF line ends and blank lines are read", "[series_csv]") {
+  const std::string crlf = write_file("crlf.csv", "strain,sigma\r\n0.01,2.5\r\n\r\n0.02,-1e-3\r\n");
+  const auto c = io::read_series_csv(crlf, {"sigma", "strain"});
+  std::remove(crlf.c_str());
+  CHECK(c.at("sigma") == std::vector<double>{2.5, -1e-3});
+  CHECK(c.at("strain") == std::vector<double>{0.01, 0.02});
+}
+
 TEST_CASE("series CSV: a bad file is refused with its line", "[series_csv]") {
   const std::string missing = write_file("missing.csv", "strain,p\n0.01,1\n");
   CHECK(refusal(missing, {"strain", "sigma"}) == missing + ":1: no column 'sigma' in the header");
   const std::string short_line = write_file("short.csv", "strain,sigma\n0.01,1\n0.02\n");
   CHECK(refusal(short_line, {"sigma"}) == short_line + ":3: 1 fields, the header has 2");
   const std::string bad = write_file("bad.csv", "strain,sigma\n0.01,1x\n");
-  CHECK(refusal(bad, {"sigma"}) == bad + ":2: column 'sigma': not a number: '1x'");
+  CHECK(refusal(bad, {"sigma"}) == bad + ":2: column 'sigma': not a finite number: '1x'");
+  const std::string nan = write_file("nan.csv", "strain,sigma\n0.01,nan\n");
+  CHECK(refusal(nan, {"sigma"}) == nan + ":2: column 'sigma': not a finite number: 'nan'");
+  const std::string trailing = write_file("trailing.csv", "strain,sigma\n0.01,1,\n");
+  CHECK(refusal(trailing, {"sigma"}) == trailing + ":2: 3 fields, the header has 2");
+  const std::string blank_header = write_file("blank_header.csv", "\n0.01,1\n");
+  CHECK(refusal(blank_header, {"sigma"}) == blank_header + ":1: empty header line (expected column names)");
   const std::string empty = write_file("empty.csv", "");
   CHECK(refusal(empty, {"sigma"}) == empty + ":1: empty file (expected a header line)");
-  for (const auto& p : {missing, short_line, bad, empty}) std::remove(p.c_str());
+  for (const auto& p : {missing, short_line, bad, nan, trailing, blank_header, empty}) std::remove(p.c_str());
   CHECK(refusal("/nonexistent/series.csv", {"sigma"}) == "/nonexistent/series.csv: cannot open");
 }

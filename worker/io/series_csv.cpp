@@ -4,9 +4,9 @@
 #include <fstream>
 #include <functional>
 #include <ostream>
-#include <sstream>
 #include <stdexcept>
-#include <system_error>
+
+#include "worker/io/text_fields.h"
 
 namespace rheo::io {
 
@@ -49,14 +49,6 @@ void put(std::ostream& out, double v) {
   out.write(buf, r.ptr - buf);
 }
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> f;
-  std::stringstream in(line);
-  for (std::string t; std::getline(in, t, ',');) f.push_back(t);
-  if (!line.empty() && line.back() == ',') f.emplace_back();
-  return f;
-}
-
 }  // namespace
 
 const std::vector<std::string>& series_columns() {
@@ -95,7 +87,8 @@ std::map<std::string, std::vector<double>> read_series_csv(const std::string& pa
   if (!in) throw std::runtime_error(path + ": cannot open");
   std::string line;
   if (!std::getline(in, line)) throw std::runtime_error(path + ":1: empty file (expected a header line)");
-  const std::vector<std::string> header = split(line);
+  const std::vector<std::string> header = split(without_cr(line), ',');
+  if (header.empty()) throw std::runtime_error(path + ":1: empty header line (expected column names)");
   std::vector<std::size_t> where;
   for (const auto& c : columns) {
     std::size_t k = 0;
@@ -106,18 +99,17 @@ std::map<std::string, std::vector<double>> read_series_csv(const std::string& pa
   std::map<std::string, std::vector<double>> out;
   for (const auto& c : columns) out[c];
   for (std::size_t number = 2; std::getline(in, line); ++number) {
+    line = without_cr(line);
     if (line.empty()) continue;
-    const std::vector<std::string> f = split(line);
+    const std::vector<std::string> f = split(line, ',');
     if (f.size() != header.size())
       throw std::runtime_error(path + ":" + std::to_string(number) + ": " + std::to_string(f.size()) +
                                " fields, the header has " + std::to_string(header.size()));
     for (std::size_t k = 0; k < columns.size(); ++k) {
-      const std::string& t = f[where[k]];
       double v = 0.0;
-      const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-      if (r.ec != std::errc() || r.ptr != t.data() + t.size())
+      if (!parse_double(f[where[k]], v))
         throw std::runtime_error(path + ":" + std::to_string(number) + ": column '" + columns[k] +
-                                 "': not a number: '" + t + "'");
+                                 "': not a finite number: '" + f[where[k]] + "'");
       out[columns[k]].push_back(v);
     }
   }

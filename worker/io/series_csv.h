@@ -28,8 +28,10 @@ const std::vector<std::string>& series_columns();
 void write_series_csv(std::ostream& out, const ScalarSeries& s, const std::vector<std::string>& columns = {});
 
 // Reads the named columns of such a file (any subset, any order in the
-// file). Throws std::runtime_error with "PATH:LINE: reason" on a missing
-// column, a short line or a number that does not parse.
+// file; CRLF line ends and blank lines are accepted). Throws
+// std::runtime_error with "PATH:LINE: reason" on a missing column, a line
+// with another number of fields than the header, or a field that is not a
+// finite number.
 std::map<std::string, std::vector<double>> read_series_csv(const std::string& path,
                                                            const std::vector<std::string>& columns);
 

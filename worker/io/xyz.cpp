@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "worker/geometry/lees_edwards.h"
+#include "worker/io/text_fields.h"
 
 namespace rheo::io {
 
@@ -57,21 +58,6 @@ std::map<std::string, std::string> parse_keys(const std::string& s, const std::s
     keys[key] = value;
   }
   return keys;
-}
-
-bool parse_double(const std::string& t, double& v) {
-  if (t.empty()) return false;
-  char* end = nullptr;
-  v = std::strtod(t.c_str(), &end);
-  return end == t.c_str() + t.size() && std::isfinite(v);
-}
-
-std::vector<std::string> split(const std::string& s, char sep) {
-  std::vector<std::string> out;
-  std::string cur;
-  std::istringstream in(s);
-  while (std::getline(in, cur, sep)) out.push_back(cur);
-  return out;
 }
 
 std::vector<std::string> words(const std::string& s) {

@@ -16,6 +16,7 @@
 #include "common/job_json.h"
 #include "common/result_json.h"
 #include "worker/engine/simd_path.h"
+#include "worker/run/command_files.h"
 #include "worker/run/job_runner.h"
 #include "worker/run/microstructure.h"
 #include "worker/run/progress_line.h"
@@ -39,23 +40,6 @@ bool write_atomically(const std::string& path, const void* data, std::size_t siz
 // (checkpoint_pacing.h counts what a checkpoint costs).
 bool write_checkpoint(const std::string& path, const Blob& b, std::string* why) {
   return write_file_atomically(path, b.data(), b.size(), why, /*durable=*/false);
-}
-
-// Refuses, before any work, an output whose directory is missing or not
-// writable: "--out /x/r.json: directory /x does not exist".
-bool output_location_ok(const char* flag, const std::string& path) {
-  if (path.empty()) return true;
-  const fs::path p(path);
-  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
-  std::error_code ec;
-  const char* why = nullptr;
-  if (!fs::is_directory(dir, ec))
-    why = "does not exist";
-  else if (::access(dir.c_str(), W_OK | X_OK) != 0)
-    why = "is not writable";
-  if (!why) return true;
-  std::cerr << flag << " " << path << ": directory " << dir.string() << " " << why << "\n";
-  return false;
 }
 
 // The result could not go where it was asked for: it goes to a spool file
@@ -112,18 +96,12 @@ int run_command(const RunCommandOptions& o) {
     return 2;
   }
   // Where the outputs go is checked before the job starts, not after it ran.
-  if (!output_location_ok("--out", o.out_path) || !output_location_ok("--checkpoint", o.checkpoint_path) ||
-      !output_location_ok("--snapshot", o.snapshot_prefix))
+  if (!output_location_ok("--out", o.out_path, std::cerr) ||
+      !output_location_ok("--checkpoint", o.checkpoint_path, std::cerr) ||
+      !output_location_ok("--snapshot", o.snapshot_prefix, std::cerr))
     return 2;
   Blob resume;
-  if (!o.resume_path.empty()) {
-    std::ifstream in(o.resume_path, std::ios::binary);
-    if (!in) {
-      std::cerr << o.resume_path << ": cannot open checkpoint\n";
-      return 2;
-    }
-    resume.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
+  if (!o.resume_path.empty() && !read_checkpoint_file(o.resume_path, resume, std::cerr)) return 2;
 
   // SIGINT / SIGTERM: checkpoint (if asked) and end with "interrupted".
   std::signal(SIGINT, on_signal);

@@ -1,7 +1,5 @@
 #include "worker/run/series_command.h"
 
-#include <fstream>
-#include <iterator>
 #include <sstream>
 #include <stdexcept>
 
@@ -9,6 +7,7 @@
 #include "common/job_json.h"
 #include "common/runner_checkpoint.h"
 #include "worker/io/series_csv.h"
+#include "worker/run/command_files.h"
 
 namespace rheo {
 
@@ -20,12 +19,9 @@ int series_command(const SeriesOptions& o, std::ostream& out, std::ostream& err)
     err << e.what() << "\n";
     return 2;
   }
-  std::ifstream in(o.checkpoint_path, std::ios::binary);
-  if (!in) {
-    err << o.checkpoint_path << ": cannot open checkpoint\n";
-    return 2;
-  }
-  const Blob blob{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  if (!output_location_ok("--out", o.out_path, err)) return 2;
+  Blob blob;
+  if (!read_checkpoint_file(o.checkpoint_path, blob, err)) return 2;
   std::ostringstream csv;
   try {
     const RunnerCheckpoint c = decode_checkpoint(job, blob);
