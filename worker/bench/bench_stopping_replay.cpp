@@ -56,6 +56,7 @@ struct Variant {
   std::size_t divisor = rheo::stopping::kCheckDivisor;
   double confirm = 0.0;    // 0: off
   double two_stage = 0.0;  // 0: off (the sequential rule)
+  bool stages = false;     // --stages: after the fixed end, further stages until the target is met
 };
 
 struct Series {
@@ -112,12 +113,24 @@ std::size_t run_length(const Series& s, std::size_t start, double target, const 
     if (v.two_stage > 0.0) {
       b = rheo::analysis::batch_means_t(s.x.data() + start, n, v.rule);
       if (!b.enough || b.mean == 0.0) continue;
-      const double rel = b.stderr_ / std::fabs(b.mean);
-      const auto end = static_cast<std::size_t>(
-          std::ceil(static_cast<double>(n) * std::max(1.0, v.two_stage * rel * rel / (target * target))));
-      if (start + end > size || end >= size) return 0;
-      b = rheo::analysis::batch_means_t(s.x.data() + start, end, v.rule);
-      return end;
+      // The end fixed from this first estimate with enough batches; with
+      // --stages, at each end another stage (at least 1/divisor longer) until
+      // the target is met, else the first end is the stop.
+      std::size_t end = n;
+      for (bool first = true;; first = false) {
+        const double rel = b.stderr_ / std::fabs(b.mean);
+        auto want = static_cast<std::size_t>(
+            std::ceil(static_cast<double>(end) * std::max(1.0, v.two_stage * rel * rel / (target * target))));
+        if (first) {
+          if (want <= end) return end;
+        } else {
+          if (!v.stages || rheo::stopping::target_met(b, target)) return end;
+          want = std::max(want, next_check(end, v.divisor));
+        }
+        if (start + want > size || want >= size) return 0;
+        end = want;
+        b = rheo::analysis::batch_means_t(s.x.data() + start, end, v.rule);
+      }
     }
     if (stops_at(s, start, n, target, v, b)) return n;
   }
@@ -284,6 +297,7 @@ int main(int argc, char** argv) {
   app.add_option("--two-stage", v.two_stage, "the end fixed once, at n max(1, C (error / target)^2)")
       ->check(CLI::Range(0.0, 100.0))
       ->excludes(confirm);
+  app.add_flag("--stages", v.stages, "with --two-stage: at the fixed end, further stages until the target is met");
   CLI11_PARSE(app, argc, argv);
   std::vector<double> from, target_list;
   try {

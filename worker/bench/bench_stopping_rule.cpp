@@ -19,6 +19,7 @@
 #include <cstdio>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,29 +35,53 @@ struct Outcome {
   double z2 = 0, n_eff = 0, samples = 0;
 };
 
+// two_stage > 0: the two-stage variant (bench_stopping_replay --two-stage):
+// at the first check with enough batches the end is fixed at
+// n max(1, two_stage (error / target)^2), and the replica stops there.
 Outcome run(double target, double tau, double sd, const rheo::stopping::BatchRule& rule, std::size_t divisor,
-            int replicas, std::size_t n_max, std::uint64_t seed) {
+            double two_stage, int replicas, std::size_t n_max, std::uint64_t seed) {
   const double rho = (2.0 * tau - 1.0) / (2.0 * tau + 1.0);
   std::mt19937_64 g(seed);
   std::normal_distribution<double> e;
   Outcome o;
   std::vector<double> x;
+  auto record = [&](const rheo::analysis::TBatchMeansResult& b, std::size_t n) {
+    ++o.stopped;
+    const double d = b.mean - 1.0;
+    o.covered += std::fabs(d) <= b.stderr_;
+    o.z2 += d * d / (b.stderr_ * b.stderr_);
+    o.n_eff += b.n_eff;
+    o.samples += static_cast<double>(n);
+  };
   for (int k = 0; k < replicas; ++k) {
     x.clear();
     double v = e(g);
+    std::size_t fixed_end = 0;
     for (std::size_t n = 1; n <= n_max; ++n) {
       v = rho * v + std::sqrt(1.0 - rho * rho) * e(g);
       x.push_back(1.0 + sd * v);
+      if (fixed_end > 0) {
+        if (n < fixed_end) continue;
+        record(rheo::analysis::batch_means_t(x, rule), n);
+        break;
+      }
       const bool check = divisor == 0 ? n >= rheo::stopping::kFirstCheck : rheo::stopping::is_check_point(n, divisor);
       if (!check) continue;
       const auto b = rheo::analysis::batch_means_t(x, rule);
+      if (two_stage > 0.0) {
+        if (!b.enough || b.mean == 0.0) continue;
+        const double rel = b.stderr_ / std::fabs(b.mean);
+        const auto end = static_cast<std::size_t>(
+            std::ceil(static_cast<double>(n) * std::max(1.0, two_stage * rel * rel / (target * target))));
+        if (end <= n) {
+          record(b, n);
+          break;
+        }
+        fixed_end = end;
+        continue;
+      }
       if (!rheo::stopping::target_met(b, target)) continue;
-      ++o.stopped;
-      const double d = b.mean - 1.0;
-      o.covered += std::fabs(d) <= b.stderr_;
-      o.z2 += d * d / (b.stderr_ * b.stderr_);
-      o.n_eff += b.n_eff;
-      o.samples += static_cast<double>(n);
+      record(b, n);
       break;
     }
   }
@@ -86,26 +111,42 @@ int main(int argc, char** argv) {
   app.add_option("--replicas", replicas, "replicas per variant");
   app.add_option("--n-max", n_max, "samples at most per replica");
   app.add_option("--seed", seed, "random seed");
+  std::string two_stage = "0";
+  app.add_option("--two-stage", two_stage,
+                 "two-stage variants, comma list: the end fixed once at the first check with enough batches, at "
+                 "n max(1, C (error / target)^2); 0: the sequential rule");
   int correction = 1;
   app.add_option("--bias-correction", correction, "1: batch variance corrected for its shortfall (BatchRule), 0: plain");
   CLI11_PARSE(app, argc, argv);
 
   std::printf("tau %g samples, relative sd %g, %d replicas; calibrated coverage %.3f\n", tau, sd, replicas,
               rheo::stopping::kErrorConfidence);
-  std::printf("%7s %9s %11s %7s %8s %8s %7s %8s %10s\n", "target", "batch_tau", "min_batches", "divisor", "stopped",
-              "coverage", "<z^2>", "<n_eff>", "<samples>");
-  for (double t : rheo::bench::parse_list(targets))
-    for (double bt : rheo::bench::parse_list(batch_tau))
-      for (double mb : rheo::bench::parse_list(min_batches))
-        for (double dv : rheo::bench::parse_list(divisors)) {
-          rheo::stopping::BatchRule rule;
-          rule.batch_tau = bt;
-          rule.min_batches = static_cast<std::size_t>(mb);
-          rule.bias_correction = correction != 0;
-          const Outcome o = run(t, tau, sd, rule, static_cast<std::size_t>(dv), replicas, n_max, seed);
-          std::printf("%7.3f %9g %11g %7g %8d %8.3f %7.3f %8.1f %10.0f\n", t, bt, mb, dv, o.stopped,
-                      o.stopped ? double(o.covered) / o.stopped : 0.0, o.z2, o.n_eff, o.samples);
-          std::fflush(stdout);
-        }
+  std::printf("%7s %9s %11s %7s %9s %8s %8s %7s %8s %10s\n", "target", "batch_tau", "min_batches", "divisor",
+              "two_stage", "stopped", "coverage", "<z^2>", "<n_eff>", "<samples>");
+  std::vector<double> ts_list, bt_list, mb_list, dv_list, two_list;
+  try {
+    ts_list = rheo::bench::parse_list(targets);
+    bt_list = rheo::bench::parse_list(batch_tau);
+    mb_list = rheo::bench::parse_list(min_batches);
+    dv_list = rheo::bench::parse_list(divisors);
+    two_list = rheo::bench::parse_list(two_stage);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "bench_stopping_rule: %s\n", e.what());
+    return 2;
+  }
+  for (double t : ts_list)
+    for (double bt : bt_list)
+      for (double mb : mb_list)
+        for (double dv : dv_list)
+          for (double ts : two_list) {
+            rheo::stopping::BatchRule rule;
+            rule.batch_tau = bt;
+            rule.min_batches = static_cast<std::size_t>(mb);
+            rule.bias_correction = correction != 0;
+            const Outcome o = run(t, tau, sd, rule, static_cast<std::size_t>(dv), ts, replicas, n_max, seed);
+            std::printf("%7.3f %9g %11g %7g %9g %8d %8.3f %7.3f %8.1f %10.0f\n", t, bt, mb, dv, ts, o.stopped,
+                        o.stopped ? double(o.covered) / o.stopped : 0.0, o.z2, o.n_eff, o.samples);
+            std::fflush(stdout);
+          }
   return 0;
 }
