@@ -2,7 +2,7 @@
 // A job's sampled scalar series (common/scalar_series.h) as CSV: one header
 // line of column names, one line per sample, every number in the shortest
 // form that reads back to the same double. `rheosweep-worker series` writes
-// it from a checkpoint (worker/run/series_command.h); bench_stopping_rule
+// it from a checkpoint (worker/run/series_command.h); bench_stopping_replay
 // reads it back to replay the stopping rule on a real series
 // (docs/accuracy.md, "The stopping rule replayed on long runs").
 //
