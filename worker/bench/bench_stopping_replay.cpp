@@ -30,7 +30,9 @@
 // 1/divisor apart), --confirm F (the target must also hold, projected as
 // 1/sqrt(samples), at every earlier check with at least F of the samples),
 // --two-stage C (at the first check with enough batches the end is fixed at
-// n max(1, C (error / target)^2) and nothing is looked at again).
+// n max(1, C (error / target)^2) and nothing is looked at again), and with
+// it --stages (at that end, further stages, each fixed the same way and at
+// least 1/divisor longer, until the target is met).
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -119,8 +121,11 @@ std::size_t run_length(const Series& s, std::size_t start, double target, const 
       std::size_t end = n;
       for (bool first = true;; first = false) {
         const double rel = b.stderr_ / std::fabs(b.mean);
-        auto want = static_cast<std::size_t>(
-            std::ceil(static_cast<double>(end) * std::max(1.0, v.two_stage * rel * rel / (target * target))));
+        // Compared in double first, so that a near-zero mean cannot overflow the count.
+        const double want_d =
+            std::ceil(static_cast<double>(end) * std::max(1.0, v.two_stage * rel * rel / (target * target)));
+        if (!(want_d < static_cast<double>(size))) return 0;
+        auto want = static_cast<std::size_t>(want_d);
         if (first) {
           if (want <= end) return end;
         } else {
@@ -240,8 +245,8 @@ int run(const std::vector<std::string>& files, const std::vector<double>& steady
     for (std::size_t i = 0; i < strain.size(); ++i)
       if (strain[i] >= steady_from[k] - 0.5 * s.spacing) s.x.push_back(c["sigma"][i]);
     if (s.x.size() < 4 * rheo::stopping::kFirstCheck) {
-      std::fprintf(stderr, "%s: %zu samples from strain %g on, too few to replay\n", files[k].c_str(), s.x.size(),
-                   steady_from[k]);
+      std::fprintf(stderr, "%s: %zu samples from strain %g on (--steady-from), too few to replay (at least %zu)\n",
+                   files[k].c_str(), s.x.size(), steady_from[k], 4 * rheo::stopping::kFirstCheck);
       return 2;
     }
     const TBatchMeansResult whole = rheo::analysis::batch_means_t(s.x, v.rule);
@@ -249,8 +254,11 @@ int run(const std::vector<std::string>& files, const std::vector<double>& steady
     describe(s, steady_from[k], strain.back(), whole);
     all.push_back(std::move(s));
   }
-  std::printf("rule: batches of %g tau, at least %zu, checks 1/%zu apart%s\n", v.rule.batch_tau, v.rule.min_batches,
-              v.divisor, v.two_stage > 0 ? ", two-stage" : v.confirm > 0 ? ", confirmed" : "");
+  std::printf("rule: batches of %g tau, at least %zu, checks 1/%zu apart", v.rule.batch_tau, v.rule.min_batches,
+              v.divisor);
+  if (v.two_stage > 0) std::printf(", two-stage (C = %g%s)", v.two_stage, v.stages ? ", then stages until met" : "");
+  if (v.confirm > 0) std::printf(", confirmed from %g of the samples", v.confirm);
+  std::printf("\n");
   std::printf("each stretch against the mean of the rest of its series (error added); calibrated: coverage %.3f, "
               "<z^2> near 1\n",
               rheo::stopping::kErrorConfidence);
@@ -297,14 +305,20 @@ int main(int argc, char** argv) {
   app.add_option("--two-stage", v.two_stage, "the end fixed once, at n max(1, C (error / target)^2)")
       ->check(CLI::Range(0.0, 100.0))
       ->excludes(confirm);
-  app.add_flag("--stages", v.stages, "with --two-stage: at the fixed end, further stages until the target is met");
+  auto* two = app.get_option("--two-stage");
+  app.add_flag("--stages", v.stages, "with --two-stage: at the fixed end, further stages until the target is met")
+      ->needs(two);
   CLI11_PARSE(app, argc, argv);
   std::vector<double> from, target_list;
   try {
     from = rheo::bench::parse_list(steady_from);
     target_list = rheo::bench::parse_list(targets);
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "--steady-from / --targets: %s\n", e.what());
+    std::fprintf(stderr, "%s: %s\n", from.empty() ? "--steady-from" : "--targets", e.what());
+    return 2;
+  }
+  if (target_list.empty()) {
+    std::fprintf(stderr, "--targets: empty list (give targets in (0, 1])\n");
     return 2;
   }
   for (double t : target_list)

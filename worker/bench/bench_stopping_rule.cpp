@@ -10,7 +10,12 @@
 // whether |mean - mu| <= stderr (a calibrated rule: kErrorConfidence of the
 // replicas), z^2 = ((mean - mu) / stderr)^2, n_eff and the samples used.
 // Variants: batch length in tau (--batch-tau), the batch floor
-// (--min-batches), the check spacing (--divisor; 0 checks every sample).
+// (--min-batches), the check spacing (--divisor; 0 checks every sample),
+// the batch variance's shortfall correction (--bias-correction), and a
+// two-stage rule (--two-stage C: at the first check with enough batches
+// the end is fixed at n max(1, C (error / target)^2); a replica whose end
+// lies past --n-max is not counted, so `stopped` falls short of the
+// replicas).
 //
 //   bench_stopping_rule --tau 10 --sd 0.25 --targets 0.02,0.05,0.1 --replicas 2000
 #include <CLI/CLI.hpp>
@@ -102,38 +107,54 @@ int main(int argc, char** argv) {
   int replicas = 2000;
   std::size_t n_max = 1000000;
   std::uint64_t seed = 7;
-  app.add_option("--tau", tau, "integrated autocorrelation time of the series, samples");
-  app.add_option("--sd", sd, "relative standard deviation of one sample");
+  app.add_option("--tau", tau, "integrated autocorrelation time of the series, samples (> 0.5)")
+      ->check(CLI::Range(0.5000001, 1e6));
+  app.add_option("--sd", sd, "relative standard deviation of one sample (> 0)")->check(CLI::Range(1e-12, 1e6));
   app.add_option("--targets", targets, "relative error targets, comma list");
   app.add_option("--batch-tau", batch_tau, "batch lengths in units of tau, comma list");
   app.add_option("--min-batches", min_batches, "batch floors, comma list");
   app.add_option("--divisor", divisors, "check spacings (check points grow by 1/divisor; 0: every sample), comma list");
-  app.add_option("--replicas", replicas, "replicas per variant");
-  app.add_option("--n-max", n_max, "samples at most per replica");
+  app.add_option("--replicas", replicas, "replicas per variant")->check(CLI::Range(1, 100000000));
+  app.add_option("--n-max", n_max, "samples at most per replica")->check(CLI::Range(16, 1000000000));
   app.add_option("--seed", seed, "random seed");
   std::string two_stage = "0";
   app.add_option("--two-stage", two_stage,
                  "two-stage variants, comma list: the end fixed once at the first check with enough batches, at "
                  "n max(1, C (error / target)^2); 0: the sequential rule");
   int correction = 1;
-  app.add_option("--bias-correction", correction, "1: batch variance corrected for its shortfall (BatchRule), 0: plain");
+  app.add_option("--bias-correction", correction, "1: batch variance corrected for its shortfall (BatchRule), 0: plain")
+      ->check(CLI::IsMember({0, 1}));
   CLI11_PARSE(app, argc, argv);
 
+  std::vector<double> ts_list, bt_list, mb_list, dv_list, two_list;
+  // Each list parsed and checked against its range, naming the option.
+  auto list = [](const char* option, const std::string& text, double lo, double hi, bool integer,
+                 std::vector<double>& out) {
+    try {
+      out = rheo::bench::parse_list(text);
+    } catch (const std::invalid_argument& e) {
+      std::fprintf(stderr, "%s: %s\n", option, e.what());
+      return false;
+    }
+    if (out.empty()) {
+      std::fprintf(stderr, "%s: empty list\n", option);
+      return false;
+    }
+    for (double v : out)
+      if (!(v >= lo && v <= hi) || (integer && v != std::floor(v))) {
+        std::fprintf(stderr, "%s: %g is outside %s[%g, %g]\n", option, v, integer ? "the integers in " : "", lo, hi);
+        return false;
+      }
+    return true;
+  };
+  if (!list("--targets", targets, 1e-6, 1.0, false, ts_list) || !list("--batch-tau", batch_tau, 1.0, 1000.0, false, bt_list) ||
+      !list("--min-batches", min_batches, 2.0, 1000.0, true, mb_list) ||
+      !list("--divisor", divisors, 0.0, 1000.0, true, dv_list) || !list("--two-stage", two_stage, 0.0, 100.0, false, two_list))
+    return 2;
   std::printf("tau %g samples, relative sd %g, %d replicas; calibrated coverage %.3f\n", tau, sd, replicas,
               rheo::stopping::kErrorConfidence);
   std::printf("%7s %9s %11s %7s %9s %8s %8s %7s %8s %10s\n", "target", "batch_tau", "min_batches", "divisor",
               "two_stage", "stopped", "coverage", "<z^2>", "<n_eff>", "<samples>");
-  std::vector<double> ts_list, bt_list, mb_list, dv_list, two_list;
-  try {
-    ts_list = rheo::bench::parse_list(targets);
-    bt_list = rheo::bench::parse_list(batch_tau);
-    mb_list = rheo::bench::parse_list(min_batches);
-    dv_list = rheo::bench::parse_list(divisors);
-    two_list = rheo::bench::parse_list(two_stage);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "bench_stopping_rule: %s\n", e.what());
-    return 2;
-  }
   for (double t : ts_list)
     for (double bt : bt_list)
       for (double mb : mb_list)

@@ -143,7 +143,8 @@ Configuration read_xyz(std::istream& in, const std::string& name) {
   std::vector<Column> cols;
   int width = 0;
   {
-    const auto f = split(props->second, ':');
+    auto f = split(props->second, ':');
+    if (!f.empty() && f.back().empty()) f.pop_back();  // a trailing ':' (accepted as before)
     if (f.empty() || f.size() % 3 != 0)
       fail(name, 2, "Properties must be name:type:count triples, got '" + props->second + "'");
     for (std::size_t k = 0; k < f.size(); k += 3) {
