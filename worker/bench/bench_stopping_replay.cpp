@@ -121,17 +121,14 @@ std::size_t run_length(const Series& s, std::size_t start, double target, const 
       std::size_t end = n;
       for (bool first = true;; first = false) {
         const double rel = b.stderr_ / std::fabs(b.mean);
-        // Compared in double first, so that a near-zero mean cannot overflow the count.
+        if (!first && (!v.stages || rheo::stopping::target_met(b, target))) return end;
         const double want_d =
             std::ceil(static_cast<double>(end) * std::max(1.0, v.two_stage * rel * rel / (target * target)));
+        if (first && want_d <= static_cast<double>(end)) return end;
+        // Compared in double before the cast, so that a near-zero mean cannot overflow the count.
         if (!(want_d < static_cast<double>(size))) return 0;
-        auto want = static_cast<std::size_t>(want_d);
-        if (first) {
-          if (want <= end) return end;
-        } else {
-          if (!v.stages || rheo::stopping::target_met(b, target)) return end;
-          want = std::max(want, next_check(end, v.divisor));
-        }
+        std::size_t want = static_cast<std::size_t>(want_d);
+        if (!first) want = std::max(want, next_check(end, v.divisor));
         if (start + want > size || want >= size) return 0;
         end = want;
         b = rheo::analysis::batch_means_t(s.x.data() + start, end, v.rule);
