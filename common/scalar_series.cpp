@@ -22,6 +22,12 @@ std::vector<double> ScalarSeries::sigma() const {
   return s;
 }
 
+std::vector<double> ScalarSeries::pressure() const {
+  std::vector<double> p(pxx.size());
+  for (std::size_t i = 0; i < p.size(); ++i) p[i] = 0.5 * (pxx[i] + pyy[i]);
+  return p;
+}
+
 void ScalarSeries::truncate(std::size_t n) {
   if (n >= size()) return;
   step.resize(n);

@@ -31,7 +31,8 @@ struct ScalarSeries {
   std::vector<double> var_omega;  // <(omega_i - <omega>)^2> over particles
 
   std::size_t size() const { return step.size(); }
-  std::vector<double> sigma() const;  // -P_yx per sample
+  std::vector<double> sigma() const;     // -P_yx per sample
+  std::vector<double> pressure() const;  // (P_xx + P_yy) / 2 per sample
 
   void truncate(std::size_t n);  // keeps the first n samples
   void save(BlobWriter& w) const;

@@ -27,7 +27,7 @@ rheo_folder_library(rheo_engine engine rheo_geometry rheo_common_types Eigen3::E
 # are the engine's own team (worker/engine/thread_team.h).
 target_compile_options(rheo_engine PRIVATE -fopenmp-simd)
 rheo_folder_library(rheo_analysis analysis rheo_geometry rheo_common_types Eigen3::Eigen)
-rheo_folder_library(rheo_io io rheo_analysis rheo_geometry PkgConfig::CAIRO)
+rheo_folder_library(rheo_io io rheo_analysis rheo_geometry rheo_common PkgConfig::CAIRO)
 rheo_folder_library(rheo_run run rheo_engine rheo_analysis rheo_io rheo_geometry rheo_common)
 rheo_folder_library(rheo_worker_process process rheo_run rheo_engine rheo_net rheo_common cppzmq Threads::Threads)
 

@@ -307,21 +307,8 @@ int main(int argc, char** argv) {
       ->needs(two);
   CLI11_PARSE(app, argc, argv);
   std::vector<double> from, target_list;
-  try {
-    from = rheo::bench::parse_list(steady_from);
-    target_list = rheo::bench::parse_list(targets);
-  } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "%s: %s\n", from.empty() ? "--steady-from" : "--targets", e.what());
+  if (!rheo::bench::checked_list("--steady-from", steady_from, 0.0, 1e7, false, from) ||
+      !rheo::bench::checked_list("--targets", targets, 1e-6, 1.0, false, target_list))
     return 2;
-  }
-  if (target_list.empty()) {
-    std::fprintf(stderr, "--targets: empty list (give targets in (0, 1])\n");
-    return 2;
-  }
-  for (double t : target_list)
-    if (!(t > 0.0 && t <= 1.0)) {
-      std::fprintf(stderr, "--targets: %g is outside (0, 1]\n", t);
-      return 2;
-    }
   return run(files, from, target_list, v);
 }

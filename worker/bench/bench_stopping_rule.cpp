@@ -127,29 +127,12 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   std::vector<double> ts_list, bt_list, mb_list, dv_list, two_list;
-  // Each list parsed and checked against its range, naming the option.
-  auto list = [](const char* option, const std::string& text, double lo, double hi, bool integer,
-                 std::vector<double>& out) {
-    try {
-      out = rheo::bench::parse_list(text);
-    } catch (const std::invalid_argument& e) {
-      std::fprintf(stderr, "%s: %s\n", option, e.what());
-      return false;
-    }
-    if (out.empty()) {
-      std::fprintf(stderr, "%s: empty list\n", option);
-      return false;
-    }
-    for (double v : out)
-      if (!(v >= lo && v <= hi) || (integer && v != std::floor(v))) {
-        std::fprintf(stderr, "%s: %g is outside %s[%g, %g]\n", option, v, integer ? "the integers in " : "", lo, hi);
-        return false;
-      }
-    return true;
-  };
-  if (!list("--targets", targets, 1e-6, 1.0, false, ts_list) || !list("--batch-tau", batch_tau, 1.0, 1000.0, false, bt_list) ||
-      !list("--min-batches", min_batches, 2.0, 1000.0, true, mb_list) ||
-      !list("--divisor", divisors, 0.0, 1000.0, true, dv_list) || !list("--two-stage", two_stage, 0.0, 100.0, false, two_list))
+  using rheo::bench::checked_list;
+  if (!checked_list("--targets", targets, 1e-6, 1.0, false, ts_list) ||
+      !checked_list("--batch-tau", batch_tau, 1.0, 1000.0, false, bt_list) ||
+      !checked_list("--min-batches", min_batches, 2.0, 1000.0, true, mb_list) ||
+      !checked_list("--divisor", divisors, 0.0, 1000.0, true, dv_list) ||
+      !checked_list("--two-stage", two_stage, 0.0, 100.0, false, two_list))
     return 2;
   std::printf("tau %g samples, relative sd %g, %d replicas; calibrated coverage %.3f\n", tau, sd, replicas,
               rheo::stopping::kErrorConfidence);

@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <fstream>
-#include <functional>
 #include <ostream>
 #include <stdexcept>
 
@@ -12,27 +11,17 @@ namespace rheo::io {
 
 namespace {
 
-using Column = std::function<double(const ScalarSeries&, std::size_t)>;
-
-const std::vector<std::pair<std::string, Column>>& table() {
-  static const std::vector<std::pair<std::string, Column>> t = {
-      {"step", [](const ScalarSeries& s, std::size_t i) { return static_cast<double>(s.step[i]); }},
-      {"strain", [](const ScalarSeries& s, std::size_t i) { return s.strain[i]; }},
-      {"sigma", [](const ScalarSeries& s, std::size_t i) { return 0.0 - s.pyx[i]; }},  // +0, not -0, at P_yx = 0
-      {"p", [](const ScalarSeries& s, std::size_t i) { return 0.5 * (s.pxx[i] + s.pyy[i]); }},
-      {"pxx", [](const ScalarSeries& s, std::size_t i) { return s.pxx[i]; }},
-      {"pxy", [](const ScalarSeries& s, std::size_t i) { return s.pxy[i]; }},
-      {"pyx", [](const ScalarSeries& s, std::size_t i) { return s.pyx[i]; }},
-      {"pyy", [](const ScalarSeries& s, std::size_t i) { return s.pyy[i]; }},
-      {"n_contacts", [](const ScalarSeries& s, std::size_t i) { return s.n_contacts[i]; }},
-      {"n_sliding", [](const ScalarSeries& s, std::size_t i) { return s.n_sliding[i]; }},
-      {"n_rattlers", [](const ScalarSeries& s, std::size_t i) { return s.n_rattlers[i]; }},
-      {"z_nr", [](const ScalarSeries& s, std::size_t i) { return s.z_nr[i]; }},
-      {"gamma_visc", [](const ScalarSeries& s, std::size_t i) { return s.gamma_visc[i]; }},
-      {"gamma_dashpot", [](const ScalarSeries& s, std::size_t i) { return s.gamma_dashpot[i]; }},
-      {"gamma_slide", [](const ScalarSeries& s, std::size_t i) { return s.gamma_slide[i]; }},
-      {"u2", [](const ScalarSeries& s, std::size_t i) { return s.u2[i]; }},
-      {"var_omega", [](const ScalarSeries& s, std::size_t i) { return s.var_omega[i]; }},
+// The columns stored as they are, by name; step, sigma and p are derived
+// (column() below).
+const std::vector<std::pair<std::string, std::vector<double> ScalarSeries::*>>& stored() {
+  static const std::vector<std::pair<std::string, std::vector<double> ScalarSeries::*>> t = {
+      {"strain", &ScalarSeries::strain},         {"pxx", &ScalarSeries::pxx},
+      {"pxy", &ScalarSeries::pxy},               {"pyx", &ScalarSeries::pyx},
+      {"pyy", &ScalarSeries::pyy},               {"n_contacts", &ScalarSeries::n_contacts},
+      {"n_sliding", &ScalarSeries::n_sliding},   {"n_rattlers", &ScalarSeries::n_rattlers},
+      {"z_nr", &ScalarSeries::z_nr},             {"gamma_visc", &ScalarSeries::gamma_visc},
+      {"gamma_dashpot", &ScalarSeries::gamma_dashpot}, {"gamma_slide", &ScalarSeries::gamma_slide},
+      {"u2", &ScalarSeries::u2},                 {"var_omega", &ScalarSeries::var_omega},
   };
   return t;
 }
@@ -44,38 +33,42 @@ std::string allowed() {
 }
 
 void put(std::ostream& out, double v) {
+  if (v == 0.0) v = 0.0;  // "0", never "-0" (sigma = -P_yx at P_yx = 0)
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof buf, v);  // shortest round trip
   out.write(buf, r.ptr - buf);
 }
 
+// The named column of s; throws std::invalid_argument for an unknown name.
+std::vector<double> column(const ScalarSeries& s, const std::string& name) {
+  if (name == "step") return {s.step.begin(), s.step.end()};
+  if (name == "sigma") return s.sigma();
+  if (name == "p") return s.pressure();
+  for (const auto& [n, member] : stored())
+    if (n == name) return s.*member;
+  throw std::invalid_argument("--columns: unknown column '" + name + "' (allowed: " + allowed() + ")");
+}
+
 }  // namespace
 
 const std::vector<std::string>& series_columns() {
-  static const std::vector<std::string> names = [] {
-    std::vector<std::string> n;
-    for (const auto& c : table()) n.push_back(c.first);
-    return n;
-  }();
+  static const std::vector<std::string> names = {"step", "strain", "sigma", "p", "pxx", "pxy",
+                                                 "pyx", "pyy", "n_contacts", "n_sliding", "n_rattlers",
+                                                 "z_nr", "gamma_visc", "gamma_dashpot", "gamma_slide", "u2",
+                                                 "var_omega"};
   return names;
 }
 
 void write_series_csv(std::ostream& out, const ScalarSeries& s, const std::vector<std::string>& columns) {
-  std::vector<const Column*> chosen;
   const std::vector<std::string>& names = columns.empty() ? series_columns() : columns;
-  for (const auto& name : names) {
-    const Column* f = nullptr;
-    for (const auto& c : table())
-      if (c.first == name) f = &c.second;
-    if (!f) throw std::invalid_argument("--columns: unknown column '" + name + "' (allowed: " + allowed() + ")");
-    chosen.push_back(f);
-  }
+  std::vector<std::vector<double>> chosen;
+  for (const auto& name : names) chosen.push_back(column(s, name));
   for (std::size_t k = 0; k < names.size(); ++k) out << (k ? "," : "") << names[k];
   out << "\n";
   for (std::size_t i = 0; i < s.size(); ++i) {
     for (std::size_t k = 0; k < chosen.size(); ++k) {
       if (k) out << ',';
-      put(out, (*chosen[k])(s, i));
+      put(out, chosen[k][i]);
     }
     out << '\n';
   }

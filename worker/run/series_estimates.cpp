@@ -77,8 +77,7 @@ void estimate_observables(const ScalarSeries& s, std::size_t start, const JobSpe
   put("sigma", e_sigma);  // always: it is what the stopping rule measured
 
   if (job.wants("flow")) {
-    std::vector<double> p(s.size());
-    for (std::size_t i = 0; i < p.size(); ++i) p[i] = 0.5 * (s.pxx[i] + s.pyy[i]);
+    const std::vector<double> p = s.pressure();
     put("p", estimate_mean(tail(p), n));
     if (gdot > 0.0) put("eta", scaled(e_sigma, 1.0 / gdot));  // eta = sigma / gdot, gdot exact
     if (mean_of(tail(p)) != 0.0) put("mu_m", estimate_ratio(tail(sigma), tail(p), n));
