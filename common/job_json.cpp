@@ -84,6 +84,15 @@ JobSpec job_from_json(const json& j) {
     run.rel_error = rr.real("rel_error", false, {0.0, true, 1.0, false}, run.rel_error);
     run.sample_strain = rr.real("sample_strain", false, {0.0, true, 1e3, false}, run.sample_strain);
     run.analysis_strain = rr.real("analysis_strain", false, {0.0, true, 1e3, false}, run.analysis_strain);
+    if (const json* st = rr.take("stopping")) {
+      const std::string v = st->is_string() ? st->get<std::string>() : std::string();
+      if (v == "sequential")
+        run.stopping = RunParams::Stopping::sequential;
+      else if (v == "planned")
+        run.stopping = RunParams::Stopping::planned;
+      else
+        fail("job.run.stopping", "must be \"sequential\" or \"planned\"", *st);
+    }
     rr.finish();
   }
 
@@ -144,6 +153,9 @@ json job_to_json(const JobSpec& job) {
               {"rel_error", job.run.rel_error},
               {"sample_strain", job.run.sample_strain},
               {"analysis_strain", job.run.analysis_strain}};
+  // Only when set, like dt_auto: the identity of every sequential job stays
+  // what it was before the planned rule existed.
+  if (job.run.stopping == RunParams::Stopping::planned) j["run"]["stopping"] = "planned";
   j["init"] = {{"from_file", job.init.from_file}};
   j["observables"] = job.observables;
   return j;

@@ -51,6 +51,12 @@ struct RunParams {
   double rel_error = 0.02;            // target relative stderr of mean sigma, > 0
   double sample_strain = 0.01;        // scalar sampling interval in strain, > 0
   double analysis_strain = 0.2;       // microstructure sampling interval in strain, > 0
+  // How the error target ends a run (common/stopping_rule.h, docs/result.md
+  // "How a run ends"): "sequential" stops at the first check point where the
+  // target is met; "planned" fixes the run's length once, from the first
+  // estimate with enough batches, and runs to it (status planned_length).
+  enum class Stopping { sequential, planned };
+  Stopping stopping = Stopping::sequential;
 };
 
 // Where the initial configuration comes from (docs/model.md "Preparation").

@@ -12,6 +12,7 @@ namespace rheo {
 const char* to_string(Status s) {
   switch (s) {
     case Status::converged: return "converged";
+    case Status::planned_length: return "planned_length";
     case Status::budget_exhausted: return "budget_exhausted";
     case Status::unstable: return "unstable";
     case Status::invalid: return "invalid";
@@ -21,10 +22,11 @@ const char* to_string(Status s) {
 
 Status status_from_string(const std::string& s) {
   if (s == "converged") return Status::converged;
+  if (s == "planned_length") return Status::planned_length;
   if (s == "budget_exhausted") return Status::budget_exhausted;
   if (s == "unstable") return Status::unstable;
   if (s == "invalid") return Status::invalid;
-  throw std::invalid_argument("status: must be one of converged, budget_exhausted, unstable, invalid (got '" + s + "')");
+  throw std::invalid_argument("status: must be one of converged, planned_length, budget_exhausted, unstable, invalid (got '" + s + "')");
 }
 
 Provenance current_provenance() {

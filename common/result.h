@@ -11,7 +11,18 @@
 
 namespace rheo {
 
-enum class Status { converged, budget_exhausted, unstable, invalid };
+// converged: the error target met at a check of the stopping rule;
+// planned_length: the run reached the length the planned rule fixed
+// (run.stopping "planned"), its error whatever it came to (target_met says);
+// budget_exhausted: a budget (or an interruption) ended it first;
+// unstable, invalid: no physical result (reason says why).
+enum class Status { converged, planned_length, budget_exhausted, unstable, invalid };
+
+// converged, planned_length or budget_exhausted: a run that measured
+// (estimates, a final state), which the scheduler keeps as done.
+inline bool finished_run(Status s) {
+  return s == Status::converged || s == Status::planned_length || s == Status::budget_exhausted;
+}
 
 const char* to_string(Status s);
 Status status_from_string(const std::string& s);  // throws std::invalid_argument
@@ -46,7 +57,7 @@ struct Result {
   std::int64_t steps = 0;
   double wall_s = 0.0;
   double particle_steps_per_s = 0.0;
-  bool target_met = false;        // rel. stderr of sigma <= job.run.rel_error
+  bool target_met = false;        // rel. stderr of sigma <= job.run.rel_error (always when converged)
   // Two-sided coverage of mean +- stderr for every estimate (docs/result.md):
   // 0.6827 (that of +-1 sd of a Gaussian) from batch means with a Student-t
   // quantile; 0 when there are no estimates, or in results of older binaries.

@@ -9,7 +9,8 @@ namespace rheo {
 
 namespace {
 constexpr std::uint64_t kMagic = 0x314e5552'4f454852ull;  // "RHEORUN1"
-constexpr std::uint32_t kVersion = 2;
+constexpr std::uint32_t kVersion = 3;
+constexpr std::uint32_t kOldestReadable = 2;  // version 2: no planned end
 
 using nlohmann::json;
 
@@ -65,6 +66,8 @@ Blob encode_checkpoint(const JobSpec& job, const RunnerCheckpoint& c) {
   w.put(k.slide_energy_at_sample);
   w.put(k.time_at_sample);
   w.put(k.wall_s);
+  w.put(k.plan_samples);
+  w.put(k.plan_rel_error);
   c.series.save(w);
   w.put_vector(c.engine);
   w.put_vector(c.micro);
@@ -75,9 +78,9 @@ RunnerCheckpoint decode_checkpoint(const JobSpec& job, const Blob& blob) {
   BlobReader r(blob);  // verifies the checksum
   if (r.get<std::uint64_t>() != kMagic) throw std::runtime_error("checkpoint: not a rheosweep runner checkpoint");
   const auto version = r.get<std::uint32_t>();
-  if (version != kVersion)
+  if (version < kOldestReadable || version > kVersion)
     throw std::runtime_error("checkpoint: version " + std::to_string(version) + " not supported (this binary reads " +
-                             std::to_string(kVersion) + ")");
+                             std::to_string(kOldestReadable) + " - " + std::to_string(kVersion) + ")");
   const std::string saved = r.get_string();
   const std::string mine = physics_identity(job);
   if (saved != mine) {
@@ -100,7 +103,12 @@ RunnerCheckpoint decode_checkpoint(const JobSpec& job, const Blob& blob) {
   k.slide_energy_at_sample = r.get<double>();
   k.time_at_sample = r.get<double>();
   k.wall_s = r.get<double>();
-  if (!(k.dt > 0.0) || !(k.sample_spacing > 0.0) || k.segment_step < 0 || k.segment_step > k.steps ||
+  if (version >= 3) {
+    k.plan_samples = r.get<std::int64_t>();
+    k.plan_rel_error = r.get<double>();
+  }
+  if (k.plan_samples < 0 || !(k.plan_rel_error >= 0.0) || (k.plan_samples > 0) != (k.plan_rel_error > 0.0) ||
+      !(k.dt > 0.0) || !(k.sample_spacing > 0.0) || k.segment_step < 0 || k.segment_step > k.steps ||
       k.next_sample_step <= k.steps || k.samples_at_dt < 0 || k.dt_changes < 0 || k.next_analysis_sample < 0)
     throw std::runtime_error("checkpoint: inconsistent runner counters");
   c.series.load(r);

@@ -18,9 +18,9 @@
 // (RunnerCounters below, docs/result.md "A change of dt on resume"). With the
 // same dt a resumed run gives the bits of one never stopped.
 //
-// Version 2 (this one) holds the counters in strain and sample numbers;
-// version 1 checkpoints (counters in steps of one dt) are refused with the
-// version in the reason.
+// Version 3 (this one) adds the planned rule's end to the counters; version
+// 2 checkpoints are read with no end planned. Version 1 checkpoints
+// (counters in steps of one dt) are refused with the version in the reason.
 //
 // The format lives here, below the scheduler and the worker, so that the
 // scheduler checks a checkpoint on receipt with the decoder a worker resumes
@@ -55,6 +55,11 @@ struct RunnerCounters {
   double slide_energy_at_sample = 0.0;  // engine.slide_energy() at the last sample
   double time_at_sample = 0.0;          // engine.time() at the last sample
   double wall_s = 0.0;                  // wall time of earlier sessions (not part of the physics)
+  // The planned rule's end (run.stopping "planned", common/stopping_rule.h):
+  // the series length the run ends at, and the run.rel_error it was planned
+  // for; 0 and 0 while none is fixed. A resume with another target drops it.
+  std::int64_t plan_samples = 0;
+  double plan_rel_error = 0.0;
 };
 
 struct RunnerCheckpoint {

@@ -16,8 +16,21 @@
 // the batch floor keeps the shortest run at about min_batches x batch_tau x
 // tau samples (n_eff ~ 30), instead of the n_eff >= 100 and 256 samples the
 // blocking estimator needed before.
+//
+// The planned rule (run.stopping "planned") looks once: at the first check
+// point with enough batches, a run whose error is already within its target
+// converges; any other gets its end fixed there, at the steady samples that
+// error says the target needs (planned_steady_samples below), and runs to
+// it without looking again (status planned_length). Checked at points 10 %
+// apart, the sequential rule stops on the first quiet stretch where the
+// stress comes in bursts, where a low mean and a low error estimate come
+// together: replayed on the eight long runs at phi 0.79, rate 1e-5, its
+// 10 % stops claim an error about 1.7x too small, the planned ones are
+// calibrated at 12 % more strain (docs/accuracy.md, "The stopping rule
+// replayed on long runs").
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
 namespace rheo::stopping {
@@ -58,5 +71,19 @@ struct BatchRule {
   // optimistic.
   bool bias_correction = true;
 };
+
+// The planned rule's end: C (error / target)^2 as many steady samples as
+// gave the first estimate (error > target), at least one more, at most
+// `cap`. Compared in double first, so that an error against a near-zero
+// mean cannot overflow the count. C = kPlanFactor, chosen by
+// worker/bench/bench_stopping_replay.cpp (C = 1.3 bought coverage 0.71
+// for 10 % more strain).
+constexpr double kPlanFactor = 1.0;
+inline std::size_t planned_steady_samples(std::size_t steady, double rel_error, double target, std::size_t cap,
+                                          double factor = kPlanFactor) {
+  const double want = std::ceil(static_cast<double>(steady) * factor * (rel_error / target) * (rel_error / target));
+  if (!(want < static_cast<double>(cap))) return cap;
+  return std::max(steady + 1, static_cast<std::size_t>(want));
+}
 
 }  // namespace rheo::stopping

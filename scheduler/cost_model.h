@@ -53,7 +53,7 @@
 
 namespace rheo::cost {
 
-// One finished job (converged or budget_exhausted) as the model learns from it.
+// One finished job (converged, planned_length or budget_exhausted) as the model learns from it.
 struct Observation {
   double phi = 0.0, rate = 0.0;
   int n = 0;

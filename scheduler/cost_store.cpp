@@ -22,7 +22,7 @@ std::vector<cost::Observation> Store::cost_observations() const {
       "COALESCE(json_extract(r.json, '$.provenance.host'), ''), json_extract(r.json, '$.job.run.sample_strain'), "
       "json_extract(r.json, '$.job.model.mu') "
       "FROM results r JOIN jobs j ON j.id = r.job_id "
-      "WHERE r.status IN ('converged', 'budget_exhausted') AND json_extract(r.json, '$.observables.sigma.n_eff') "
+      "WHERE r.status IN ('converged', 'planned_length', 'budget_exhausted') AND json_extract(r.json, '$.observables.sigma.n_eff') "
       "IS NOT NULL ORDER BY r.stored");
   std::vector<cost::Observation> out;
   while (q.step()) {

@@ -59,9 +59,10 @@ std::string result_problem(const json& result, const json& leased_spec, bool war
     return "result.job: differs from the leased spec at " + first_difference(mine, theirs, "");
   const std::string status = result.value("status", "");
   const bool target_met = result.value("target_met", false);
-  if (target_met != (status == "converged"))
+  // converged means the target was met; only planned_length may go either way.
+  if (status != "planned_length" && target_met != (status == "converged"))
     return "result.target_met: " + std::string(target_met ? "true" : "false") + " contradicts status " + status +
-           " (true exactly when converged)";
+           " (true when converged, either when planned_length, false otherwise)";
   // A job started from a configuration (a warm start, or the user's
   // init.from_file) reports the simulation's strain, which begins at the
   // configuration's; the scheduler does not read configurations, so only a

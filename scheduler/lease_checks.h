@@ -23,8 +23,9 @@ std::string checkpoint_problem(const JobSpec& leased, const Blob& blob);
 
 // A result (already valid against schemas/result.schema.json): its echoed
 // job must be the leased spec (both canonicalised: parsed and written back
-// with defaults filled in), `target_met` must be true exactly when the status
-// is converged, and its strain must be within the budget (run.strain_max,
+// with defaults filled in), `target_met` must be true when the status is
+// converged, false when it is budget_exhausted, unstable or invalid (either
+// for planned_length, whose final estimate decides), and its strain must be within the budget (run.strain_max,
 // plus one step of strain: the runner stops at the first step past it) for
 // a job prepared from scratch (one started from init.from_file, or
 // warm_started from a configuration, counts its strain from the

@@ -36,7 +36,7 @@ void copy_picture(const fs::path& from, const fs::path& to) {
 }
 
 // The long-format table of one figure: series, job_id, x, x_err, y, y_err,
-// converged.
+// converged (1: ended by the stopping rule, converged or planned_length).
 std::string figure_csv(const FigureData& fig) {
   std::ostringstream s;
   s << "series,job_id," << fig.x_column << ',' << fig.x_column << "_err," << fig.y_column << ',' << fig.y_column
@@ -260,8 +260,8 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
        " (<code>rheosweep report --from-results data/</code> draws this report again).</p>\n"
     << "<div class=\"caption\" id=\"caption\">\n";
   for (const auto& line : caption) h << "<p>" << enhanced_to_html(line) << "</p>\n";
-  h << "<p>Filled symbols: converged (the error target met; by every run, for a point that pools several); open"
-       " symbols: not converged (budget exhausted, target not met). Error bars are one standard error (autocorrelation-aware); ratio bars"
+  h << "<p>Filled symbols: ended by the stopping rule (converged, or at the planned rule's length; every run, for a"
+       " point that pools several); open symbols: not converged (budget exhausted, target not met). Error bars are one standard error (autocorrelation-aware); ratio bars"
        " treat numerator and denominator as independent.</p>\n</div>\n";
   for (const auto& f : summary.figures) {
     h << "<figure id=\"" << html_escape(f.name) << "\">\n<h2>" << enhanced_to_html(f.title) << "</h2>\n";
@@ -293,7 +293,7 @@ std::string index_html(const std::string& sweep, const Dataset& data, const Summ
     for (const auto& s : snapshots) {
       const Point& p = *s.point;
       std::string label = "φ = " + shortest(p.phi) + ", γ̇ = " + sci(p.rate) + ", N = " + std::to_string(p.n) +
-                          ", μ = " + shortest(p.mu) + (p.converged() ? "" : " (not converged)");
+                          ", μ = " + shortest(p.mu) + (p.ended_by_rule() ? "" : " (not converged)");
       h << "<figure><a href=\"" << html_escape(s.png) << "\"><img src=\"" << html_escape(s.png) << "\" alt=\""
         << html_escape(label) << "\"></a><figcaption>" << html_escape(label);
       if (!s.svg.empty()) h << " <a href=\"" << html_escape(s.svg) << "\">svg</a>";
@@ -317,8 +317,8 @@ std::vector<std::string> caption_lines(const Dataset& data) {
                   ";  γ_n = " + distinct<double>(pts, [](const Point& p) { return p.gamma_n; }) +
                   ";  dt = " + distinct<double>(pts, [](const Point& p) { return p.dt; }) + " t_0");
   // Counts by state, the finished ones first.
-  static const char* const kOrder[] = {"converged", "budget_exhausted", "unstable", "invalid",
-                                       "queued",    "running",          "failed",   "cancelled"};
+  static const char* const kOrder[] = {"converged", "planned_length", "budget_exhausted", "unstable", "invalid",
+                                       "queued",    "running",        "failed",           "cancelled"};
   std::string counts;
   std::size_t total = 0;
   auto add = [&](const std::string& state, std::size_t n) {

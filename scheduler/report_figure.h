@@ -21,7 +21,7 @@ struct Point {
   double mu = 1.0, k_t = 0.5, zeta = 0.1, gamma_n = 0.1, dt = 0.05;  // job.model, job.numerics.dt
   double k_n = 1.0;               // job.model.kn
   std::string from_file;          // job.init.from_file ("" : random preparation from the seed)
-  std::string status = "converged";  // converged | budget_exhausted (the result's)
+  std::string status = "converged";  // converged | planned_length | budget_exhausted (the result's)
   std::map<std::string, Estimate> observables;
   std::map<std::string, Function1D> functions;
   std::map<std::string, std::string> notes;  // e.g. why xi_v has no fit (xi_v_fit)
@@ -30,7 +30,9 @@ struct Point {
   // The independent runs this point pools (scheduler/report_replicas.h), in
   // seed order; empty for a point of one run.
   std::vector<Point> runs;
-  bool converged() const { return status == "converged"; }
+  // Ended by its stopping rule (converged, or at the planned rule's length),
+  // not cut short by a budget: drawn with closed symbols.
+  bool ended_by_rule() const { return status == "converged" || status == "planned_length"; }
 };
 
 // What the report is drawn from: the points, and how many jobs of the sweep
@@ -38,7 +40,7 @@ struct Point {
 struct Dataset {
   std::string source;                      // shown in the index: the DB file or the result files
   std::vector<Point> points;               // done jobs with a readable result, in (phi, rate) order
-  std::map<std::string, std::size_t> counts;  // "converged", "budget_exhausted", "queued", "running", ...
+  std::map<std::string, std::size_t> counts;  // "converged", "planned_length", "budget_exhausted", "queued", "running", ...
   std::size_t unreadable = 0;              // done jobs whose result did not parse (left out)
 };
 

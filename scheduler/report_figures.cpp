@@ -170,7 +170,7 @@ std::size_t add_per_group(FigureData& fig, const std::vector<Point>& points, con
     s.colour = groups.colour(k);
     s.marker = marker;
     s.lines = lines;
-    s.xy.push_back({xv->mean, xv->stderr_, yv->mean, yv->stderr_, p.converged(), p.job_id});
+    s.xy.push_back({xv->mean, xv->stderr_, yv->mean, yv->stderr_, p.ended_by_rule(), p.job_id});
     ++added;
   }
   for (auto& [k, s] : by_group) {
@@ -240,7 +240,7 @@ Series function_series(const Function1D& f, const Point& p, std::string label, s
       ++*dropped;
       continue;
     }
-    s.xy.push_back({f.x[i], 0.0, f.value[i], i < f.err.size() ? f.err[i] : 0.0, p.converged(), p.job_id});
+    s.xy.push_back({f.x[i], 0.0, f.value[i], i < f.err.size() ? f.err[i] : 0.0, p.ended_by_rule(), p.job_id});
   }
   return s;
 }

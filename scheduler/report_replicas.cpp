@@ -109,15 +109,16 @@ Point pool_group(std::vector<Point> runs) {
   out.observables.clear();
   out.functions.clear();
   out.job_id.clear();
-  bool all_converged = true;
+  bool all_converged = true, all_by_rule = true;
   std::set<std::string> names, functions;
   for (const Point& r : runs) {
     out.job_id += (out.job_id.empty() ? "" : "+") + r.job_id;
-    all_converged = all_converged && r.converged();
+    all_converged = all_converged && r.status == "converged";
+    all_by_rule = all_by_rule && r.ended_by_rule();
     for (const auto& [n, e] : r.observables) names.insert(n);
     for (const auto& [n, f] : r.functions) functions.insert(n);
   }
-  out.status = all_converged ? "converged" : "budget_exhausted";
+  out.status = all_converged ? "converged" : all_by_rule ? "planned_length" : "budget_exhausted";
   for (const std::string& n : names) out.observables[n] = pool_runs(run_estimates(runs, n)).estimate;
   for (const std::string& n : functions) {
     std::vector<const Function1D*> have;

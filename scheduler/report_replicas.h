@@ -59,7 +59,8 @@ Pooled pool_runs(const std::vector<Estimate>& runs);
 // A pooled point carries its runs in `runs` (seed order), every observable
 // pooled over the runs that have it, each function pooled bin by bin when
 // all its runs share the bins (else the first run's), the first run's
-// notes and snapshot, and status converged only when every run converged.
+// notes and snapshot, and status converged only when every run converged,
+// planned_length when every run ended by the rule, else budget_exhausted.
 // Points of one run come back as they were. Order: (phi, rate), the larger
 // dt first, then the input order of each group's first point.
 std::vector<Point> pool_replicas(const std::vector<Point>& points, std::size_t* left_out = nullptr);

@@ -141,7 +141,7 @@ Dataset load_result_files(const std::vector<std::string>& paths) {
       if (!seen.insert(p.job_id).second) continue;
       ++data.counts[p.status];
       // Only the statuses that carry observables are points (docs/result.md).
-      if (p.status != "converged" && p.status != "budget_exhausted") continue;
+      if (!finished_run(status_from_string(p.status))) continue;
       p.snapshot_png = snapshot_beside(file, p.job_id);
       data.points.push_back(std::move(p));
     }

@@ -17,7 +17,7 @@ Dataset load_store(const Store& store, const std::string& sweep, const std::stri
   Dataset data;
   data.source = store.path();
   for (const auto& row : store.results(filter)) {
-    // Done jobs count by their result's status (converged, budget_exhausted);
+    // Done jobs count by their result's status (converged, planned_length, budget_exhausted);
     // the others by their state (queued, running, failed, cancelled).
     const std::string state = row.state == JobState::done && row.has_result ? row.status : to_string(row.state);
     ++data.counts[state];

@@ -286,7 +286,8 @@ void write_results_table(std::ostream& out, const ResultsTable& t) {
     }
     if (reason) {
       std::string note = row[*reason].is_string() ? row[*reason].get<std::string>() : "";
-      // target_met is true exactly for converged (docs/result.md).
+      // target_met is true for every converged result, for a planned_length
+      // one when its final error is within the target (docs/result.md).
       const bool unmet = (target_met && row[*target_met].is_boolean() && !row[*target_met].get<bool>()) ||
                          (status && row[*status] == "budget_exhausted");
       if (note.empty() && unmet && (!state || row[*state] == "done")) note = "error target not met";

@@ -115,7 +115,7 @@ class Store {
 
   // Stores the result of a running attempt: it must parse and validate
   // (common/result_json.h) and its job echo must have the job's phi and rate.
-  // converged / budget_exhausted -> done, unstable / invalid -> failed with the
+  // converged / planned_length / budget_exhausted -> done, unstable / invalid -> failed with the
   // result's reason. `final_checkpoint`, when given, replaces the checkpoint
   // so that extend() can continue from the final state. Delivering the same
   // attempt's result again is accepted as "duplicate" and changes nothing; a

@@ -209,7 +209,7 @@ Verdict Store::complete(const std::string& job_id, std::int64_t attempt, const s
                               " do not match the job's phi " + num(q.real(0)) + ", rate " + num(q.real(1)));
   }
 
-  const bool ok = r.status == Status::converged || r.status == Status::budget_exhausted;
+  const bool ok = finished_run(r.status);
   const std::vector<std::string>& names = headline_observables();
   std::string cols, marks;
   for (const auto& n : names) {

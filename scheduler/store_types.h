@@ -184,7 +184,7 @@ struct ResultRow {
   std::string reason;
   bool has_result = false;
   // From the result (has_result):
-  std::string status;  // converged | budget_exhausted | unstable | invalid
+  std::string status;  // converged | planned_length | budget_exhausted | unstable | invalid
   double strain = 0.0, wall_s = 0.0;
   std::int64_t steps = 0;
   bool target_met = false;

@@ -50,7 +50,7 @@ inline const std::vector<std::string>& chain_fields() {
 }
 
 // The source for `job`: among finished jobs of its chain that ended in a
-// steady state (converged or budget_exhausted) with a stored final state, the
+// steady state (converged, planned_length or budget_exhausted) with a stored final state, the
 // one with the lowest rate strictly above job.rate (the nearest neighbour on
 // the high-rate side, whose structure is closest). Ties go to the smallest
 // job_id, so the choice does not depend on the store's row order. Returns the
@@ -78,7 +78,7 @@ namespace detail {
 
 inline bool usable_source(const StoredJob& s) {
   return s.finished && s.has_final_state &&
-         (s.status == Status::converged || s.status == Status::budget_exhausted);
+         finished_run(s.status);
 }
 
 }  // namespace detail

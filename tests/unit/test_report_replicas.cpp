@@ -204,3 +204,30 @@ TEST_CASE("the dt bias bound beside a pooled error is the dt rule's own", "[repl
   p.dt = 0.4;
   CHECK(dt_bias_bound(p) == Approx(7.82 * std::pow(0.4 / dt_rule::contact_time(ModelParams{}), 2)));
 }
+
+TEST_CASE("a pooled point's status: converged when all are, planned_length when all ended by the rule",
+          "[replicas][stopping]") {
+  auto status_of = [](const std::vector<std::string>& statuses) {
+    std::vector<Point> pts;
+    for (std::size_t k = 0; k < statuses.size(); ++k) {
+      pts.push_back(run(31 + k, 1.3e-4, 0.1e-4, "r" + std::to_string(k)));
+      pts.back().status = statuses[k];
+    }
+    const std::vector<Point> pooled = pool_replicas(pts);
+    REQUIRE(pooled.size() == 1);
+    return pooled[0].status;
+  };
+  CHECK(status_of({"converged", "converged"}) == "converged");
+  CHECK(status_of({"converged", "planned_length"}) == "planned_length");
+  CHECK(status_of({"planned_length", "planned_length", "converged"}) == "planned_length");
+  CHECK(status_of({"planned_length", "budget_exhausted"}) == "budget_exhausted");
+  CHECK(status_of({"converged", "budget_exhausted"}) == "budget_exhausted");
+  // Drawn filled (ended by the rule) unless a budget cut a run short.
+  Point p = run(1, 1.0, 0.1, "x");
+  for (const char* s : {"converged", "planned_length"}) {
+    p.status = s;
+    CHECK(p.ended_by_rule());
+  }
+  p.status = "budget_exhausted";
+  CHECK_FALSE(p.ended_by_rule());
+}

@@ -67,7 +67,7 @@ TEST_CASE("result files: one object, an array, JSON lines and a directory give t
     // Sorted by (phi, rate); the job as run gives N, mu and the store's job id.
     CHECK(d->points[0].phi == 0.78);
     CHECK(d->points[0].status == "budget_exhausted");
-    CHECK_FALSE(d->points[0].converged());
+    CHECK_FALSE(d->points[0].ended_by_rule());
     CHECK(d->points[1].n == 256);
     CHECK(d->points[1].mu == 0.5);
     CHECK(d->points[1].job_id == rheo::job_identity(a.at("job")).id);

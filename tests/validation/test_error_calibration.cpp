@@ -5,7 +5,9 @@
 // and 10 % the runs stop at n_eff of 25-120 (median 44; docs/accuracy.md),
 // where blocking was optimistic, and the batch means with Student-t
 // half-widths (worker/analysis/steady_state.h, common/stopping_rule.h)
-// must still be right.
+// must still be right. The planned rule (run.stopping "planned") at 2 %,
+// where the target binds: each run's own error at its planned end is
+// checked the same way (it may end above the target, and says so).
 //
 // The truth is unknown, so each seed is compared with the mean of the others
 // (leave-one-out): d_s = m_s - mean_{k != s} m_k, whose variance, if the
@@ -56,7 +58,10 @@ double gaussian_half_width(double confidence) {
   return 0.5 * (lo + hi);
 }
 
-void check_calibration(double target, int seeds, std::uint64_t first_seed) {
+void check_calibration(double target, int seeds, std::uint64_t first_seed,
+                       rheo::RunParams::Stopping stopping = rheo::RunParams::Stopping::sequential) {
+  const bool planned = stopping == rheo::RunParams::Stopping::planned;
+  int at_plan = 0;
   std::vector<double> m, e;
   double confidence = 0.0;
   for (int s = 1; s <= seeds; ++s) {
@@ -68,14 +73,22 @@ void check_calibration(double target, int seeds, std::uint64_t first_seed) {
     job.run.rel_error = target;
     job.run.strain_max = 400.0;
     job.observables = {"flow"};
+    job.run.stopping = stopping;
     const rheo::Result r = rheo::run_job(job);
     INFO("seed " << job.seed << ": " << rheo::to_string(r.status) << " " << r.reason);
-    REQUIRE(r.status == rheo::Status::converged);
-    REQUIRE(r.target_met);
+    const rheo::Estimate sig = r.observables.at("sigma");
+    if (planned && r.status == rheo::Status::planned_length) {
+      // The planned end: the error is what it came to, and the result says
+      // whether it is within the target.
+      ++at_plan;
+      CHECK(r.target_met == (sig.stderr_ <= target * sig.mean));
+    } else {
+      REQUIRE(r.status == rheo::Status::converged);
+      REQUIRE(r.target_met);
+      CHECK(sig.stderr_ <= target * sig.mean * (1 + 1e-12));
+    }
     REQUIRE(r.stderr_confidence == rheo::analysis::kErrorConfidence);
     confidence = r.stderr_confidence;
-    const rheo::Estimate sig = r.observables.at("sigma");
-    CHECK(sig.stderr_ <= target * sig.mean * (1 + 1e-12));
     m.push_back(sig.mean);
     e.push_back(sig.stderr_);
     std::cout << "seed " << job.seed << ": strain " << r.strain << " (steady from " << r.steady_state_strain
@@ -117,6 +130,12 @@ void check_calibration(double target, int seeds, std::uint64_t first_seed) {
             << ")\n";
   CHECK(within >= k_min);
   CHECK(chi2 <= rheo::analysis::chi2_quantile_99(seeds));
+  // Where the target binds, the planned rule must have planned: most runs
+  // end at their planned length, not at the first estimate.
+  if (planned) {
+    std::cout << "planned: " << at_plan << " of " << seeds << " at their planned length\n";
+    CHECK(at_plan >= seeds / 2);
+  }
 }
 
 }  // namespace
@@ -131,4 +150,11 @@ TEST_CASE("a 5 % error target, met at n_eff 30-80, gives means within 5 % as oft
 
 TEST_CASE("a 10 % error target, met at the batch floor, gives means within 10 % as often as claimed", "[validation]") {
   check_calibration(0.10, 32, 3000);
+}
+
+// The planned rule (run.stopping "planned") where the target binds: at 2 %
+// the first estimate with enough batches is well above the target, so the
+// end is fixed from it, and the error bars at that end must hold as well.
+TEST_CASE("the planned rule at a 2 % target gives means within their errors as often as claimed", "[validation]") {
+  check_calibration(0.02, 24, 4000, rheo::RunParams::Stopping::planned);
 }

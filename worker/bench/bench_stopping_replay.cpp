@@ -29,8 +29,10 @@
 // Variants of the rule: --min-batches, --batch-tau, --divisor (check points
 // 1/divisor apart), --confirm F (the target must also hold, projected as
 // 1/sqrt(samples), at every earlier check with at least F of the samples),
-// --two-stage C (at the first check with enough batches the end is fixed at
-// n max(1, C (error / target)^2) and nothing is looked at again), and with
+// --two-stage C (the runner's planned rule, run.stopping "planned", with
+// factor C: at the first check with enough batches a stretch within its
+// target stops, any other gets its end fixed at n C (error / target)^2 and
+// nothing is looked at again), and with
 // it --stages (at that end, further stages, each fixed the same way and at
 // least 1/divisor longer, until the target is met).
 #include <CLI/CLI.hpp>
@@ -115,23 +117,18 @@ std::size_t run_length(const Series& s, std::size_t start, double target, const 
     if (v.two_stage > 0.0) {
       b = rheo::analysis::batch_means_t(s.x.data() + start, n, v.rule);
       if (!b.enough || b.mean == 0.0) continue;
-      // The end fixed from this first estimate with enough batches; with
-      // --stages, at each end another stage (at least 1/divisor longer) until
-      // the target is met, else the first end is the stop.
-      std::size_t end = n;
-      for (bool first = true;; first = false) {
-        const double rel = b.stderr_ / std::fabs(b.mean);
-        if (!first && (!v.stages || rheo::stopping::target_met(b, target))) return end;
-        const double want_d =
-            std::ceil(static_cast<double>(end) * std::max(1.0, v.two_stage * rel * rel / (target * target)));
-        if (first && want_d <= static_cast<double>(end)) return end;
-        // Compared in double before the cast, so that a near-zero mean cannot overflow the count.
-        if (!(want_d < static_cast<double>(size))) return 0;
-        std::size_t want = static_cast<std::size_t>(want_d);
-        if (!first) want = std::max(want, next_check(end, v.divisor));
+      // The runner's planned rule (common/stopping_rule.h) with C =
+      // --two-stage; with --stages, at each end another stage (at least
+      // 1/divisor longer) until the target is met.
+      if (rheo::stopping::target_met(b, target)) return n;
+      for (std::size_t end = n;;) {
+        std::size_t want = rheo::stopping::planned_steady_samples(end, b.stderr_ / std::fabs(b.mean), target, size,
+                                                                  v.two_stage);
+        if (end != n) want = std::max(want, next_check(end, v.divisor));
         if (start + want > size || want >= size) return 0;
         end = want;
         b = rheo::analysis::batch_means_t(s.x.data() + start, end, v.rule);
+        if (!v.stages || rheo::stopping::target_met(b, target)) return end;
       }
     }
     if (stops_at(s, start, n, target, v, b)) return n;
@@ -299,7 +296,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000));
   auto* confirm = app.add_option("--confirm", v.confirm, "also hold from every check with this share of the samples")
                       ->check(CLI::Range(0.0, 0.99));
-  app.add_option("--two-stage", v.two_stage, "the end fixed once, at n max(1, C (error / target)^2)")
+  app.add_option("--two-stage", v.two_stage, "the planned rule: the end fixed once, at n C (error / target)^2")
       ->check(CLI::Range(0.0, 100.0))
       ->excludes(confirm);
   auto* two = app.get_option("--two-stage");

@@ -41,8 +41,9 @@ struct Outcome {
 };
 
 // two_stage > 0: the two-stage variant (bench_stopping_replay --two-stage):
-// at the first check with enough batches the end is fixed at
-// n max(1, two_stage (error / target)^2), and the replica stops there.
+// the runner's planned rule (common/stopping_rule.h) with C = two_stage: at
+// the first check with enough batches a replica within its target stops,
+// any other gets its end fixed at n C (error / target)^2 and stops there.
 Outcome run(double target, double tau, double sd, const rheo::stopping::BatchRule& rule, std::size_t divisor,
             double two_stage, int replicas, std::size_t n_max, std::uint64_t seed) {
   const double rho = (2.0 * tau - 1.0) / (2.0 * tau + 1.0);
@@ -74,15 +75,14 @@ Outcome run(double target, double tau, double sd, const rheo::stopping::BatchRul
       if (!check) continue;
       const auto b = rheo::analysis::batch_means_t(x, rule);
       if (two_stage > 0.0) {
+        // The runner's planned rule (common/stopping_rule.h), with C = two_stage.
         if (!b.enough || b.mean == 0.0) continue;
-        const double rel = b.stderr_ / std::fabs(b.mean);
-        const auto end = static_cast<std::size_t>(
-            std::ceil(static_cast<double>(n) * std::max(1.0, two_stage * rel * rel / (target * target))));
-        if (end <= n) {
+        if (rheo::stopping::target_met(b, target)) {
           record(b, n);
           break;
         }
-        fixed_end = end;
+        fixed_end = rheo::stopping::planned_steady_samples(n, b.stderr_ / std::fabs(b.mean), target,
+                                                           n_max + 1, two_stage);
         continue;
       }
       if (!rheo::stopping::target_met(b, target)) continue;

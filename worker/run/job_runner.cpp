@@ -55,6 +55,9 @@ constexpr std::int64_t kHealthInterval = 50;
 // about 20 steps' work at N = 10^4, so at high rates (20 steps per sample)
 // keeping every sample would double the run time; this bounds it to ~2 %.
 constexpr std::int64_t kGoodStateSpacing = 1000;
+// The planned rule's end at most this many samples (a budget ends a run long
+// before; the cap only keeps the count in range).
+constexpr std::size_t kMaxPlanSamples = std::size_t{1} << 62;
 // The speed a progress report carries is measured over the loop so far, and
 // reported only once that is this long: over its first steps (50 after a
 // resume took 7.6 ms at N 2500, five times a later step's pace) it would
@@ -144,12 +147,18 @@ class Runner {
       if (sample_now) {
         take_sample();
         if (counters_.steps - good_counters_.steps >= kGoodStateSpacing) remember_good_state();
+        if (sampling_ && plan_reached()) {
+          status = Status::planned_length;
+          break;
+        }
         if (sampling_ && evaluate_now()) {
           if (closure_open()) {
             halve_dt();
           } else if (converged()) {
             status = Status::converged;
             break;
+          } else {
+            plan_end();
           }
         }
       }
@@ -182,6 +191,9 @@ class Runner {
         micro_.load(mr);
         micro_bytes_ = std::move(c.micro);
         if (counters_.dt != resume_dt()) continue_at_dt(resume_dt());
+        // An end planned for another target (a job extended to a tighter
+        // one) is planned again at the next check.
+        if (counters_.plan_rel_error != job_.run.rel_error) drop_plan();
       } else {
         if (start)
           sim_.emplace(Simulation::from_configuration(job_, *start));
@@ -268,6 +280,8 @@ class Runner {
     const double to_next_sample = static_cast<double>(counters_.next_sample_step - s) * old_strain_per_step;
     counters_.next_sample_step = s + steps_for(to_next_sample, strain_per_step_);
     counters_.samples_at_dt = static_cast<std::int64_t>(series_.size());
+    // The steady part starts again at this dt, so a planned end goes too.
+    drop_plan();
     counters_.next_analysis_sample = std::max(counters_.next_analysis_sample, counters_.samples_at_dt);
     counters_.dt = dt;
     ++counters_.dt_changes;
@@ -370,7 +384,15 @@ class Runner {
     // first, so that a count past the (possibly saturated) budget is never
     // converted.
     const double target = job_.run.rel_error;
-    if (st_.sigma.enough && target > 0.0 && st_.rel_error > target) {
+    if (planned() && counters_.plan_samples > 0) {
+      // The planned end: known exactly, whatever the error does meanwhile.
+      const double more = static_cast<double>(counters_.plan_samples - static_cast<std::int64_t>(sigma.size())) *
+                          static_cast<double>(steps_per_sample_);
+      if (more < static_cast<double>(budget_steps_ - counters_.steps))
+        st_.target_steps = counters_.steps + static_cast<std::int64_t>(std::max(0.0, more));
+      else
+        st_.target_past_budget = true;
+    } else if (st_.sigma.enough && target > 0.0 && st_.rel_error > target) {
       const double ratio = st_.rel_error / target;
       const double more = std::ceil(static_cast<double>(st_.steady_samples) * (ratio * ratio - 1.0)) *
                           static_cast<double>(steps_per_sample_);
@@ -381,9 +403,39 @@ class Runner {
     }
   }
 
+  // Whether the rule may end the run on this estimate: past the transient
+  // search's limit, and with enough batches.
+  bool decidable() const { return st_.measurable && !st_.mser.at_limit && st_.sigma.enough && st_.sigma.mean != 0.0; }
+
+  // The target met at a check. The planned rule looks only until it has
+  // fixed the end.
   bool converged() const {
-    return st_.measurable && !st_.mser.at_limit && stopping::target_met(st_.sigma, job_.run.rel_error);
+    if (planned() && counters_.plan_samples > 0) return false;
+    return decidable() && stopping::target_met(st_.sigma, job_.run.rel_error);
   }
+
+  bool planned() const { return job_.run.stopping == RunParams::Stopping::planned; }
+
+  // The planned rule, at its first decidable check that did not converge:
+  // the end fixed once (common/stopping_rule.h).
+  void plan_end() {
+    if (!planned() || counters_.plan_samples > 0 || !decidable()) return;
+    const std::size_t end = st_.mser.start + stopping::planned_steady_samples(st_.steady_samples, st_.rel_error,
+                                                                             job_.run.rel_error, kMaxPlanSamples);
+    counters_.plan_samples = static_cast<std::int64_t>(end);
+    counters_.plan_rel_error = job_.run.rel_error;
+  }
+
+  void drop_plan() {
+    counters_.plan_samples = 0;
+    counters_.plan_rel_error = 0.0;
+  }
+
+  bool plan_reached() const {
+    return planned() && counters_.plan_samples > 0 &&
+           static_cast<std::int64_t>(series_.size()) >= counters_.plan_samples;
+  }
+
 
   // The steady part is sought from here on: past strain_transient_min, and
   // among the samples at the dt being integrated.
@@ -525,6 +577,18 @@ class Runner {
                                          std::to_string(st_.sigma.batch_length) + " samples";
         if (!st_.sigma.enough) result_.notes["sigma_stderr_short"] = "true";
         result_.notes["steady_samples"] = std::to_string(series_.size() - st_.mser.start);
+        // The planned rule's end, from what the checkpoint keeps (so the
+        // same bits after a resume); a planned_length result meets its
+        // target or not by this final estimate.
+        if (planned() && counters_.plan_samples > 0) {
+          const auto end = static_cast<std::size_t>(counters_.plan_samples);
+          const double at = end <= series_.size() ? series_.strain[end - 1]
+                                                  : series_.strain.back() + static_cast<double>(end - series_.size()) *
+                                                                                counters_.sample_spacing;
+          result_.notes["planned_end"] = "sample " + std::to_string(end) + " (strain " + number(at) + ")";
+        }
+        if (status == Status::planned_length)
+          result_.target_met = decidable() && stopping::target_met(st_.sigma, job_.run.rel_error);
         micro_.finish(result_);
         if (hooks_.on_snapshot && micro_.last_configuration()) hooks_.on_snapshot(*micro_.last_configuration());
       } else {

@@ -171,7 +171,7 @@ int run_command(const RunCommandOptions& o) {
     std::cerr << "--checkpoint " << o.checkpoint_path << ": cannot write checkpoint (" << checkpoint_error << ")\n";
     return 3;
   }
-  return (r.status == Status::converged || r.status == Status::budget_exhausted) ? 0 : 1;
+  return finished_run(r.status) ? 0 : 1;
 }
 
 }  // namespace rheo

@@ -1,7 +1,7 @@
 #pragma once
 // `rheosweep-worker run` and `rheosweep-worker validate`: one job without a
 // scheduler. Exit codes (docs/result.md):
-//   0  a result with status converged or budget_exhausted
+//   0  a result with status converged, planned_length or budget_exhausted
 //   1  a result with status unstable or invalid (written all the same)
 //   2  a bad job (the one-line reason on stderr, nothing else written)
 //   3  the result or checkpoint could not be written
