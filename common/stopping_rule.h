@@ -76,8 +76,8 @@ struct BatchRule {
 // gave the first estimate (error > target), at least one more, at most
 // `cap`. Compared in double first, so that an error against a near-zero
 // mean cannot overflow the count. C = kPlanFactor, chosen by
-// worker/bench/bench_stopping_replay.cpp (C = 1.3 bought coverage 0.71
-// for 10 % more strain).
+// worker/bench/bench_stopping_replay.cpp (C = 1.3 cost 10 % more strain and
+// was no better calibrated: <z^2> 1.39 against 1.26).
 constexpr double kPlanFactor = 1.0;
 inline std::size_t planned_steady_samples(std::size_t steady, double rel_error, double target, std::size_t cap,
                                           double factor = kPlanFactor) {
