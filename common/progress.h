@@ -45,7 +45,8 @@ struct Progress {
   // The error target (job.run.rel_error), and the step count at which the
   // error is predicted to reach it: the steady samples of the last
   // evaluation (a check of the stopping rule, a resume, a change of dt)
-  // times (rel_error / target)^2, the 1 / sqrt(samples) law of a mean.
+  // times (rel_error / target)^2, the 1 / sqrt(samples) law of a mean;
+  // under the planned rule, once its end is fixed, that end's step.
   // target_steps is 0 while unknown (fewer batches than the rule's floor,
   // the target met) and when the budget ends first, which
   // target_past_budget says. Worker-only, like budget_steps.

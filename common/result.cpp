@@ -29,6 +29,17 @@ Status status_from_string(const std::string& s) {
   throw std::invalid_argument("status: must be one of converged, planned_length, budget_exhausted, unstable, invalid (got '" + s + "')");
 }
 
+std::string status_problem(Status status, bool target_met, RunParams::Stopping stopping) {
+  if (status == Status::planned_length)
+    return stopping == RunParams::Stopping::planned
+               ? ""
+               : "result.status: planned_length belongs to a job with run.stopping \"planned\"";
+  if (target_met != (status == Status::converged))
+    return std::string("result.target_met: ") + (target_met ? "true" : "false") + " contradicts status " +
+           to_string(status) + " (true when converged, either when planned_length, false otherwise)";
+  return "";
+}
+
 Provenance current_provenance() {
   Provenance p;
   p.version = build::kVersion;

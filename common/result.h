@@ -70,6 +70,13 @@ struct Result {
   Provenance provenance;
 };
 
+// "" when a result's status and target_met agree: converged means the
+// target was met; planned_length goes either way and belongs only to a job
+// with run.stopping "planned"; budget_exhausted, unstable and invalid mean
+// it was not met. Else the one-line reason, naming result.target_met or
+// result.status.
+std::string status_problem(Status status, bool target_met, RunParams::Stopping stopping);
+
 // What this binary is and where it runs.
 Provenance current_provenance();
 

@@ -91,6 +91,8 @@ Result result_from_json(const json& j) {
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("result: malformed: ") + e.what());
   }
+  if (const std::string why = status_problem(r.status, r.target_met, r.job.run.stopping); !why.empty())
+    throw std::invalid_argument(why);
   return r;
 }
 

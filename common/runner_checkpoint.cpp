@@ -9,6 +9,8 @@ namespace rheo {
 
 namespace {
 constexpr std::uint64_t kMagic = 0x314e5552'4f454852ull;  // "RHEORUN1"
+// Version 3 only for a checkpoint that holds a planned end, so that every
+// other checkpoint stays readable by binaries that read version 2 only.
 constexpr std::uint32_t kVersion = 3;
 constexpr std::uint32_t kOldestReadable = 2;  // version 2: no planned end
 
@@ -50,8 +52,9 @@ std::string physics_identity(const JobSpec& job) {
 
 Blob encode_checkpoint(const JobSpec& job, const RunnerCheckpoint& c) {
   BlobWriter w;
+  const bool plan = c.counters.plan_samples > 0 || c.counters.plan_rel_error != 0.0;
   w.put(kMagic);
-  w.put(kVersion);
+  w.put(plan ? kVersion : kOldestReadable);
   w.put_string(physics_identity(job));
   const RunnerCounters& k = c.counters;
   w.put(k.steps);
@@ -66,8 +69,10 @@ Blob encode_checkpoint(const JobSpec& job, const RunnerCheckpoint& c) {
   w.put(k.slide_energy_at_sample);
   w.put(k.time_at_sample);
   w.put(k.wall_s);
-  w.put(k.plan_samples);
-  w.put(k.plan_rel_error);
+  if (plan) {
+    w.put(k.plan_samples);
+    w.put(k.plan_rel_error);
+  }
   c.series.save(w);
   w.put_vector(c.engine);
   w.put_vector(c.micro);

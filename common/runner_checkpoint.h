@@ -18,8 +18,10 @@
 // (RunnerCounters below, docs/result.md "A change of dt on resume"). With the
 // same dt a resumed run gives the bits of one never stopped.
 //
-// Version 3 (this one) adds the planned rule's end to the counters; version
-// 2 checkpoints are read with no end planned. Version 1 checkpoints
+// Version 3 adds the planned rule's end to the counters and is written only
+// when a checkpoint holds one; every other checkpoint is written as version
+// 2, read with no end planned, so binaries from before the planned rule
+// still resume it. Version 1 checkpoints
 // (counters in steps of one dt) are refused with the version in the reason.
 //
 // The format lives here, below the scheduler and the worker, so that the

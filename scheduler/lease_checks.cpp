@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "common/job_json.h"
+#include "common/result.h"
 #include "common/runner_checkpoint.h"
 
 namespace rheo {
@@ -57,12 +58,14 @@ std::string result_problem(const json& result, const json& leased_spec, bool war
   }
   if (mine != theirs)
     return "result.job: differs from the leased spec at " + first_difference(mine, theirs, "");
-  const std::string status = result.value("status", "");
-  const bool target_met = result.value("target_met", false);
-  // converged means the target was met; only planned_length may go either way.
-  if (status != "planned_length" && target_met != (status == "converged"))
-    return "result.target_met: " + std::string(target_met ? "true" : "false") + " contradicts status " + status +
-           " (true when converged, either when planned_length, false otherwise)";
+  try {
+    const Status status = status_from_string(result.value("status", ""));
+    const RunParams::Stopping stopping = job_from_json(leased_spec).run.stopping;
+    if (std::string why = status_problem(status, result.value("target_met", false), stopping); !why.empty())
+      return why;
+  } catch (const std::invalid_argument& e) {
+    return std::string("result.") + e.what();
+  }
   // A job started from a configuration (a warm start, or the user's
   // init.from_file) reports the simulation's strain, which begins at the
   // configuration's; the scheduler does not read configurations, so only a

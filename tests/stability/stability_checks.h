@@ -88,7 +88,7 @@ constexpr double kClosureTolerance = 0.03;
 // allowance that test bounds.)
 inline std::string physics_problems(const rheo::Result& r, double antisym_allowance) {
   std::ostringstream why;
-  if (r.status != rheo::Status::converged && r.status != rheo::Status::budget_exhausted) {
+  if (!rheo::finished_run(r.status)) {
     why << "status " << rheo::to_string(r.status) << " (" << r.reason << ")";
     return why.str();
   }

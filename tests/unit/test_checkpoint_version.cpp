@@ -71,3 +71,29 @@ TEST_CASE("a version-2 checkpoint is read with no planned end and resumes to the
     }
   }
 }
+
+TEST_CASE("version 3 is written only with a planned end, and its plan fields must agree", "[checkpoint][stopping]") {
+  JobSpec job = test::small_job();
+  const Blob plain = test::interrupted_at(job, 30);
+  BlobReader r(plain);
+  r.get<std::uint64_t>();
+  CHECK(r.get<std::uint32_t>() == 2u);  // no plan: the old format, which older binaries read
+
+  RunnerCheckpoint c = decode_checkpoint(job, plain);
+  c.counters.plan_samples = static_cast<std::int64_t>(c.series.size()) + 10;
+  c.counters.plan_rel_error = 0.05;
+  const Blob planned = encode_checkpoint(job, c);
+  BlobReader r3(planned);
+  r3.get<std::uint64_t>();
+  CHECK(r3.get<std::uint32_t>() == 3u);
+  const RunnerCheckpoint back = decode_checkpoint(job, planned);
+  CHECK(back.counters.plan_samples == c.counters.plan_samples);
+  CHECK(back.counters.plan_rel_error == 0.05);
+
+  // A plan without its target, or a target without a plan, is refused.
+  for (const auto& [samples, rel] : {std::pair<std::int64_t, double>{5, 0.0}, {0, 0.05}, {-1, 0.05}}) {
+    c.counters.plan_samples = samples;
+    c.counters.plan_rel_error = rel;
+    CHECK_THROWS_WITH(decode_checkpoint(job, encode_checkpoint(job, c)), "checkpoint: inconsistent runner counters");
+  }
+}

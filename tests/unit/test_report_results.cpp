@@ -21,6 +21,7 @@ namespace {
 rheo::Result result(double phi, double rate, rheo::Status status) {
   rheo::Result r;
   r.status = status;
+  r.target_met = status == rheo::Status::converged;
   r.job.phi = phi;
   r.job.rate = rate;
   r.job.n = 256;

@@ -47,19 +47,19 @@ Planned run_planned(const JobSpec& job, const Blob* resume = nullptr) {
 // The end the rule fixes, walked over the check points of the stored series:
 // the first check with a steady part the transient search does not put at
 // its limit and enough batches; 0 when that estimate already met the target.
-std::size_t expected_end(const ScalarSeries& series, const JobSpec& job) {
+// `after`: only checks past this many samples (a resumed run's first look).
+std::size_t expected_end(const ScalarSeries& series, const JobSpec& job, std::size_t after = 0) {
   const std::vector<double> sigma = series.sigma();
   std::size_t first = 0;  // the samples before strain_transient_min
   while (first < series.size() && series.strain[first] < job.run.strain_transient_min - 1e-9) ++first;
   for (std::size_t n = stopping::kFirstCheck; n <= sigma.size(); ++n) {
-    if (!stopping::is_check_point(n) || n < first + 2 * analysis::kMinBlocks) continue;
+    if (n <= after || !stopping::is_check_point(n) || n < first + 2 * analysis::kMinBlocks) continue;
     const analysis::MserResult cut = analysis::mser_truncation(sigma.data(), n, first);
     if (cut.at_limit) continue;
     const analysis::TBatchMeansResult b = analysis::batch_means_t(sigma.data() + cut.start, n - cut.start);
     if (!b.enough || b.mean == 0.0) continue;
-    if (stopping::target_met(b, job.run.rel_error)) return 0;
-    return cut.start + stopping::planned_steady_samples(n - cut.start, b.stderr_ / std::fabs(b.mean),
-                                                        job.run.rel_error, std::size_t{1} << 62);
+    const std::size_t steady_end = stopping::planned_first_look(b, n - cut.start, job.run.rel_error, std::size_t{1} << 62);
+    return steady_end == 0 ? 0 : cut.start + steady_end;
   }
   return 0;
 }
@@ -82,13 +82,10 @@ TEST_CASE("the planned rule runs to the end its first estimate fixed, and says s
   CHECK(c.counters.plan_samples == static_cast<std::int64_t>(end));
   CHECK(c.series.size() == end);
   CHECK(r.steps == static_cast<std::int64_t>(end) * 20);  // a sample every 20 steps, no change of dt
-  CHECK(r.notes.at("planned_end") == "sample " + std::to_string(end) + " (strain " +
-                                          [&] {
-                                            char b[32];
-                                            std::snprintf(b, sizeof b, "%.6g", c.series.strain[end - 1]);
-                                            return std::string(b);
-                                          }() +
-                                          ")");
+  char at[32];
+  std::snprintf(at, sizeof at, "%.6g", static_cast<double>(end) * 0.01);  // samples 0.01 apart in strain
+  CHECK(r.notes.at("planned_end") == "sample " + std::to_string(end) + " (strain " + at + ")");
+  CHECK(c.series.strain[end - 1] == Approx(static_cast<double>(end) * 0.01).epsilon(1e-9));
 
   // target_met is the final estimate's verdict, either way.
   const Estimate& sig = r.observables.at("sigma");
@@ -111,15 +108,77 @@ TEST_CASE("a planned run resumed from a checkpoint gives the same bits, before a
   const Planned whole = run_planned(job);
   REQUIRE(whole.result.status == Status::planned_length);
   const std::int64_t polls = whole.result.steps / 50;  // should_stop is polled every 50 steps
-  for (const double share : {0.05, 0.5, 0.95}) {
+  for (const double share : {0.05, 0.75, 0.95}) {
     const int k = static_cast<int>(share * static_cast<double>(polls));
     INFO("interrupted at poll " << k << " of " << polls);
     Result first;
     const Blob cp = test::interrupted_at(job, k, nullptr, &first);
     REQUIRE(first.reason == "interrupted");
+    // Early on the end is not fixed yet; at three quarters of the run it is.
+    const RunnerCheckpoint c = decode_checkpoint(job, cp);
+    if (share < 0.1)
+      CHECK(c.counters.plan_samples == 0);
+    else
+      CHECK(c.counters.plan_samples == decode_checkpoint(job, whole.final_checkpoint).counters.plan_samples);
     const Planned resumed = run_planned(job, &cp);
     CHECK(test::comparable(resumed.result) == test::comparable(whole.result));
   }
+}
+
+TEST_CASE("a budget before the planned end ends the run budget_exhausted, and extended it ends as one run would",
+          "[runner][stopping][checkpoint]") {
+  const JobSpec job = planned_job();
+  const Planned whole = run_planned(job);
+  REQUIRE(whole.result.status == Status::planned_length);
+  const std::int64_t end = decode_checkpoint(job, whole.final_checkpoint).counters.plan_samples;
+
+  JobSpec short_job = job;
+  short_job.run.strain_max = 0.75 * whole.result.strain;  // the end is fixed by then (the test above)
+  const Planned cut = run_planned(short_job);
+  REQUIRE(cut.result.status == Status::budget_exhausted);
+  CHECK_FALSE(cut.result.target_met);
+  char at[32];
+  std::snprintf(at, sizeof at, "%.6g", static_cast<double>(end) * 0.01);
+  CHECK(cut.result.notes.at("planned_end") == "sample " + std::to_string(end) + " (strain " + at + "), not reached");
+
+  // Extended to the whole budget: the run the whole job is, bit for bit.
+  const Planned extended = run_planned(job, &cut.final_checkpoint);
+  CHECK(test::comparable(extended.result) == test::comparable(whole.result));
+  // And a finished planned run extended with a longer budget only is already
+  // over: no step more, the same result.
+  JobSpec longer = job;
+  longer.run.strain_max = 800.0;
+  const Planned again = run_planned(longer, &whole.final_checkpoint);
+  CHECK(again.result.status == Status::planned_length);
+  CHECK(again.result.steps == whole.result.steps);
+  nlohmann::json a = test::comparable(again.result), w = test::comparable(whole.result);
+  a.erase("job");
+  w.erase("job");
+  CHECK(a == w);
+}
+
+TEST_CASE("a planned job within its target at the first decidable check converges there, with no end planned",
+          "[runner][stopping]") {
+  JobSpec job = planned_job(0.2);
+  const Planned p = run_planned(job);
+  REQUIRE(p.result.status == Status::converged);
+  CHECK(p.result.target_met);
+  CHECK_FALSE(p.result.notes.count("planned_end"));
+  CHECK(decode_checkpoint(job, p.final_checkpoint).counters.plan_samples == 0);
+  // The sequential rule converges at the same check: the first one it can decide.
+  job.run.stopping = RunParams::Stopping::sequential;
+  CHECK(run_job(job).steps == p.result.steps);
+}
+
+TEST_CASE("planned_steady_samples: C (error / target)^2 times the samples, at least one more, at most the cap",
+          "[stopping]") {
+  CHECK(stopping::planned_steady_samples(100, 0.2, 0.1, 1000) == 400);
+  CHECK(stopping::planned_steady_samples(100, 0.2, 0.1, 1000, 1.5) == 600);
+  CHECK(stopping::planned_steady_samples(100, 0.1005, 0.1, 1000) == 102);  // ceil(100.9)
+  CHECK(stopping::planned_steady_samples(100, 0.1, 0.1, 1000) == 101);     // at least one more
+  CHECK(stopping::planned_steady_samples(100, 0.5, 0.1, 1000) == 1000);    // 2500, capped
+  CHECK(stopping::planned_steady_samples(100, std::nan(""), 0.1, 1000) == 1000);
+  CHECK(stopping::planned_steady_samples(100, 1e300, 1e-300, 1000) == 1000);
 }
 
 TEST_CASE("a planned run extended to a tighter target plans its end again", "[runner][stopping][checkpoint]") {
@@ -134,6 +193,9 @@ TEST_CASE("a planned run extended to a tighter target plans its end again", "[ru
   if (extended.result.status == Status::planned_length) {
     CHECK(c.counters.plan_rel_error == 0.015);
     CHECK(c.counters.plan_samples == static_cast<std::int64_t>(c.series.size()));
+    // Planned again from the series the extension saw, at its first check.
+    CHECK(c.counters.plan_samples == static_cast<std::int64_t>(
+                                           expected_end(c.series, tight, static_cast<std::size_t>(loose.result.steps / 20))));
   }
 }
 

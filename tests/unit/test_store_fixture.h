@@ -45,7 +45,7 @@ inline std::string result_for(const nlohmann::json& spec, double sigma = 2.0e-4,
   r.steps = 4000;
   r.wall_s = 1.5;
   r.particle_steps_per_s = 4.0e4;
-  r.target_met = true;
+  r.target_met = status == Status::converged;  // what the status allows (common/result.h status_problem)
   r.job = job_from_json(spec);
   r.observables["sigma"] = {sigma, 0.02 * sigma, 40.0};
   r.observables["p"] = {sigma / 0.3, 0.01 * sigma, 40.0};

@@ -330,7 +330,7 @@ int main(int argc, char** argv) {
       for (int s = first_seed; s < first_seed + seeds; ++s) runs.push_back(run_one(pt, "dt", dt, s, n0, dt, knob_strain, 1e-9));
       bool all_ok = true;
       for (const auto& rr : runs)
-        all_ok = all_ok && (rr.r.status == rheo::Status::converged || rr.r.status == rheo::Status::budget_exhausted);
+        all_ok = all_ok && rheo::finished_run(rr.r.status);
       if (!all_ok) {
         std::cout << "phi " << pt.phi << " rate " << pt.rate << ": dt " << dt << " unstable (" << runs[0].r.reason
                   << ")\n";

@@ -120,15 +120,16 @@ std::size_t run_length(const Series& s, std::size_t start, double target, const 
       // The runner's planned rule (common/stopping_rule.h) with C =
       // --two-stage; with --stages, at each end another stage (at least
       // 1/divisor longer) until the target is met.
-      if (rheo::stopping::target_met(b, target)) return n;
-      for (std::size_t end = n;;) {
-        std::size_t want = rheo::stopping::planned_steady_samples(end, b.stderr_ / std::fabs(b.mean), target, size,
-                                                                  v.two_stage);
-        if (end != n) want = std::max(want, next_check(end, v.divisor));
+      std::size_t want = rheo::stopping::planned_first_look(b, n, target, size, v.two_stage);
+      if (want == 0) return n;
+      while (true) {
         if (start + want > size || want >= size) return 0;
-        end = want;
+        const std::size_t end = want;
         b = rheo::analysis::batch_means_t(s.x.data() + start, end, v.rule);
         if (!v.stages || rheo::stopping::target_met(b, target)) return end;
+        want = std::max(rheo::stopping::planned_steady_samples(end, b.stderr_ / std::fabs(b.mean), target, size,
+                                                               v.two_stage),
+                        next_check(end, v.divisor));
       }
     }
     if (stops_at(s, start, n, target, v, b)) return n;

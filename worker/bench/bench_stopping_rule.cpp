@@ -77,12 +77,11 @@ Outcome run(double target, double tau, double sd, const rheo::stopping::BatchRul
       if (two_stage > 0.0) {
         // The runner's planned rule (common/stopping_rule.h), with C = two_stage.
         if (!b.enough || b.mean == 0.0) continue;
-        if (rheo::stopping::target_met(b, target)) {
+        fixed_end = rheo::stopping::planned_first_look(b, n, target, n_max + 1, two_stage);
+        if (fixed_end == 0) {
           record(b, n);
           break;
         }
-        fixed_end = rheo::stopping::planned_steady_samples(n, b.stderr_ / std::fabs(b.mean), target,
-                                                           n_max + 1, two_stage);
         continue;
       }
       if (!rheo::stopping::target_met(b, target)) continue;

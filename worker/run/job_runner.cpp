@@ -122,7 +122,10 @@ class Runner {
 
     Status status = Status::budget_exhausted;
     std::string reason;
-    while (true) {
+    // A planned run resumed at its end (extended with a longer budget only)
+    // is already over: the same result, no step more.
+    if (sampling_ && plan_reached()) status = Status::planned_length;
+    while (status != Status::planned_length) {
       if (counters_.steps >= budget_steps_) break;
       // Up to the next event: a sample, a health check, the end of the budget.
       std::int64_t until = std::min(budget_steps_, (counters_.steps / kHealthInterval + 1) * kHealthInterval);
@@ -157,8 +160,6 @@ class Runner {
           } else if (converged()) {
             status = Status::converged;
             break;
-          } else {
-            plan_end();
           }
         }
       }
@@ -193,7 +194,8 @@ class Runner {
         if (counters_.dt != resume_dt()) continue_at_dt(resume_dt());
         // An end planned for another target (a job extended to a tighter
         // one) is planned again at the next check.
-        if (counters_.plan_rel_error != job_.run.rel_error) drop_plan();
+        // A sequential resume does not keep one either.
+        if (!planned() || counters_.plan_rel_error != job_.run.rel_error) drop_plan();
       } else {
         if (start)
           sim_.emplace(Simulation::from_configuration(job_, *start));
@@ -379,52 +381,57 @@ class Runner {
     st_.steady_samples = sigma.size() - st_.mser.start;
     st_.sigma = analysis::batch_means_t(sigma.data() + st_.mser.start, st_.steady_samples);
     st_.rel_error = st_.sigma.mean != 0.0 ? st_.sigma.stderr_ / std::fabs(st_.sigma.mean) : -1.0;
-    // When the error will reach the target, for the progress line: the
-    // steady samples needed grow as (error / target)^2. Compared in double
-    // first, so that a count past the (possibly saturated) budget is never
-    // converted.
+    target_for_progress();
+  }
+
+  // When the run will end, for the progress line: under the planned rule
+  // once its end is fixed, that end; else when the error will reach the
+  // target, the steady samples needed growing as (error / target)^2 (the
+  // planned rule's own count, common/stopping_rule.h). Compared in double
+  // first, so that a count past the (possibly saturated) budget is never
+  // converted.
+  void target_for_progress() {
+    st_.target_steps = 0;
+    st_.target_past_budget = false;
     const double target = job_.run.rel_error;
-    if (planned() && counters_.plan_samples > 0) {
-      // The planned end: known exactly, whatever the error does meanwhile.
-      const double more = static_cast<double>(counters_.plan_samples - static_cast<std::int64_t>(sigma.size())) *
-                          static_cast<double>(steps_per_sample_);
-      if (more < static_cast<double>(budget_steps_ - counters_.steps))
-        st_.target_steps = counters_.steps + static_cast<std::int64_t>(std::max(0.0, more));
-      else
-        st_.target_past_budget = true;
-    } else if (st_.sigma.enough && target > 0.0 && st_.rel_error > target) {
-      const double ratio = st_.rel_error / target;
-      const double more = std::ceil(static_cast<double>(st_.steady_samples) * (ratio * ratio - 1.0)) *
-                          static_cast<double>(steps_per_sample_);
-      if (more < static_cast<double>(budget_steps_ - counters_.steps))
-        st_.target_steps = counters_.steps + static_cast<std::int64_t>(more);
-      else
-        st_.target_past_budget = true;
-    }
+    std::size_t end = 0;  // in samples of the whole series
+    if (planned() && counters_.plan_samples > 0)
+      end = static_cast<std::size_t>(counters_.plan_samples);
+    else if (st_.measurable && st_.sigma.enough && std::isfinite(st_.rel_error) && st_.rel_error > target)
+      end = st_.mser.start + stopping::planned_steady_samples(st_.steady_samples, st_.rel_error, target,
+                                                              kMaxPlanSamples, 1.0);
+    if (end == 0) return;
+    const double more = (static_cast<double>(end) - static_cast<double>(series_.size())) *
+                        static_cast<double>(steps_per_sample_);
+    if (more < static_cast<double>(budget_steps_ - counters_.steps))
+      st_.target_steps = counters_.steps + static_cast<std::int64_t>(std::max(0.0, more));
+    else
+      st_.target_past_budget = true;
   }
 
   // Whether the rule may end the run on this estimate: past the transient
   // search's limit, and with enough batches.
-  bool decidable() const { return st_.measurable && !st_.mser.at_limit && st_.sigma.enough && st_.sigma.mean != 0.0; }
+  bool decidable() const {
+    return st_.measurable && !st_.mser.at_limit && st_.sigma.enough && st_.sigma.mean != 0.0 &&
+           std::isfinite(st_.rel_error);
+  }
 
-  // The target met at a check. The planned rule looks only until it has
-  // fixed the end.
-  bool converged() const {
-    if (planned() && counters_.plan_samples > 0) return false;
-    return decidable() && stopping::target_met(st_.sigma, job_.run.rel_error);
+  // The target met at a check. The planned rule looks once: at its first
+  // decidable check it converges or fixes the end (common/stopping_rule.h).
+  bool converged() {
+    if (!decidable()) return false;
+    if (!planned()) return stopping::target_met(st_.sigma, job_.run.rel_error);
+    if (counters_.plan_samples > 0) return false;
+    const std::size_t steady_end =
+        stopping::planned_first_look(st_.sigma, st_.steady_samples, job_.run.rel_error, kMaxPlanSamples);
+    if (steady_end == 0) return true;
+    counters_.plan_samples = static_cast<std::int64_t>(st_.mser.start + steady_end);
+    counters_.plan_rel_error = job_.run.rel_error;
+    target_for_progress();
+    return false;
   }
 
   bool planned() const { return job_.run.stopping == RunParams::Stopping::planned; }
-
-  // The planned rule, at its first decidable check that did not converge:
-  // the end fixed once (common/stopping_rule.h).
-  void plan_end() {
-    if (!planned() || counters_.plan_samples > 0 || !decidable()) return;
-    const std::size_t end = st_.mser.start + stopping::planned_steady_samples(st_.steady_samples, st_.rel_error,
-                                                                             job_.run.rel_error, kMaxPlanSamples);
-    counters_.plan_samples = static_cast<std::int64_t>(end);
-    counters_.plan_rel_error = job_.run.rel_error;
-  }
 
   void drop_plan() {
     counters_.plan_samples = 0;
@@ -581,11 +588,12 @@ class Runner {
         // same bits after a resume); a planned_length result meets its
         // target or not by this final estimate.
         if (planned() && counters_.plan_samples > 0) {
+          // On the run's clock (strain done; time at rate 0): samples are
+          // sample_spacing apart from the start, across changes of dt.
           const auto end = static_cast<std::size_t>(counters_.plan_samples);
-          const double at = end <= series_.size() ? series_.strain[end - 1]
-                                                  : series_.strain.back() + static_cast<double>(end - series_.size()) *
-                                                                                counters_.sample_spacing;
-          result_.notes["planned_end"] = "sample " + std::to_string(end) + " (strain " + number(at) + ")";
+          result_.notes["planned_end"] = "sample " + std::to_string(end) + " (strain " +
+                                         number(static_cast<double>(end) * counters_.sample_spacing) + ")" +
+                                         (end <= series_.size() ? "" : ", not reached");
         }
         if (status == Status::planned_length)
           result_.target_met = decidable() && stopping::target_met(st_.sigma, job_.run.rel_error);
