@@ -86,9 +86,13 @@ runs = {
                  "--set", "run.strain_max=1", "--set", "run.strain_transient_min=0.2"],
     "integrate_only": ["--set", "n=64", "--set", "rate=0.01", "--set", "run.strain_max=0.3",
                        "--set", "run.strain_transient_min=0", "--set", "observables=[]"],
+    # The planned rule's end (docs/result.md, "How a run ends", step 7).
+    "planned": ["--set", "n=64", "--set", "phi=0.8", "--set", "seed=5", "--set", "rate=0.01",
+                "--set", "run.strain_max=100", "--set", "run.strain_transient_min=0.5", "--set", "run.rel_error=0.03",
+                "--set", "run.sample_strain=0.01", "--set", "run.stopping=planned", "--set", "observables=flow"],
 }
 want_status = {"measured": ("converged", "budget_exhausted"), "unstable": ("unstable",),
-               "integrate_only": ("budget_exhausted",)}
+               "integrate_only": ("budget_exhausted",), "planned": ("planned_length",)}
 with tempfile.TemporaryDirectory() as tmp:
     for label, sets in runs.items():
         out = os.path.join(tmp, label + ".json")

@@ -149,6 +149,9 @@ class Runner {
       }
       if (sample_now) {
         take_sample();
+        // Kept before the rule looks, so a planned end fixed at this sample
+        // is not in it: that state is resumed only by the retry at dt / 2,
+        // which drops the plan anyway (continue_at_dt).
         if (counters_.steps - good_counters_.steps >= kGoodStateSpacing) remember_good_state();
         if (sampling_ && plan_reached()) {
           status = Status::planned_length;
