@@ -106,6 +106,13 @@ with tempfile.TemporaryDirectory() as tmp:
         for e in validator.iter_errors(result):
             failures.append(f"run {label}: result does not match the schema at "
                             f"{'/'.join(map(str, e.absolute_path))}: {e.message}")
+        if label == "planned":
+            # The schema ties planned_length to the planned rule: without
+            # run.stopping in the job echo it must refuse the result.
+            spoiled = json.loads(json.dumps(result))
+            del spoiled["job"]["run"]["stopping"]
+            if not list(validator.iter_errors(spoiled)):
+                failures.append("run planned: the schema accepts planned_length for a sequential job")
         if label == "measured" and len(result["observables"]) < 21:
             failures.append(f"run {label}: only {len(result['observables'])} observables")
 

@@ -10,6 +10,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/binary_io.h"
 #include "common/runner_checkpoint.h"
 #include "common/stopping_rule.h"
 #include "worker/run/stopping_criterion.h"
@@ -57,7 +58,7 @@ std::size_t expected_end(const ScalarSeries& series, const JobSpec& job, std::si
     const analysis::MserResult cut = analysis::mser_truncation(sigma.data(), n, first);
     if (cut.at_limit) continue;
     const analysis::TBatchMeansResult b = analysis::batch_means_t(sigma.data() + cut.start, n - cut.start);
-    if (!b.enough || b.mean == 0.0) continue;
+    if (!stopping::decidable(b)) continue;
     const std::size_t steady_end = stopping::planned_first_look(b, n - cut.start, job.run.rel_error, std::size_t{1} << 62);
     return steady_end == 0 ? 0 : cut.start + steady_end;
   }
@@ -83,9 +84,9 @@ TEST_CASE("the planned rule runs to the end its first estimate fixed, and says s
   CHECK(c.series.size() == end);
   CHECK(r.steps == static_cast<std::int64_t>(end) * 20);  // a sample every 20 steps, no change of dt
   char at[32];
-  std::snprintf(at, sizeof at, "%.6g", static_cast<double>(end) * 0.01);  // samples 0.01 apart in strain
+  std::snprintf(at, sizeof at, "%.6g", c.series.strain[end - 1]);
   CHECK(r.notes.at("planned_end") == "sample " + std::to_string(end) + " (strain " + at + ")");
-  CHECK(c.series.strain[end - 1] == Approx(static_cast<double>(end) * 0.01).epsilon(1e-9));
+  CHECK(c.series.strain[end - 1] == Approx(r.strain).epsilon(1e-12));
 
   // target_met is the final estimate's verdict, either way.
   const Estimate& sig = r.observables.at("sigma");
@@ -138,7 +139,7 @@ TEST_CASE("a budget before the planned end ends the run budget_exhausted, and ex
   REQUIRE(cut.result.status == Status::budget_exhausted);
   CHECK_FALSE(cut.result.target_met);
   char at[32];
-  std::snprintf(at, sizeof at, "%.6g", static_cast<double>(end) * 0.01);
+  std::snprintf(at, sizeof at, "%.6g", decode_checkpoint(job, whole.final_checkpoint).series.strain[end - 1]);
   CHECK(cut.result.notes.at("planned_end") == "sample " + std::to_string(end) + " (strain " + at + "), not reached");
 
   // Extended to the whole budget: the run the whole job is, bit for bit.
@@ -222,4 +223,64 @@ TEST_CASE("run.stopping reads sequential or planned, and only planned enters the
   } catch (const JobError& e) {
     CHECK(std::string(e.what()) == "job.run.stopping: must be \"sequential\" or \"planned\" (got \"fixed\")");
   }
+}
+
+TEST_CASE("a planned checkpoint resumed as a sequential job keeps no plan", "[runner][stopping][checkpoint]") {
+  const JobSpec job = planned_job();
+  const Planned whole = run_planned(job);
+  const std::int64_t polls = whole.result.steps / 50;
+  const Blob cp = test::interrupted_at(job, static_cast<int>(0.75 * static_cast<double>(polls)));
+  REQUIRE(decode_checkpoint(job, cp).counters.plan_samples > 0);
+  JobSpec sequential = job;
+  sequential.run.stopping = RunParams::Stopping::sequential;
+  const Planned s = run_planned(sequential, &cp);
+  CHECK(s.result.status != Status::planned_length);
+  CHECK_FALSE(s.result.notes.count("planned_end"));
+  CHECK(decode_checkpoint(sequential, s.final_checkpoint).counters.plan_samples == 0);
+  BlobReader r(s.final_checkpoint);
+  r.get<std::uint64_t>();
+  CHECK(r.get<std::uint32_t>() == 2u);  // no plan: written in the format older binaries read
+}
+
+TEST_CASE("once the end is planned, the progress says when it comes: at that sample's step", "[runner][stopping]") {
+  const JobSpec job = planned_job();
+  const Planned whole = run_planned(job);
+  const std::int64_t end_step = decode_checkpoint(job, whole.final_checkpoint).counters.plan_samples * 20;
+  // Progress at every poll (every 50 steps): the last reports before the
+  // end all name the planned end's step.
+  std::vector<std::int64_t> targets;
+  RunHooks hooks;
+  hooks.progress_interval_s = 0.0;
+  hooks.on_progress = [&](const Progress& p) {
+    if (p.phase == Phase::measuring && p.steps > 0) targets.push_back(p.target_steps);
+  };
+  run_job(job, hooks);
+  REQUIRE(targets.size() > 10);
+  for (std::size_t k = targets.size() - 10; k < targets.size(); ++k) CHECK(targets[k] == end_step);
+  // The budget's last step at the planned end: the end is reached, not past the budget.
+  JobSpec tight = job;
+  tight.run.strain_max = static_cast<double>(end_step) * 5e-4;
+  const Result r = run_job(tight);
+  CHECK(r.status == Status::planned_length);
+  CHECK(r.steps == end_step);
+}
+
+TEST_CASE("the rule decides only on enough batches, a nonzero mean and a finite error", "[stopping]") {
+  analysis::TBatchMeansResult b;
+  b.mean = 1.0;
+  b.stderr_ = 0.2;
+  b.enough = true;
+  CHECK(stopping::decidable(b));
+  CHECK(stopping::planned_first_look(b, 100, 0.1, 1000) == 400);
+  CHECK(stopping::planned_first_look(b, 100, 0.25, 1000) == 0);  // within the target: converged
+  b.enough = false;
+  CHECK_FALSE(stopping::decidable(b));
+  b.enough = true;
+  for (const double bad : {std::nan(""), HUGE_VAL}) {
+    b.stderr_ = bad;
+    CHECK_FALSE(stopping::decidable(b));
+  }
+  b.stderr_ = 0.2;
+  b.mean = 0.0;
+  CHECK_FALSE(stopping::decidable(b));
 }

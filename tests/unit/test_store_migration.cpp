@@ -41,6 +41,7 @@ TEST_CASE("a version-1 file migrates with its jobs and results intact", "[store]
   // A result as version 1 stored it: the JSON, and only the v1 columns.
   Result r;
   r.status = Status::converged;
+  r.target_met = true;
   r.strain = 2.0;
   r.steps = 10;
   r.job = job_from_json(spec);

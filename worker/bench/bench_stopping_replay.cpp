@@ -116,7 +116,7 @@ std::size_t run_length(const Series& s, std::size_t start, double target, const 
   for (std::size_t n = rheo::stopping::kFirstCheck; start + n <= size && n < size; n = next_check(n, v.divisor)) {
     if (v.two_stage > 0.0) {
       b = rheo::analysis::batch_means_t(s.x.data() + start, n, v.rule);
-      if (!b.enough || b.mean == 0.0) continue;
+      if (!rheo::stopping::decidable(b)) continue;
       // The runner's planned rule (common/stopping_rule.h) with C =
       // --two-stage; with --stages, at each end another stage (at least
       // 1/divisor longer) until the target is met.

@@ -76,7 +76,7 @@ Outcome run(double target, double tau, double sd, const rheo::stopping::BatchRul
       const auto b = rheo::analysis::batch_means_t(x, rule);
       if (two_stage > 0.0) {
         // The runner's planned rule (common/stopping_rule.h), with C = two_stage.
-        if (!b.enough || b.mean == 0.0) continue;
+        if (!rheo::stopping::decidable(b)) continue;
         fixed_end = rheo::stopping::planned_first_look(b, n, target, n_max + 1, two_stage);
         if (fixed_end == 0) {
           record(b, n);

@@ -149,9 +149,6 @@ class Runner {
       }
       if (sample_now) {
         take_sample();
-        // Kept before the rule looks, so a planned end fixed at this sample
-        // is not in it: that state is resumed only by the retry at dt / 2,
-        // which drops the plan anyway (continue_at_dt).
         if (counters_.steps - good_counters_.steps >= kGoodStateSpacing) remember_good_state();
         if (sampling_ && plan_reached()) {
           status = Status::planned_length;
@@ -378,7 +375,10 @@ class Runner {
     const std::vector<double> sigma = series_.sigma();
     const std::size_t first = first_sample_after_transient();
     st_ = SteadyState{};
-    if (sigma.size() < first + 2 * analysis::kMinBlocks) return;
+    if (sigma.size() < first + 2 * analysis::kMinBlocks) {
+      target_for_progress();  // a planned end is known all the same
+      return;
+    }
     st_.measurable = true;
     st_.mser = analysis::mser_truncation(sigma.data(), sigma.size(), first);
     st_.steady_samples = sigma.size() - st_.mser.start;
@@ -400,13 +400,14 @@ class Runner {
     std::size_t end = 0;  // in samples of the whole series
     if (planned() && counters_.plan_samples > 0)
       end = static_cast<std::size_t>(counters_.plan_samples);
-    else if (st_.measurable && st_.sigma.enough && std::isfinite(st_.rel_error) && st_.rel_error > target)
+    else if (st_.measurable && stopping::decidable(st_.sigma) && st_.rel_error > target)
       end = st_.mser.start + stopping::planned_steady_samples(st_.steady_samples, st_.rel_error, target,
                                                               kMaxPlanSamples, 1.0);
     if (end == 0) return;
     const double more = (static_cast<double>(end) - static_cast<double>(series_.size())) *
                         static_cast<double>(steps_per_sample_);
-    if (more < static_cast<double>(budget_steps_ - counters_.steps))
+    // An end on the budget's last step is reached: the sample comes first.
+    if (more <= static_cast<double>(budget_steps_ - counters_.steps))
       st_.target_steps = counters_.steps + static_cast<std::int64_t>(std::max(0.0, more));
     else
       st_.target_past_budget = true;
@@ -414,10 +415,7 @@ class Runner {
 
   // Whether the rule may end the run on this estimate: past the transient
   // search's limit, and with enough batches.
-  bool decidable() const {
-    return st_.measurable && !st_.mser.at_limit && st_.sigma.enough && st_.sigma.mean != 0.0 &&
-           std::isfinite(st_.rel_error);
-  }
+  bool decidable() const { return st_.measurable && !st_.mser.at_limit && stopping::decidable(st_.sigma); }
 
   // The target met at a check. The planned rule looks once: at its first
   // decidable check it converges or fixes the end (common/stopping_rule.h).
@@ -430,6 +428,12 @@ class Runner {
     if (steady_end == 0) return true;
     counters_.plan_samples = static_cast<std::int64_t>(st_.mser.start + steady_end);
     counters_.plan_rel_error = job_.run.rel_error;
+    // The last good state, when it was kept at this very sample, holds the
+    // plan too: a run resumed from it has passed this check.
+    if (good_counters_.steps == counters_.steps) {
+      good_counters_.plan_samples = counters_.plan_samples;
+      good_counters_.plan_rel_error = counters_.plan_rel_error;
+    }
     target_for_progress();
     return false;
   }
@@ -591,12 +595,17 @@ class Runner {
         // same bits after a resume); a planned_length result meets its
         // target or not by this final estimate.
         if (planned() && counters_.plan_samples > 0) {
-          // On the run's clock (strain done; time at rate 0): samples are
-          // sample_spacing apart from the start, across changes of dt.
+          // The strain on the simulation's clock, as result.strain counts it
+          // (from a warm start's strain on), projected on the series'
+          // spacing when a budget ended the run first; none at rate 0.
           const auto end = static_cast<std::size_t>(counters_.plan_samples);
-          result_.notes["planned_end"] = "sample " + std::to_string(end) + " (strain " +
-                                         number(static_cast<double>(end) * counters_.sample_spacing) + ")" +
-                                         (end <= series_.size() ? "" : ", not reached");
+          const bool reached = end <= series_.size();
+          const double at = reached ? series_.strain[end - 1]
+                                    : series_.strain.back() + static_cast<double>(end - series_.size()) *
+                                                                  counters_.sample_spacing;
+          result_.notes["planned_end"] = "sample " + std::to_string(end) +
+                                         (job_.rate > 0.0 ? " (strain " + number(at) + ")" : std::string()) +
+                                         (reached ? "" : ", not reached");
         }
         if (status == Status::planned_length)
           result_.target_met = decidable() && stopping::target_met(st_.sigma, job_.run.rel_error);

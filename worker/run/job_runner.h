@@ -36,14 +36,14 @@ struct RunHooks {
   // Engine threads, asked before every stretch of steps (so a caller can
   // give a running job more cores; the bits do not depend on it). Unset: 1.
   std::function<int()> threads;
-  // At the end of a job that ended converged or budget_exhausted (not
+  // At the end of a job that ended converged, planned_length or budget_exhausted (not
   // interrupted): its final configuration, positions, radii, velocities,
   // spins and strain, which the next job of a warm-start chain starts from
   // (docs/protocol.md `result.final_state`).
   std::function<void(const Configuration&)> on_final_state;
 };
-// on_checkpoint also receives the final state when a job ends converged or
-// budget_exhausted, so that it can be extended later (resume it with a job
+// on_checkpoint also receives the final state when a job ends converged,
+// planned_length or budget_exhausted, so that it can be extended later (resume it with a job
 // that differs only in `run`, sample_strain aside, or `observables`;
 // runner_checkpoint.h).
 

@@ -18,8 +18,14 @@ inline bool target_met(const analysis::TBatchMeansResult& sigma, double rel_erro
   return sigma.enough && sigma.mean != 0.0 && sigma.stderr_ <= rel_error * (sigma.mean < 0 ? -sigma.mean : sigma.mean);
 }
 
+// Whether the rule may decide on this estimate: enough batches, and a finite
+// relative error (a mean of 0, a non-finite error never decide).
+inline bool decidable(const analysis::TBatchMeansResult& sigma) {
+  return sigma.enough && sigma.mean != 0.0 && std::isfinite(sigma.stderr_ / sigma.mean);
+}
+
 // The planned rule's one look (common/stopping_rule.h), on the first
-// decidable estimate, from `steady` samples: 0 when the target is met there
+// decidable estimate (decidable() above), from `steady` samples: 0 when the target is met there
 // (the run converges), else the steady samples the run ends at.
 inline std::size_t planned_first_look(const analysis::TBatchMeansResult& sigma, std::size_t steady, double rel_error,
                                       std::size_t cap, double factor = kPlanFactor) {
