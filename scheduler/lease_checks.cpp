@@ -45,9 +45,11 @@ std::string checkpoint_problem(const JobSpec& leased, const Blob& blob) {
 std::string result_problem(const json& result, const json& leased_spec, bool warm_started) {
   const auto echo = result.find("job");
   if (echo == result.end()) return "result.job: required (the job as run)";
+  JobSpec leased;
   json mine, theirs;
   try {
-    mine = job_to_json(job_from_json(leased_spec));
+    leased = job_from_json(leased_spec);
+    mine = job_to_json(leased);
   } catch (const std::exception& e) {
     return std::string("leased spec unreadable: ") + e.what();
   }
@@ -60,8 +62,8 @@ std::string result_problem(const json& result, const json& leased_spec, bool war
     return "result.job: differs from the leased spec at " + first_difference(mine, theirs, "");
   try {
     const Status status = status_from_string(result.value("status", ""));
-    const RunParams::Stopping stopping = job_from_json(leased_spec).run.stopping;
-    if (std::string why = status_problem(status, result.value("target_met", false), stopping); !why.empty())
+    if (std::string why = status_problem(status, result.value("target_met", false), leased.run.stopping);
+        !why.empty())
       return why;
   } catch (const std::invalid_argument& e) {
     return std::string("result.") + e.what();

@@ -193,8 +193,8 @@ class Runner {
         micro_bytes_ = std::move(c.micro);
         if (counters_.dt != resume_dt()) continue_at_dt(resume_dt());
         // An end planned for another target (a job extended to a tighter
-        // one) is planned again at the next check.
-        // A sequential resume does not keep one either.
+        // one) is planned again at the next check; a sequential resume
+        // keeps none.
         if (!planned() || counters_.plan_rel_error != job_.run.rel_error) drop_plan();
       } else {
         if (start)
@@ -398,7 +398,7 @@ class Runner {
     st_.target_past_budget = false;
     const double target = job_.run.rel_error;
     std::size_t end = 0;  // in samples of the whole series
-    if (planned() && counters_.plan_samples > 0)
+    if (has_plan())
       end = static_cast<std::size_t>(counters_.plan_samples);
     else if (st_.measurable && stopping::decidable(st_.sigma) && st_.rel_error > target)
       end = st_.mser.start + stopping::planned_steady_samples(st_.steady_samples, st_.rel_error, target,
@@ -422,7 +422,7 @@ class Runner {
   bool converged() {
     if (!decidable()) return false;
     if (!planned()) return stopping::target_met(st_.sigma, job_.run.rel_error);
-    if (counters_.plan_samples > 0) return false;
+    if (has_plan()) return false;
     const std::size_t steady_end =
         stopping::planned_first_look(st_.sigma, st_.steady_samples, job_.run.rel_error, kMaxPlanSamples);
     if (steady_end == 0) return true;
@@ -445,11 +445,13 @@ class Runner {
     counters_.plan_rel_error = 0.0;
   }
 
-  bool plan_reached() const {
-    return planned() && counters_.plan_samples > 0 &&
-           static_cast<std::int64_t>(series_.size()) >= counters_.plan_samples;
-  }
+  // An end is fixed (only ever under the planned rule: a sequential resume
+  // drops one).
+  bool has_plan() const { return counters_.plan_samples > 0; }
 
+  bool plan_reached() const {
+    return has_plan() && static_cast<std::int64_t>(series_.size()) >= counters_.plan_samples;
+  }
 
   // The steady part is sought from here on: past strain_transient_min, and
   // among the samples at the dt being integrated.
@@ -594,7 +596,7 @@ class Runner {
         // The planned rule's end, from what the checkpoint keeps (so the
         // same bits after a resume); a planned_length result meets its
         // target or not by this final estimate.
-        if (planned() && counters_.plan_samples > 0) {
+        if (has_plan()) {
           // The strain on the simulation's clock, as result.strain counts it
           // (from a warm start's strain on), projected on the series'
           // spacing when a budget ended the run first; none at rate 0.
